@@ -1,0 +1,63 @@
+#pragma once
+// A case file describes one run (README: "Case-file reference"). It is read and validated once,
+// here; every later stage trusts the resulting `Case`.
+#include <string>
+#include <vector>
+
+#include "gransph/boundary/periodic.hpp"
+#include "gransph/materials/material.hpp"
+#include "gransph/particles/geometry.hpp"
+#include "gransph/sph/passes.hpp"
+
+namespace gransph::io {
+
+struct SimulationSettings {
+  double end_time = 0.0;   ///< s
+  double dt = 0.0;         ///< fixed time step, s (0: use cfl)
+  double cfl = 0.0;        ///< safety factor of the adaptive step (0: use dt)
+  double dt_min = 0.0;     ///< the run stops if the adaptive step falls below this, s
+  long max_steps = -1;     ///< stop after this many steps (-1: no limit)
+};
+
+enum class Motion { free, rigid };
+
+struct BodySpec {
+  std::string name;
+  std::string material;          ///< name of an entry of [[materials]]
+  int material_index = -1;
+  std::string group;             ///< SPH interaction group (default: the body's own name)
+  particles::Shape shape;
+  particles::Lattice lattice = particles::Lattice::square;
+  double dx = 0.0;               ///< particle spacing, m
+  double density = 0.0;          ///< initial density, kg/m^3 (default: the material's)
+  Vec velocity = Vec::Zero();    ///< initial translation velocity, m/s
+  double angular_velocity = 0.0; ///< initial rigid spin about rotation_center, rad/s
+  Vec rotation_center = Vec::Zero();
+  bool has_rotation_center = false;  ///< else the centroid of the body's particles
+  Mat3 initial_stress = Mat3::Zero();  ///< Pa, tension positive
+  Motion motion = Motion::free;  ///< rigid: the initial rigid motion is imposed for all time
+};
+
+struct OutputSettings {
+  double vtk_interval = 0.0;      ///< s between VTK frames (0: first and last only)
+  double history_interval = 0.0;  ///< s between histories.csv rows (0: every step)
+  double progress_interval = 5.0; ///< wall-clock s between progress lines when not on a terminal
+};
+
+struct Case {
+  std::string path;   ///< the case file
+  std::string name;   ///< file stem
+  SimulationSettings simulation;
+  sph::Settings sph;
+  double skin_over_h = 0.2;       ///< neighbour skin in units of the largest h
+  std::vector<materials::Material> materials;
+  std::vector<BodySpec> bodies;
+  std::vector<boundary::Periodic> periodic;
+  OutputSettings outputs;
+};
+
+/// Read and validate a case file, with command-line overrides ("dotted.key=value") applied first.
+/// Throws InputError naming file, line and key.
+Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace gransph::io

@@ -1,0 +1,72 @@
+#pragma once
+// The Simulation owns the particles, materials and boundaries of a case and advances them with
+// a second-order explicit scheme (velocity Verlet / central difference):
+//   v^{n+1/2} = v^n + dt/2 a^n
+//   x^{n+1/2} = x^n + dt/2 (v^{n+1/2} + xsph^n),  x^{n+1} = x^n + dt (v^{n+1/2} + xsph^n)
+//   kinematics pass at (x^{n+1/2}, v^{n+1/2}): drho, L, G
+//   sigma^{n+1} = law.update(sigma^n, D, W, dt)  (the material-point contract; one call a step)
+//   rho^{n+1} = rho^n + dt drho
+//   force pass at (x^{n+1}, sigma^{n+1}, v^{n+1/2}): a^{n+1}, xsph^{n+1}, heat (viscosity, artificial stress)
+//   e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ],  A = sigma/rho^2
+//   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+// The energy equation pairs exactly with the momentum sum (same gradient, A_i : G_i), so the
+// total kinetic + internal energy is conserved up to the time-integration error.
+#include <vector>
+
+#include "gransph/analysis/energy.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/neighbors/neighbor_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/sph/passes.hpp"
+
+namespace gransph::solver {
+
+class Simulation {
+ public:
+  explicit Simulation(io::Case c);
+
+  /// Advance one step; returns the step used. Throws NumericalError on a non-finite value or a
+  /// collapsed time step, naming step, time, particle, body and field.
+  double step();
+
+  double time() const { return t_; }
+  long steps() const { return step_; }
+  long rebuilds() const { return rebuilds_; }
+  const io::Case& config() const { return case_; }
+  const particles::ParticleSet& particles() const { return p_; }
+  particles::ParticleSet& particles() { return p_; }
+  const std::vector<materials::Material>& materials() const { return case_.materials; }
+  const neighbors::NeighborList& neighbors() const { return nl_; }
+  const sph::KinematicRates& kinematics() const { return kin_; }
+
+  analysis::Energies energies() const;
+  /// The time step the next call to step() will use.
+  double next_dt() const;
+
+ private:
+  void build_particles();
+  void rebuild_neighbors();
+  bool needs_rebuild(double dt) const;
+  void prepare();                        ///< A, R, c for all particles (ghosts included)
+  void update_materials(double dt);
+  void set_rigid(double t, bool positions);
+  void check_finite() const;
+
+  io::Case case_;
+  particles::ParticleSet p_;
+  neighbors::NeighborList nl_;
+  sph::Prepared pre_;
+  sph::KinematicRates kin_;
+  sph::ForceRates force_;
+  std::vector<Vec> x_ref_;   ///< positions at the last neighbour build
+  std::vector<Vec> x_old_;   ///< start-of-step positions
+  std::vector<Vec> x0_;      ///< initial positions (rigid bodies)
+  std::vector<Vec> rigid_center_;  ///< per body
+  std::vector<sph::Sym2> A_old_;
+  double t_ = 0.0;
+  long step_ = 0;
+  long rebuilds_ = 0;
+  double skin_ = 0.0;
+};
+
+}  // namespace gransph::solver

@@ -1,0 +1,60 @@
+#pragma once
+// The two neighbour passes of a step (gather form: each particle sums over its neighbours and
+// writes only to itself, so the result does not depend on the thread count).
+//
+//  kinematics: at the mid-step configuration with the mid-step velocity: density rate
+//    (continuity), velocity gradient with the kernel-gradient correction (Randles & Libersky 1996;
+//    Bonet & Lok 1999) for the material update, and the uncorrected stress-power sum G_i that
+//    pairs exactly with the momentum equation.
+//  forces: at the end-of-step configuration with the end-of-step stress: acceleration from the
+//    symmetric stress form, artificial viscosity and artificial stress, the heating by both
+//    (their work, so that energy is conserved), and the XSPH correction.
+#include <vector>
+
+#include "gransph/kernels/kernels.hpp"
+#include "gransph/neighbors/neighbor_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/sph/terms.hpp"
+
+namespace gransph::sph {
+
+struct Settings {
+  kernels::Kernel kernel = kernels::CubicSpline{};
+  double h_over_dx = 1.5;
+  ArtificialViscosity viscosity;
+  double art_stress_epsilon = 0.0;  ///< 0 switches artificial stress off
+  int art_stress_exponent = 4;
+  double xsph_epsilon = 0.0;        ///< 0 switches XSPH off
+  bool correct_gradient = true;
+};
+
+/// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
+struct Prepared {
+  std::vector<Sym2> A;       ///< sigma / rho^2 (in-plane)
+  std::vector<Sym2> R;       ///< artificial stress (zero when off)
+  std::vector<double> c;     ///< bulk sound speed for viscosity, m/s
+  std::vector<double> volume; ///< m / rho, m^3 (m^2 in plane strain)
+};
+
+struct KinematicRates {
+  std::vector<double> drho;   ///< density rate, kg/m^3/s
+  std::vector<MatD> L;        ///< velocity gradient dv_a/dx_b, 1/s (corrected)
+  std::vector<MatD> G;        ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
+  void resize(Index n);
+};
+
+struct ForceRates {
+  std::vector<Vec> a;         ///< acceleration, m/s^2
+  std::vector<Vec> xsph;      ///< XSPH velocity correction, m/s
+  std::vector<double> heat;   ///< specific heating by viscosity and artificial stress, W/kg
+  std::vector<double> mu_max; ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
+  void resize(Index n);
+};
+
+void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
+                     const Settings& s, const Prepared& pre, KinematicRates& out);
+
+void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
+                const Settings& s, const Prepared& pre, ForceRates& out);
+
+}  // namespace gransph::sph

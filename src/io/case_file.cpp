@@ -1,0 +1,193 @@
+#include "gransph/io/case_file.hpp"
+
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "gransph/io/toml_reader.hpp"
+
+namespace gransph::io {
+namespace {
+
+SimulationSettings read_simulation(TableReader t) {
+  SimulationSettings s;
+  s.end_time = t.positive("end_time");
+  const bool has_dt = t.has("dt"), has_cfl = t.has("cfl");
+  if (has_dt == has_cfl) t.fail("", "give exactly one of 'dt' (fixed step, s) or 'cfl' (adaptive step factor)");
+  if (has_dt) s.dt = t.positive("dt");
+  if (has_cfl) {
+    s.cfl = t.positive("cfl");
+    if (s.cfl > 1.0) t.fail("cfl", "must be <= 1");
+  }
+  s.dt_min = t.non_negative("dt_min", 0.0);
+  s.max_steps = t.integer("max_steps", -1);
+  if (s.max_steps == 0 || s.max_steps < -1) t.fail("max_steps", "must be a positive integer");
+  t.finish();
+  return s;
+}
+
+sph::Settings read_sph(TableReader t, double& skin_over_h) {
+  sph::Settings s;
+  const std::string k = t.choice("kernel", {"cubic_spline", "wendland_c2"});
+  kernels::kernel_from_name(k, s.kernel);
+  s.h_over_dx = t.positive("h_over_dx");
+  if (s.h_over_dx < 1.0 || s.h_over_dx > 3.0) t.fail("h_over_dx", "must be in [1, 3]");
+  skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
+  s.correct_gradient = t.boolean("correct_velocity_gradient", true);
+  s.xsph_epsilon = t.non_negative("xsph", 0.0);
+  if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
+  if (auto v = t.optional_table("viscosity")) {
+    s.viscosity.alpha = v->non_negative("alpha", 1.0);
+    s.viscosity.beta = v->non_negative("beta", 1.0);
+    s.viscosity.eta2 = v->positive("eta2", 0.01);
+    v->finish();
+  } else {
+    s.viscosity.alpha = s.viscosity.beta = 0.0;
+  }
+  if (auto a = t.optional_table("artificial_stress")) {
+    s.art_stress_epsilon = a->non_negative("epsilon", 0.3);
+    s.art_stress_exponent = static_cast<int>(a->integer("exponent", 4));
+    if (s.art_stress_exponent < 1 || s.art_stress_exponent > 12) a->fail("exponent", "must be in 1..12");
+    a->finish();
+  }
+  t.finish();
+  return s;
+}
+
+materials::Law read_law(TableReader& t, const std::string& model) {
+  try {
+    if (model == "elastic") {
+      materials::Elastic::Params p;
+      p.density = t.number("density");
+      p.youngs_modulus = t.number("youngs_modulus");
+      p.poisson_ratio = t.number("poisson_ratio");
+      return materials::Elastic(p);
+    }
+  } catch (const std::invalid_argument& e) {
+    // The law validates its own parameters and names the offending one first: point at it.
+    const std::string msg = e.what();
+    const std::string key = msg.substr(0, msg.find(' '));
+    t.fail(t.has(key) ? key : "", msg);
+  }
+  t.fail("model", "unknown model \"" + model + "\"");
+}
+
+materials::Material read_material(TableReader t) {
+  const std::string name = t.string("name");
+  const std::string model = t.choice("model", {"elastic"});
+  materials::Material m{name, read_law(t, model)};
+  t.finish();
+  return m;
+}
+
+particles::Shape read_shape(TableReader g) {
+  const std::string shape = g.choice("shape", {"rectangle", "disc", "annulus", "annular_sector"});
+  particles::Shape out;
+  if (shape == "rectangle") {
+    particles::Rectangle r{g.vec("lower"), g.vec("upper")};
+    if (!((r.upper - r.lower).array() > 0).all()) g.fail("upper", "must exceed 'lower' in every coordinate");
+    out = r;
+  } else if (shape == "disc") {
+    out = particles::Disc{g.vec("center"), g.positive("radius")};
+  } else {
+    const Vec c = g.vec("center");
+    const double ri = g.non_negative("inner_radius", 0.0);
+    const double ro = g.positive("outer_radius");
+    if (!(ro > ri)) g.fail("outer_radius", "must exceed inner_radius");
+    if (shape == "annulus") {
+      out = particles::Annulus{c, ri, ro};
+    } else {
+      const double t0 = g.number("start_angle"), t1 = g.number("end_angle");
+      if (!(t1 > t0) || t1 - t0 > 2 * std::numbers::pi + 1e-12)
+        g.fail("end_angle", "must exceed start_angle by at most 2 pi (rad)");
+      out = particles::AnnularSector{c, ri, ro, t0, t1};
+    }
+  }
+  g.finish();
+  return out;
+}
+
+BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) {
+  BodySpec b;
+  b.name = t.string("name");
+  b.material = t.string("material");
+  for (std::size_t k = 0; k < mats.size(); ++k)
+    if (mats[k].name == b.material) b.material_index = static_cast<int>(k);
+  if (b.material_index < 0) t.fail("material", "no material named \"" + b.material + "\" in [[materials]]");
+  b.group = t.string("group", b.name);
+  b.shape = read_shape(t.table("geometry"));
+  b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
+                                                                          : particles::Lattice::square;
+  b.dx = t.positive("dx");
+  b.density = t.positive("density", mats[static_cast<std::size_t>(b.material_index)].density());
+  b.velocity = t.vec("velocity", Vec::Zero());
+  b.angular_velocity = t.number("angular_velocity", 0.0);
+  if (t.has("rotation_center")) {
+    b.rotation_center = t.vec("rotation_center");
+    b.has_rotation_center = true;
+  }
+  if (auto s = t.optional_table("initial_stress")) {
+    b.initial_stress(0, 0) = s->number("xx", 0.0);
+    b.initial_stress(1, 1) = s->number("yy", 0.0);
+    b.initial_stress(2, 2) = s->number("zz", 0.0);
+    b.initial_stress(0, 1) = b.initial_stress(1, 0) = s->number("xy", 0.0);
+    s->finish();
+  }
+  b.motion = t.choice("motion", {"free", "rigid"}, "free") == "rigid" ? Motion::rigid : Motion::free;
+  t.finish();
+  return b;
+}
+
+boundary::Periodic read_periodic(TableReader t) {
+  boundary::Periodic p;
+  p.axis = t.choice("axis", {"x", "y"}) == "x" ? 0 : 1;
+  p.lower = t.number("lower");
+  p.upper = t.number("upper");
+  if (!(p.upper > p.lower)) t.fail("upper", "must exceed 'lower'");
+  t.finish();
+  return p;
+}
+
+OutputSettings read_outputs(TableReader t) {
+  OutputSettings o;
+  o.vtk_interval = t.non_negative("vtk_interval", 0.0);
+  o.history_interval = t.non_negative("history_interval", 0.0);
+  o.progress_interval = t.positive("progress_interval", 5.0);
+  t.finish();
+  return o;
+}
+
+}  // namespace
+
+Case read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::value root = parse_file(path);
+  for (const auto& o : overrides) apply_override(root, o);
+  TableReader top(root, "");
+  Case c;
+  c.path = path;
+  c.name = std::filesystem::path(path).stem().string();
+  c.simulation = read_simulation(top.table("simulation"));
+  c.sph = read_sph(top.table("sph"), c.skin_over_h);
+  std::map<std::string, int> seen;
+  for (auto& m : top.array_of_tables("materials")) {
+    const auto& raw = m.value();
+    c.materials.push_back(read_material(std::move(m)));
+    if (seen[c.materials.back().name]++)
+      throw InputError(where(raw) + ": material \"" + c.materials.back().name + "\" defined twice");
+  }
+  if (c.materials.empty()) top.fail("", "no [[materials]] given");
+  seen.clear();
+  for (auto& b : top.array_of_tables("bodies")) {
+    const auto& raw = b.value();
+    c.bodies.push_back(read_body(std::move(b), c.materials));
+    if (seen[c.bodies.back().name]++)
+      throw InputError(where(raw) + ": body \"" + c.bodies.back().name + "\" defined twice");
+  }
+  if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
+  for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
+  if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);
+  top.finish();
+  return c;
+}
+
+}  // namespace gransph::io

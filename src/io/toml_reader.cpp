@@ -1,0 +1,238 @@
+#include "gransph/io/toml_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace gransph::io {
+
+std::string where(const toml::value& v) {
+  const auto loc = v.location();
+  return loc.file_name() + ":" + std::to_string(loc.line());
+}
+
+TableReader::TableReader(const toml::value& v, std::string path) : v_(v), path_(std::move(path)) {
+  if (!v_.is_table()) fail("", "expected a table");
+}
+
+std::string TableReader::key_path(const std::string& key) const {
+  if (path_.empty()) return key;
+  if (key.empty()) return path_;
+  return path_ + "." + key;
+}
+
+void TableReader::fail(const std::string& key, const std::string& what) const {
+  const toml::value& at = (!key.empty() && has(key)) ? v_.as_table().at(key) : v_;
+  const std::string k = key_path(key);
+  throw InputError(where(at) + ": " + (k.empty() ? std::string("top level") : "key '" + k + "'") +
+                   ": " + what);
+}
+
+bool TableReader::has(const std::string& key) const { return v_.as_table().count(key) != 0; }
+
+const toml::value& TableReader::raw(const std::string& key) {
+  if (!has(key)) {
+    const std::string t = path_.empty() ? std::string("the top level") : "table [" + path_ + "]";
+    throw InputError(where(v_) + ": key '" + key_path(key) + "': missing (required in " + t + ")");
+  }
+  used_.insert(key);
+  return v_.as_table().at(key);
+}
+
+double TableReader::to_number(const toml::value& x, const std::string& key) const {
+  double d;
+  if (x.is_floating()) d = x.as_floating();
+  else if (x.is_integer()) d = static_cast<double>(x.as_integer());
+  else fail(key, std::string("expected a number, got ") + toml::stringize(x.type()));
+  if (!std::isfinite(d)) fail(key, "must be finite");
+  return d;
+}
+
+double TableReader::number(const std::string& key) { return to_number(raw(key), key); }
+double TableReader::number(const std::string& key, double fallback) {
+  return has(key) ? number(key) : fallback;
+}
+double TableReader::positive(const std::string& key) {
+  const double d = number(key);
+  if (!(d > 0)) fail(key, "must be > 0, got " + toml::format(raw(key)));
+  return d;
+}
+double TableReader::positive(const std::string& key, double fallback) {
+  return has(key) ? positive(key) : fallback;
+}
+double TableReader::non_negative(const std::string& key, double fallback) {
+  if (!has(key)) return fallback;
+  const double d = number(key);
+  if (d < 0) fail(key, "must be >= 0, got " + toml::format(raw(key)));
+  return d;
+}
+
+long TableReader::integer(const std::string& key) {
+  const toml::value& x = raw(key);
+  if (!x.is_integer()) fail(key, std::string("expected an integer, got ") + toml::stringize(x.type()));
+  return static_cast<long>(x.as_integer());
+}
+long TableReader::integer(const std::string& key, long fallback) {
+  return has(key) ? integer(key) : fallback;
+}
+
+bool TableReader::boolean(const std::string& key, bool fallback) {
+  if (!has(key)) return fallback;
+  const toml::value& x = raw(key);
+  if (!x.is_boolean()) fail(key, std::string("expected true or false, got ") + toml::stringize(x.type()));
+  return x.as_boolean();
+}
+
+std::string TableReader::string(const std::string& key) {
+  const toml::value& x = raw(key);
+  if (!x.is_string()) fail(key, std::string("expected a string, got ") + toml::stringize(x.type()));
+  return x.as_string().str;
+}
+std::string TableReader::string(const std::string& key, const std::string& fallback) {
+  return has(key) ? string(key) : fallback;
+}
+
+std::string TableReader::choice(const std::string& key, const std::vector<std::string>& choices) {
+  const std::string s = string(key);
+  for (const auto& c : choices)
+    if (c == s) return s;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+  fail(key, "unknown value \"" + s + "\"; expected one of " + list);
+}
+std::string TableReader::choice(const std::string& key, const std::vector<std::string>& choices,
+                                const std::string& fallback) {
+  return has(key) ? choice(key, choices) : fallback;
+}
+
+std::vector<double> TableReader::numbers(const std::string& key) {
+  const toml::value& x = raw(key);
+  if (!x.is_array()) fail(key, std::string("expected an array of numbers, got ") + toml::stringize(x.type()));
+  std::vector<double> out;
+  for (const auto& e : x.as_array()) {
+    if (!e.is_floating() && !e.is_integer()) fail(key, "expected an array of numbers");
+    out.push_back(e.is_floating() ? e.as_floating() : static_cast<double>(e.as_integer()));
+    if (!std::isfinite(out.back())) fail(key, "must be finite");
+  }
+  return out;
+}
+
+Vec TableReader::vec(const std::string& key) {
+  const auto n = numbers(key);
+  if (static_cast<int>(n.size()) != dim)
+    fail(key, "expected " + std::to_string(dim) + " numbers, got " + std::to_string(n.size()));
+  Vec out;
+  for (int d = 0; d < dim; ++d) out[d] = n[static_cast<std::size_t>(d)];
+  return out;
+}
+Vec TableReader::vec(const std::string& key, const Vec& fallback) {
+  return has(key) ? vec(key) : fallback;
+}
+
+TableReader TableReader::table(const std::string& key) {
+  const toml::value& x = raw(key);
+  if (!x.is_table()) fail(key, std::string("expected a table, got ") + toml::stringize(x.type()));
+  return TableReader(x, key_path(key));
+}
+
+std::optional<TableReader> TableReader::optional_table(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  return table(key);
+}
+
+std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
+  std::vector<TableReader> out;
+  if (!has(key)) return out;
+  const toml::value& x = raw(key);
+  if (!x.is_array()) fail(key, std::string("expected an array of tables ([[") + key + "]]), got " +
+                                   toml::stringize(x.type()));
+  std::size_t k = 0;
+  for (const auto& e : x.as_array()) {
+    const std::string p = key_path(key) + "[" + std::to_string(k++) + "]";
+    if (!e.is_table()) throw InputError(where(e) + ": key '" + p + "': expected a table");
+    out.emplace_back(e, p);
+  }
+  return out;
+}
+
+void TableReader::finish() const {
+  for (const auto& [k, val] : v_.as_table()) {
+    if (used_.count(k)) continue;
+    throw InputError(where(val) + ": key '" + key_path(k) + "': unknown key" +
+                     (path_.empty() ? std::string() : " in table [" + path_ + "]"));
+  }
+}
+
+toml::value parse_file(const std::string& path) {
+  try {
+    return toml::parse(path);
+  } catch (const toml::syntax_error& e) {
+    throw InputError(std::string("syntax error in ") + path + ":\n" + e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("cannot read case file ") + path + ": " + e.what());
+  }
+}
+
+namespace {
+toml::value parse_override_value(const std::string& key, const std::string& text) {
+  const std::string name = "--set " + key;
+  std::istringstream in("value = " + text + "\n");
+  try {
+    return toml::find(toml::parse(in, name), "value");
+  } catch (const std::exception&) {
+    // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.
+    std::istringstream in2("value = \"" + text + "\"\n");
+    try {
+      return toml::find(toml::parse(in2, name), "value");
+    } catch (const std::exception& e) {
+      throw InputError(name + ": cannot parse value '" + text + "': " + e.what());
+    }
+  }
+}
+}  // namespace
+
+void apply_override(toml::value& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected dotted.key=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string s; std::getline(ss, s, '.');) {
+    if (s.empty()) throw InputError("--set " + assignment + ": empty key segment");
+    parts.push_back(s);
+  }
+  toml::value* cur = &root;
+  std::string walked;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    const std::string& seg = parts[k];
+    walked += (walked.empty() ? "" : ".") + seg;
+    if (cur->is_table()) {
+      auto& t = cur->as_table();
+      if (!t.count(seg)) t[seg] = toml::table{};
+      cur = &t[seg];
+    } else if (cur->is_array()) {
+      auto& arr = cur->as_array();
+      toml::value* hit = nullptr;
+      const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
+      if (numeric) {
+        const auto idx = std::stoul(seg);
+        if (idx < arr.size()) hit = &arr[idx];
+      } else {
+        for (auto& e : arr)
+          if (e.is_table() && e.as_table().count("name") && e.as_table().at("name").is_string() &&
+              e.as_table().at("name").as_string().str == seg)
+            hit = &e;
+      }
+      if (!hit) throw InputError("--set " + assignment + ": no element '" + seg + "' in '" + walked + "'");
+      cur = hit;
+    } else {
+      throw InputError("--set " + assignment + ": '" + walked + "' is not a table");
+    }
+  }
+  if (!cur->is_table())
+    throw InputError("--set " + assignment + ": the parent of '" + parts.back() + "' is not a table");
+  cur->as_table()[parts.back()] = parse_override_value(key, text);
+}
+
+}  // namespace gransph::io

@@ -1,0 +1,106 @@
+#include "gransph/neighbors/neighbor_list.hpp"
+
+#include <algorithm>
+#include <nanoflann.hpp>
+#include <omp.h>
+
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph::neighbors {
+namespace {
+
+/// nanoflann dataset adaptor over the SoA position array: no copy of the points.
+struct PositionsAdaptor {
+  const Vec* pts;
+  std::size_t n;
+  std::size_t kdtree_get_point_count() const { return n; }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class Box> bool kdtree_get_bbox(Box&) const { return false; }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionsAdaptor>,
+                                                 PositionsAdaptor, dim, std::uint32_t>;
+
+/// Result set for nanoflann's findNeighbors. nanoflann's L2 metric works in squared distances, so
+/// the radius handed to the tree is r^2; the exact pair criterion is applied here.
+struct PairCollector {
+  const particles::ParticleSet& p;
+  const SearchRadius& r;
+  Index i;
+  double worst_sq;
+  std::vector<std::int32_t>& out;
+  void init() {}
+  std::size_t size() const { return out.size(); }
+  bool full() const { return true; }
+  double worstDist() const { return worst_sq; }
+  bool addPoint(double dist_sq, std::uint32_t j) {
+    if (static_cast<Index>(j) == i || p.group[j] != p.group[i]) return true;
+    const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
+    if (dist_sq < cut * cut) out.push_back(static_cast<std::int32_t>(j));
+    return true;
+  }
+};
+
+/// Contiguous block of queries for thread t of nt: keeps the CSR assembly deterministic.
+std::pair<Index, Index> block(Index n, int t, int nt) {
+  return {n * t / nt, n * (t + 1) / nt};
+}
+
+template <class Collect>
+NeighborList assemble(Index n, Collect&& collect) {
+  NeighborList nl;
+  nl.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<std::int32_t>> buf(static_cast<std::size_t>(nt));
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    auto [b, e] = block(n, t, nt);
+    auto& out = buf[static_cast<std::size_t>(t)];
+    out.reserve(static_cast<std::size_t>((e - b) * 32));
+    for (Index i = b; i < e; ++i) {
+      const std::size_t start = out.size();
+      collect(i, out);
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+      nl.offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(out.size() - start);
+    }
+  }
+  for (Index i = 0; i < n; ++i) nl.offsets[i + 1] += nl.offsets[i];
+  nl.index.resize(static_cast<std::size_t>(nl.offsets[n]));
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    auto [b, e] = block(n, t, nt);
+    (void)e;
+    const auto& src = buf[static_cast<std::size_t>(t)];
+    std::copy(src.begin(), src.end(), nl.index.begin() + nl.offsets[b]);
+  }
+  return nl;
+}
+
+}  // namespace
+
+NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r) {
+  const Index n = p.n_real;
+  if (p.size() == 0) return assemble(0, [](Index, auto&) {});
+  PositionsAdaptor adaptor{p.x.data(), static_cast<std::size_t>(p.size())};
+  Tree tree(dim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const double h_max = *std::max_element(p.h.begin(), p.h.end());
+  return assemble(n, [&](Index i, std::vector<std::int32_t>& out) {
+    const double rad = r.support * 0.5 * (p.h[i] + h_max) + r.skin;
+    PairCollector c{p, r, i, rad * rad, out};
+    tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
+  });
+}
+
+NeighborList build_brute_force(const particles::ParticleSet& p, const SearchRadius& r) {
+  return assemble(p.n_real, [&](Index i, std::vector<std::int32_t>& out) {
+    for (Index j = 0; j < p.size(); ++j) {
+      if (j == i || p.group[j] != p.group[i]) continue;
+      const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
+      if ((p.x[j] - p.x[i]).squaredNorm() < cut * cut) out.push_back(static_cast<std::int32_t>(j));
+    }
+  });
+}
+
+}  // namespace gransph::neighbors

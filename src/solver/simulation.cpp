@@ -1,0 +1,286 @@
+#include "gransph/solver/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "gransph/boundary/periodic.hpp"
+#include "gransph/core/error.hpp"
+#include "gransph/particles/geometry.hpp"
+
+namespace gransph::solver {
+namespace {
+
+Vec perp(const Vec& d) { return Vec(-d[1], d[0]); }  // z x d, for a spin about z
+
+template <class F>
+void for_body_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  for (const auto& b : p.bodies)
+    std::visit([&](const auto& law) { f(b, law); }, mats[static_cast<std::size_t>(b.material)].law);
+}
+
+}  // namespace
+
+Simulation::Simulation(io::Case c) : case_(std::move(c)) {
+  build_particles();
+  skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
+  rebuild_neighbors();
+  force_.resize(p_.n_real);
+  kin_.resize(p_.n_real);
+  sph::force_pass(p_, nl_, case_.sph, pre_, force_);
+  p_.a = force_.a;
+  p_.a.resize(static_cast<std::size_t>(p_.size()), Vec::Zero());
+  check_finite();
+}
+
+void Simulation::build_particles() {
+  const auto& S = case_.sph;
+  int body_id = 0;
+  std::vector<std::string> groups;
+  for (const auto& spec : case_.bodies) {
+    const auto pts = particles::fill(spec.shape, spec.dx, spec.lattice);
+    if (pts.empty())
+      throw InputError(case_.path + ": body '" + spec.name + "': the geometry holds no particle at dx = " +
+                       std::to_string(spec.dx) + " m");
+    auto git = std::find(groups.begin(), groups.end(), spec.group);
+    const int group_id = static_cast<int>(git - groups.begin());
+    if (git == groups.end()) groups.push_back(spec.group);
+    particles::Body b;
+    b.name = spec.name;
+    b.begin = p_.n_real;
+    b.material = spec.material_index;
+    b.group = group_id;
+    b.dx = spec.dx;
+    Vec centroid = Vec::Zero();
+    for (const auto& q : pts) {
+      p_.add(q.x, spec.density * q.area, spec.density, S.h_over_dx * spec.dx, body_id, spec.material_index,
+             group_id);
+      centroid += q.x;
+    }
+    b.end = p_.n_real;
+    centroid /= static_cast<double>(pts.size());
+    const Vec c0 = spec.has_rotation_center ? spec.rotation_center : centroid;
+    rigid_center_.push_back(c0);
+    for (Index i = b.begin; i < b.end; ++i) {
+      p_.v[i] = spec.velocity + spec.angular_velocity * perp(p_.x[i] - c0);
+      p_.stress[i] = spec.initial_stress;
+    }
+    p_.bodies.push_back(b);
+    ++body_id;
+  }
+  p_.state.resize(p_.bodies.size());
+  x0_ = p_.x;
+  // A prestress holds stored energy: it is part of the specific internal energy from the start.
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+    for (Index i = b.begin; i < b.end; ++i)
+      p_.e[i] = law.stored_energy(materials::load_state(law, p_, i)) / p_.rho[i];
+  });
+}
+
+bool Simulation::needs_rebuild(double dt) const {
+  double disp = 0.0, speed = 0.0;
+  const Index n = p_.n_real;
+#pragma omp parallel for reduction(max : disp, speed) schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    disp = std::max(disp, (p_.x[i] - x_ref_[i]).norm());
+    speed = std::max(speed, (p_.v[i] + 0.5 * dt * p_.a[i] + force_.xsph[i]).norm());
+  }
+  // Half the skin: two particles moving toward each other may close the gap by twice this.
+  return disp + dt * speed > 0.5 * skin_;
+}
+
+void Simulation::rebuild_neighbors() {
+  boundary::wrap(p_, case_.periodic);
+  const double h_max = *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real);
+  const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; },
+                                    case_.sph.kernel);
+  boundary::make_ghosts(p_, case_.periodic, support * h_max + skin_);
+  nl_ = neighbors::build_kdtree(p_, {support, skin_});
+  x_ref_.assign(p_.x.begin(), p_.x.begin() + p_.n_real);
+  ++rebuilds_;
+  prepare();
+}
+
+void Simulation::prepare() {
+  const Index n = p_.size();
+  pre_.A.resize(static_cast<std::size_t>(n));
+  pre_.R.resize(static_cast<std::size_t>(n));
+  pre_.c.resize(static_cast<std::size_t>(n));
+  pre_.volume.resize(static_cast<std::size_t>(n));
+  const double eps = case_.sph.art_stress_epsilon;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const sph::Sym2 s = sph::Sym2::from(p_.stress[i]);
+    const double inv_r2 = 1.0 / (p_.rho[i] * p_.rho[i]);
+    pre_.A[i] = s * inv_r2;
+    pre_.volume[i] = p_.m[i] / p_.rho[i];
+    pre_.R[i] = eps > 0.0 ? sph::artificial_stress(s, p_.rho[i], eps) : sph::Sym2{};
+  }
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+#pragma omp parallel for schedule(static)
+    for (Index i = b.begin; i < b.end; ++i)
+      pre_.c[i] = law.bulk_sound_speed(materials::load_state(law, p_, i), p_.rho[i]);
+  });
+  for (Index k = 0; k < p_.n_ghost(); ++k) pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
+}
+
+double Simulation::next_dt() const {
+  const auto& s = case_.simulation;
+  if (s.dt > 0) return s.dt;
+  const auto& visc = case_.sph.viscosity;
+  double dt = std::numeric_limits<double>::infinity();
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+    double local = std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(min : local) schedule(static)
+    for (Index i = b.begin; i < b.end; ++i) {
+      const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      const double c = pre_.c[i];
+      // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
+      const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
+      local = std::min(local, p_.h[i] / sig);
+      const double an = p_.a[i].norm();
+      if (an > 0) local = std::min(local, std::sqrt(p_.h[i] / an));
+    }
+    dt = std::min(dt, local);
+  });
+  return s.cfl * dt;
+}
+
+void Simulation::set_rigid(double t, bool positions) {
+  for (std::size_t bi = 0; bi < case_.bodies.size(); ++bi) {
+    const auto& spec = case_.bodies[bi];
+    if (spec.motion != io::Motion::rigid) continue;
+    const auto& b = p_.bodies[bi];
+    const Vec c0 = rigid_center_[bi];
+    const double th = spec.angular_velocity * t;
+    MatD Rm;
+    Rm << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+    const Vec ct = c0 + spec.velocity * t;
+    for (Index i = b.begin; i < b.end; ++i) {
+      const Vec xi = ct + Rm * (x0_[i] - c0);
+      if (positions) p_.x[i] = xi;
+      p_.v[i] = spec.velocity + spec.angular_velocity * perp(xi - ct);
+    }
+  }
+}
+
+void Simulation::update_materials(double dt) {
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+#pragma omp parallel for schedule(static)
+    for (Index i = b.begin; i < b.end; ++i) {
+      const MatD& L = kin_.L[i];
+      const Mat3 L3 = embed(L);
+      const Mat3 D = 0.5 * (L3 + L3.transpose());
+      const Mat3 W = 0.5 * (L3 - L3.transpose());
+      materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
+    }
+  });
+}
+
+double Simulation::step() {
+  const double dt = next_dt();
+  if (!(dt > case_.simulation.dt_min) || !std::isfinite(dt)) {
+    std::ostringstream m;
+    m << "step " << step_ << ", t = " << t_ << " s: time step " << dt << " s collapsed below dt_min = "
+      << case_.simulation.dt_min << " s";
+    throw NumericalError(m.str());
+  }
+  if (needs_rebuild(dt)) rebuild_neighbors();
+  const Index n = p_.n_real;
+  std::vector<bool> rigid(p_.bodies.size());
+  for (std::size_t b = 0; b < rigid.size(); ++b) rigid[b] = case_.bodies[b].motion == io::Motion::rigid;
+
+  // Kick to the half step and drift to the mid-step configuration.
+  x_old_.assign(p_.x.begin(), p_.x.begin() + n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (rigid[static_cast<std::size_t>(p_.body[i])]) continue;
+    p_.v[i] += 0.5 * dt * p_.a[i];
+    p_.x[i] = x_old_[i] + 0.5 * dt * (p_.v[i] + force_.xsph[i]);
+  }
+  set_rigid(t_ + 0.5 * dt, true);
+  p_.refresh_ghosts();
+
+  sph::kinematics_pass(p_, nl_, case_.sph, pre_, kin_);
+
+  // Material update with the mid-step rate of deformation and spin; continuity.
+  A_old_.assign(pre_.A.begin(), pre_.A.begin() + n);
+  update_materials(dt);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    p_.rho[i] += dt * kin_.drho[i];
+    if (!rigid[static_cast<std::size_t>(p_.body[i])])
+      p_.x[i] = x_old_[i] + dt * (p_.v[i] + force_.xsph[i]);
+  }
+  set_rigid(t_ + dt, true);
+  set_rigid(t_ + 0.5 * dt, false);  // the force pass sees the half-step velocity everywhere
+  p_.refresh_ghosts();
+  prepare();
+
+  sph::force_pass(p_, nl_, case_.sph, pre_, force_);
+  // Energy: e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ], the heat of viscosity and
+  // artificial stress from the force pass.
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    p_.e[i] += dt * ((A_old_[i] + pre_.A[i]) * 0.5).ddot(kin_.G[i]) + dt * force_.heat[i];
+    p_.a[i] = force_.a[i];
+    if (!rigid[static_cast<std::size_t>(p_.body[i])]) p_.v[i] += 0.5 * dt * p_.a[i];
+  }
+  t_ += dt;
+  ++step_;
+  set_rigid(t_, false);
+  check_finite();
+  return dt;
+}
+
+void Simulation::check_finite() const {
+  const Index n = p_.n_real;
+  Index bad = n;
+  int field = -1;
+#pragma omp parallel for reduction(min : bad) schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) &&
+                    std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
+    if (!ok) bad = std::min(bad, i);
+  }
+  if (bad == n) return;
+  const Index i = bad;
+  const char* what = !p_.x[i].allFinite()       ? "position"
+                     : !p_.v[i].allFinite()     ? "velocity"
+                     : !p_.stress[i].allFinite() ? "stress"
+                     : !std::isfinite(p_.rho[i]) ? "density"
+                     : !(p_.rho[i] > 0.0)        ? "density (not positive)"
+                                                 : "internal energy";
+  (void)field;
+  std::ostringstream m;
+  m << "step " << step_ << ", t = " << t_ << " s: particle " << i << " of body '"
+    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' has a non-finite " << what;
+  throw NumericalError(m.str());
+}
+
+analysis::Energies Simulation::energies() const {
+  analysis::Energies E;
+  const Index n = p_.n_real;
+  // Serial sums: the histories are then identical whatever the thread count.
+  double kin = 0, internal = 0, px = 0, py = 0;
+  for (Index i = 0; i < n; ++i) {
+    kin += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
+    internal += p_.m[i] * p_.e[i];
+    px += p_.m[i] * p_.v[i][0];
+    py += p_.m[i] * p_.v[i][1];
+  }
+  double strain = 0.0;
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+    double s = 0.0;
+    for (Index i = b.begin; i < b.end; ++i)
+      s += p_.m[i] / p_.rho[i] * law.stored_energy(materials::load_state(law, p_, i));
+    strain += s;
+  });
+  E.kinetic = kin;
+  E.strain = strain;
+  E.internal = internal - strain;
+  E.momentum = Vec(px, py);
+  return E;
+}
+
+}  // namespace gransph::solver

@@ -1,0 +1,21 @@
+find_package(doctest REQUIRED)
+
+# Unit tests: fast, against closed forms.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE gransph_lib doctest::doctest)
+target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME unit COMMAND unit_tests)
+set_tests_properties(unit PROPERTIES LABELS unit)
+
+# Regression tests: small runs of the verification cases with stated tolerances. One ctest
+# entry per doctest test case, so ctest's summary names each.
+file(GLOB REG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+add_executable(regression_tests ${REG_SOURCES})
+target_link_libraries(regression_tests PRIVATE gransph_lib doctest::doctest)
+target_compile_definitions(regression_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           GRANSPH_BINARY="$<TARGET_FILE:gransph>")
+foreach(name rings_energy wave_speed rotation_objectivity cli_run)
+  add_test(NAME regression.${name} COMMAND regression_tests --test-case=${name})
+  set_tests_properties(regression.${name} PROPERTIES LABELS regression)
+endforeach()

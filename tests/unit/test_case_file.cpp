@@ -1,0 +1,126 @@
+// Case files: the shipped cases parse; overrides apply; bad input names file, line and key.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/case_file.hpp"
+
+using namespace gransph;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kValid = R"([simulation]
+end_time = 1e-6
+cfl = 0.3
+
+[sph]
+kernel = "wendland_c2"
+h_over_dx = 1.3
+
+[[materials]]
+name = "steel"
+model = "elastic"
+density = 7850.0
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+
+[[bodies]]
+name = "block"
+material = "steel"
+dx = 1e-3
+geometry = { shape = "rectangle", lower = [0.0, 0.0], upper = [0.01, 0.005] }
+)";
+
+std::string write_case(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "gransph_case_tests";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
+  try {
+    io::read_case(path, sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto k = s.find(from);
+  REQUIRE(k != std::string::npos);
+  return s.replace(k, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("the shipped verification cases are valid") {
+  for (const auto& e : fs::directory_iterator(fs::path(GRANSPH_SOURCE_DIR) / "cases" / "verification")) {
+    if (e.path().extension() != ".toml") continue;
+    CAPTURE(e.path().string());
+    CHECK_NOTHROW(io::read_case(e.path().string()));
+  }
+}
+
+TEST_CASE("a valid case reads into the expected settings") {
+  const auto c = io::read_case(write_case("valid.toml", kValid));
+  CHECK(c.name == "valid");
+  CHECK(c.simulation.cfl == 0.3);
+  CHECK(c.simulation.dt == 0.0);
+  CHECK(std::holds_alternative<kernels::WendlandC2>(c.sph.kernel));
+  CHECK(c.sph.viscosity.alpha == 0.0);  // no [sph.viscosity] table: off
+  REQUIRE(c.bodies.size() == 1);
+  CHECK(c.bodies[0].group == "block");
+  CHECK(c.bodies[0].density == 7850.0);
+}
+
+TEST_CASE("--set overrides values, by body name or index, and parses TOML values") {
+  const auto p = write_case("over.toml", kValid);
+  const auto c = io::read_case(p, {"bodies.block.dx=5e-4", "sph.kernel=cubic_spline", "bodies.0.velocity=[1.0, 2]",
+                                   "sph.viscosity.alpha=1.5"});
+  CHECK(c.bodies[0].dx == 5e-4);
+  CHECK(std::holds_alternative<kernels::CubicSpline>(c.sph.kernel));
+  CHECK(c.bodies[0].velocity[1] == 2.0);
+  CHECK(c.sph.viscosity.alpha == 1.5);
+  CHECK(error_of(p, {"bodies.nobody.dx=1"}).find("no element 'nobody'") != std::string::npos);
+  CHECK(error_of(p, {"sph.h_over_dx"}).find("expected dotted.key=value") != std::string::npos);
+  // An override that adds an unknown key is reported like one in the file.
+  CHECK(error_of(p, {"sph.colour=3"}).find("--set sph.colour:1: key 'sph.colour': unknown key") != std::string::npos);
+}
+
+TEST_CASE("bad case files are rejected with file, line and key") {
+  struct Bad {
+    std::string name, text, message;
+  };
+  const std::vector<Bad> bad = {
+      {"unknown_key.toml", replace(kValid, "h_over_dx = 1.3", "h_over_dx = 1.3\nsmoothing = 2"),
+       "unknown_key.toml:8: key 'sph.smoothing': unknown key"},
+      {"wrong_type.toml", replace(kValid, "h_over_dx = 1.3", "h_over_dx = \"big\""),
+       "wrong_type.toml:7: key 'sph.h_over_dx': expected a number, got string"},
+      {"missing.toml", replace(kValid, "end_time = 1e-6\n", ""), "key 'simulation.end_time': missing"},
+      {"negative_dx.toml", replace(kValid, "dx = 1e-3", "dx = -1e-3"), "negative_dx.toml:19: key 'bodies[0].dx': must be > 0"},
+      {"unknown_kernel.toml", replace(kValid, "wendland_c2", "gauss"),
+       "unknown_kernel.toml:6: key 'sph.kernel': unknown value \"gauss\""},
+      {"no_material.toml", replace(kValid, "material = \"steel\"", "material = \"iron\""),
+       "no_material.toml:18: key 'bodies[0].material': no material named \"iron\""},
+      {"bad_nu.toml", replace(kValid, "poisson_ratio = 0.3", "poisson_ratio = 0.7"),
+       "bad_nu.toml:14: key 'materials[0].poisson_ratio': poisson_ratio = 0.700000 must be in (-1, 0.5)"},
+      {"both_dt.toml", replace(kValid, "cfl = 0.3", "cfl = 0.3\ndt = 1e-9"), "give exactly one of 'dt'"},
+      {"syntax.toml", replace(kValid, "[sph]", "[sph"), "syntax error in"},
+      {"bad_shape.toml", replace(kValid, "\"rectangle\"", "\"hexagon\""), "key 'bodies[0].geometry.shape': unknown value"},
+      {"inverted.toml", replace(kValid, "upper = [0.01, 0.005]", "upper = [0.01, -0.005]"),
+       "key 'bodies[0].geometry.upper': must exceed 'lower'"},
+      {"nan.toml", replace(kValid, "end_time = 1e-6", "end_time = nan"), "key 'simulation.end_time': must be finite"},
+  };
+  for (const auto& b : bad) {
+    CAPTURE(b.name);
+    const std::string msg = error_of(write_case(b.name, b.text));
+    CAPTURE(msg);
+    CHECK(msg.find(b.message) != std::string::npos);
+  }
+}
