@@ -1,0 +1,123 @@
+// Verification cases of cases/verification/, run through the library, against physical facts.
+#include <doctest/doctest.h>
+
+#include <Eigen/Eigenvalues>
+#include <numbers>
+
+#include "gransph/io/case_file.hpp"
+#include "gransph/solver/simulation.hpp"
+
+using namespace gransph;
+
+namespace {
+std::string case_path(const std::string& name) {
+  return std::string(GRANSPH_SOURCE_DIR) + "/cases/verification/" + name;
+}
+}  // namespace
+
+TEST_CASE("rings_energy") {
+  // Gray, Monaghan & Swift rings at a coarse 1.25 mm spacing (2,832 particles), adaptive step,
+  // to 3e-4 s: the rings collide (kinetic energy below 10% of its start at ~1.4e-4 s) and
+  // rebound (above 60% at the end). Energy: kinetic + strain + internal within 1% throughout;
+  // momentum to round-off.
+  io::Case c = io::read_case(case_path("rings.toml"),
+                             {"bodies.left_ring.dx=1.25e-3", "bodies.right_ring.dx=1.25e-3", "simulation.end_time=3e-4"});
+  c.simulation.dt = 0.0;
+  c.simulation.cfl = 0.3;
+  solver::Simulation sim(c);
+  const auto E0 = sim.energies();
+  double scale = 0;  // sum m |v| at the start: the momentum scale
+  for (Index i = 0; i < sim.particles().n_real; ++i) scale += sim.particles().m[i] * sim.particles().v[i].norm();
+  double ke_min = E0.kinetic, worst_energy = 0, worst_momentum = 0;
+  while (sim.time() < c.simulation.end_time) {
+    sim.step();
+    if (sim.steps() % 20 != 0) continue;
+    const auto E = sim.energies();
+    ke_min = std::min(ke_min, E.kinetic);
+    worst_energy = std::max(worst_energy, std::abs(E.total() - E0.total()) / E0.total());
+    worst_momentum = std::max(worst_momentum, (E.momentum - E0.momentum).norm() / scale);
+  }
+  const auto E = sim.energies();
+  MESSAGE("rings: KE min ", ke_min / E0.kinetic, " final ", E.kinetic / E0.kinetic, " of KE0; worst energy error ",
+          worst_energy, "; worst momentum error ", worst_momentum);
+  CHECK(ke_min < 0.1 * E0.kinetic);
+  CHECK(E.kinetic > 0.6 * E0.kinetic);
+  CHECK(worst_energy < 0.01);
+  CHECK(worst_momentum < 1e-12);
+}
+
+TEST_CASE("wave_speed") {
+  // Flyer on target, periodic across the strip: the leading front (v_x = V/4, half the particle
+  // velocity behind it) must run at c_l = sqrt((K + 4G/3)/rho) within 2%.
+  io::Case c = io::read_case(case_path("elastic_wave.toml"));
+  const auto& law = std::get<materials::Elastic>(c.materials[0].law);
+  const double rho = law.params().density;
+  const double cl = std::sqrt((law.bulk_modulus() + 4.0 * law.shear_modulus() / 3.0) / rho);
+  const double V = c.bodies[0].velocity[0];
+  solver::Simulation sim(c);
+  const auto& p = sim.particles();
+  std::vector<double> ts, xs;
+  double next = 4e-6;
+  while (sim.time() < c.simulation.end_time) {
+    sim.step();
+    if (sim.time() < next) continue;
+    next += 2e-6;
+    // Front: the largest x with v_x > V/4 (the target ahead of the front is at rest).
+    double front = 0;
+    for (Index i = 0; i < p.n_real; ++i)
+      if (p.v[i][0] > 0.25 * V) front = std::max(front, p.x[i][0]);
+    ts.push_back(sim.time());
+    xs.push_back(front);
+  }
+  REQUIRE(ts.size() >= 6);
+  // Least-squares slope of front position against time.
+  const double n = static_cast<double>(ts.size());
+  double st = 0, sx = 0, stt = 0, stx = 0;
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    st += ts[k]; sx += xs[k]; stt += ts[k] * ts[k]; stx += ts[k] * xs[k];
+  }
+  const double speed = (n * stx - st * sx) / (n * stt - st * st);
+  MESSAGE("wave: measured ", speed, " m/s, c_l = ", cl, " m/s, ratio ", speed / cl);
+  CHECK(speed == doctest::Approx(cl).epsilon(0.02));
+  // Behind the front the target moves at V/2 (equal impedances): check mid-target at the end.
+  double vmean = 0;
+  int cnt = 0;
+  for (Index i = 0; i < p.n_real; ++i)
+    if (std::abs(p.x[i][0] - (xs.back() - 0.01)) < 1e-3) { vmean += p.v[i][0]; ++cnt; }
+  REQUIRE(cnt > 0);
+  CHECK(vmean / cnt == doctest::Approx(0.5 * V).epsilon(0.05));
+}
+
+TEST_CASE("rotation_objectivity") {
+  // A prestressed patch turned rigidly through a quarter turn: every particle's stress
+  // invariants unchanged within 1e-6 relative, and the stress turned with the body.
+  io::Case c = io::read_case(case_path("rotating_patch.toml"));
+  solver::Simulation sim(c);
+  const Mat3 s0 = c.bodies[0].initial_stress;
+  while (sim.time() < c.simulation.end_time * (1 - 1e-12)) sim.step();
+  const Eigen::Vector3d ev0 = Eigen::SelfAdjointEigenSolver<Mat3>(s0).eigenvalues();
+  const double w = c.bodies[0].angular_velocity, dt = c.simulation.dt;
+  const double th = static_cast<double>(sim.steps()) * 2.0 * std::atan(0.5 * w * dt);  // Hughes-Winget angle
+  Mat3 Q = Mat3::Identity();
+  Q.topLeftCorner<2, 2>() << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+  const Mat3 expected = Q * s0 * Q.transpose();
+  double worst_inv = 0, worst_rot = 0;
+  const auto& p = sim.particles();
+  for (Index i = 0; i < p.n_real; ++i) {
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Mat3>(p.stress[i]).eigenvalues();
+    worst_inv = std::max(worst_inv, (ev - ev0).norm() / ev0.norm());
+    worst_rot = std::max(worst_rot, (p.stress[i] - expected).norm() / s0.norm());
+  }
+  MESSAGE("rotation: worst invariant change ", worst_inv, ", worst difference from the rotated stress ", worst_rot);
+  CHECK(worst_inv < 1e-6);
+  CHECK(worst_rot < 1e-6);
+  // The same spin history integrated by a forward-Euler Jaumann step changes the invariants by
+  // (1 + (w dt)^2)^n - 1 ~ 1.6e-3: the test above can tell an objective update from a naive one.
+  Mat3 W = Mat3::Zero();
+  W(0, 1) = -w;
+  W(1, 0) = w;
+  Mat3 s = s0;
+  for (long k = 0; k < sim.steps(); ++k) s += dt * (W * s - s * W);
+  const Eigen::Vector3d evn = Eigen::SelfAdjointEigenSolver<Mat3>(s).eigenvalues();
+  CHECK((evn - ev0).norm() / ev0.norm() > 1e-4);
+}
