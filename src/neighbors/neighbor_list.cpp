@@ -46,6 +46,37 @@ std::pair<Index, Index> block(Index n, int t, int nt) {
   return {n * t / nt, n * (t + 1) / nt};
 }
 
+/// Pair ids: row i owns the pairs with j > i (a suffix of its sorted row); an entry with j < i
+/// takes the id that row j gave the pair. Lists are symmetric, so the partner entry exists.
+void index_pairs(NeighborList& nl) {
+  const Index n = nl.n_query();
+  nl.upper.resize(static_cast<std::size_t>(n));
+  nl.first_pair.assign(static_cast<std::size_t>(n) + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const auto b = nl.index.begin() + nl.offsets[i], e = nl.index.begin() + nl.offsets[i + 1];
+    nl.upper[i] = std::upper_bound(b, e, static_cast<std::int32_t>(i)) - nl.index.begin();
+    nl.first_pair[i + 1] = nl.offsets[i + 1] - nl.upper[i];
+  }
+  for (Index i = 0; i < n; ++i) nl.first_pair[i + 1] += nl.first_pair[i];
+  nl.pair.resize(nl.index.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+      const Index j = nl.index[k];
+      Index id;
+      if (j > i) {
+        id = nl.first_pair[i] + (k - nl.upper[i]);
+      } else {
+        const auto b = nl.index.begin() + nl.upper[j], e = nl.index.begin() + nl.offsets[j + 1];
+        const auto it = std::lower_bound(b, e, static_cast<std::int32_t>(i));
+        id = nl.first_pair[j] + (it - b);
+      }
+      nl.pair[k] = static_cast<std::int32_t>(id);
+    }
+  }
+}
+
 template <class Collect>
 NeighborList assemble(Index n, Collect&& collect) {
   NeighborList nl;
@@ -75,6 +106,7 @@ NeighborList assemble(Index n, Collect&& collect) {
     const auto& src = buf[static_cast<std::size_t>(t)];
     std::copy(src.begin(), src.end(), nl.index.begin() + nl.offsets[b]);
   }
+  index_pairs(nl);
   return nl;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "gransph/core/parallel.hpp"
+
 namespace gransph::particles {
 
 double* StateBlock::field(const std::string& n) {
@@ -54,9 +56,7 @@ void ParticleSet::add_ghost(Index source, const GhostTransform& t) {
 }
 
 void ParticleSet::refresh_ghosts() {
-  const Index ng = n_ghost();
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < ng; ++k) {
+  parallel_for(n_ghost(), [&](Index k) {
     const Index g = n_real + k, s = ghost_source[k];
     const GhostTransform& t = ghost_transform[k];
     x[g] = t.Q * x[s] + t.shift;
@@ -72,7 +72,7 @@ void ParticleSet::refresh_ghosts() {
     material[g] = material[s];
     group[g] = group[s];
     flags[g] = static_cast<std::uint8_t>(flags[s] | kGhost);
-  }
+  });
 }
 
 }  // namespace gransph::particles

@@ -6,6 +6,7 @@
 
 #include "gransph/boundary/periodic.hpp"
 #include "gransph/core/error.hpp"
+#include "gransph/core/parallel.hpp"
 #include "gransph/particles/geometry.hpp"
 
 namespace gransph::solver {
@@ -13,10 +14,24 @@ namespace {
 
 Vec perp(const Vec& d) { return Vec(-d[1], d[0]); }  // z x d, for a spin about z
 
+/// f(b, law) once per body with the body's law (serial; for set-up and diagnostics).
 template <class F>
 void for_body_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
   for (const auto& b : p.bodies)
     std::visit([&](const auto& law) { f(b, law); }, mats[static_cast<std::size_t>(b.material)].law);
+}
+
+/// f(law, begin, end) in parallel over the real particles: each thread takes its block of the
+/// common partition (core/parallel.hpp) and visits the law once per body the block meets.
+template <class F>
+void parallel_by_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  parallel_blocks(p.n_real, [&](Index b, Index e) {
+    for (const auto& body : p.bodies) {
+      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
+      if (lo >= hi) continue;
+      std::visit([&](const auto& law) { f(law, lo, hi); }, mats[static_cast<std::size_t>(body.material)].law);
+    }
+  });
 }
 
 }  // namespace
@@ -70,6 +85,7 @@ void Simulation::build_particles() {
   }
   p_.state.resize(p_.bodies.size());
   x0_ = p_.x;
+  for (const auto& spec : case_.bodies) rigid_.push_back(spec.motion == io::Motion::rigid ? 1 : 0);
   // A prestress holds stored energy: it is part of the specific internal energy from the start.
   for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
     for (Index i = b.begin; i < b.end; ++i)
@@ -78,13 +94,10 @@ void Simulation::build_particles() {
 }
 
 bool Simulation::needs_rebuild(double dt) const {
-  double disp = 0.0, speed = 0.0;
   const Index n = p_.n_real;
-#pragma omp parallel for reduction(max : disp, speed) schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    disp = std::max(disp, (p_.x[i] - x_ref_[i]).norm());
-    speed = std::max(speed, (p_.v[i] + 0.5 * dt * p_.a[i] + force_.xsph[i]).norm());
-  }
+  const double disp = parallel_max(n, [&](Index i) { return (p_.x[i] - x_ref_[i]).norm(); });
+  const double speed =
+      parallel_max(n, [&](Index i) { return (p_.v[i] + 0.5 * dt * p_.a[i] + force_.xsph[i]).norm(); });
   // Half the skin: two particles moving toward each other may close the gap by twice this.
   return disp + dt * speed > 0.5 * skin_;
 }
@@ -106,20 +119,15 @@ void Simulation::prepare() {
   pre_.A.resize(static_cast<std::size_t>(n));
   pre_.R.resize(static_cast<std::size_t>(n));
   pre_.c.resize(static_cast<std::size_t>(n));
-  pre_.volume.resize(static_cast<std::size_t>(n));
   const double eps = case_.sph.art_stress_epsilon;
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  parallel_for(n, [&](Index i) {
     const sph::Sym2 s = sph::Sym2::from(p_.stress[i]);
     const double inv_r2 = 1.0 / (p_.rho[i] * p_.rho[i]);
     pre_.A[i] = s * inv_r2;
-    pre_.volume[i] = p_.m[i] / p_.rho[i];
     pre_.R[i] = eps > 0.0 ? sph::artificial_stress(s, p_.rho[i], eps) : sph::Sym2{};
-  }
-  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
-#pragma omp parallel for schedule(static)
-    for (Index i = b.begin; i < b.end; ++i)
-      pre_.c[i] = law.bulk_sound_speed(materials::load_state(law, p_, i), p_.rho[i]);
+  });
+  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+    for (Index i = b; i < e; ++i) pre_.c[i] = law.bulk_sound_speed(materials::load_state(law, p_, i), p_.rho[i]);
   });
   for (Index k = 0; k < p_.n_ghost(); ++k) pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
 }
@@ -129,20 +137,24 @@ double Simulation::next_dt() const {
   if (s.dt > 0) return s.dt;
   const auto& visc = case_.sph.viscosity;
   double dt = std::numeric_limits<double>::infinity();
-  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
-    double local = std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(min : local) schedule(static)
-    for (Index i = b.begin; i < b.end; ++i) {
-      const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
-      const double c = pre_.c[i];
-      // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
-      const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
-      local = std::min(local, p_.h[i] / sig);
-      const double an = p_.a[i].norm();
-      if (an > 0) local = std::min(local, std::sqrt(p_.h[i] / an));
+#pragma omp parallel reduction(min : dt)
+  {
+    const auto [b, e] = thread_block(p_.n_real);
+    for (const auto& body : p_.bodies) {
+      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
+      std::visit([&](const auto& law) {
+        for (Index i = lo; i < hi; ++i) {
+          const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+          const double c = pre_.c[i];
+          // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
+          const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
+          dt = std::min(dt, p_.h[i] / sig);
+          const double an = p_.a[i].norm();
+          if (an > 0) dt = std::min(dt, std::sqrt(p_.h[i] / an));
+        }
+      }, case_.materials[static_cast<std::size_t>(body.material)].law);
     }
-    dt = std::min(dt, local);
-  });
+  }
   return s.cfl * dt;
 }
 
@@ -165,11 +177,9 @@ void Simulation::set_rigid(double t, bool positions) {
 }
 
 void Simulation::update_materials(double dt) {
-  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
-#pragma omp parallel for schedule(static)
-    for (Index i = b.begin; i < b.end; ++i) {
-      const MatD& L = kin_.L[i];
-      const Mat3 L3 = embed(L);
+  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+    for (Index i = b; i < e; ++i) {
+      const Mat3 L3 = embed(kin_.L[i]);
       const Mat3 D = 0.5 * (L3 + L3.transpose());
       const Mat3 W = 0.5 * (L3 - L3.transpose());
       materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
@@ -187,31 +197,29 @@ double Simulation::step() {
   }
   if (needs_rebuild(dt)) rebuild_neighbors();
   const Index n = p_.n_real;
-  std::vector<bool> rigid(p_.bodies.size());
-  for (std::size_t b = 0; b < rigid.size(); ++b) rigid[b] = case_.bodies[b].motion == io::Motion::rigid;
+  const char* rigid = rigid_.data();  // per body
+  x_old_.resize(static_cast<std::size_t>(n));
+  A_old_.resize(static_cast<std::size_t>(n));
 
   // Kick to the half step and drift to the mid-step configuration.
-  x_old_.assign(p_.x.begin(), p_.x.begin() + n);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    if (rigid[static_cast<std::size_t>(p_.body[i])]) continue;
+  parallel_for(n, [&](Index i) {
+    x_old_[i] = p_.x[i];
+    if (rigid[p_.body[i]]) return;
     p_.v[i] += 0.5 * dt * p_.a[i];
     p_.x[i] = x_old_[i] + 0.5 * dt * (p_.v[i] + force_.xsph[i]);
-  }
+  });
   set_rigid(t_ + 0.5 * dt, true);
   p_.refresh_ghosts();
 
-  sph::kinematics_pass(p_, nl_, case_.sph, pre_, kin_);
+  sph::kinematics_pass(p_, nl_, case_.sph, kin_);
 
-  // Material update with the mid-step rate of deformation and spin; continuity.
-  A_old_.assign(pre_.A.begin(), pre_.A.begin() + n);
+  // Material update with the mid-step rate of deformation and spin; continuity; drift to the end.
   update_materials(dt);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  parallel_for(n, [&](Index i) {
+    A_old_[i] = pre_.A[i];
     p_.rho[i] += dt * kin_.drho[i];
-    if (!rigid[static_cast<std::size_t>(p_.body[i])])
-      p_.x[i] = x_old_[i] + dt * (p_.v[i] + force_.xsph[i]);
-  }
+    if (!rigid[p_.body[i]]) p_.x[i] = x_old_[i] + dt * (p_.v[i] + force_.xsph[i]);
+  });
   set_rigid(t_ + dt, true);
   set_rigid(t_ + 0.5 * dt, false);  // the force pass sees the half-step velocity everywhere
   p_.refresh_ghosts();
@@ -219,13 +227,12 @@ double Simulation::step() {
 
   sph::force_pass(p_, nl_, case_.sph, pre_, force_);
   // Energy: e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ], the heat of viscosity and
-  // artificial stress from the force pass.
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  // artificial stress from the force pass; then the closing kick.
+  parallel_for(n, [&](Index i) {
     p_.e[i] += dt * ((A_old_[i] + pre_.A[i]) * 0.5).ddot(kin_.G[i]) + dt * force_.heat[i];
     p_.a[i] = force_.a[i];
-    if (!rigid[static_cast<std::size_t>(p_.body[i])]) p_.v[i] += 0.5 * dt * p_.a[i];
-  }
+    if (!rigid[p_.body[i]]) p_.v[i] += 0.5 * dt * p_.a[i];
+  });
   t_ += dt;
   ++step_;
   set_rigid(t_, false);
@@ -236,12 +243,14 @@ double Simulation::step() {
 void Simulation::check_finite() const {
   const Index n = p_.n_real;
   Index bad = n;
-  int field = -1;
-#pragma omp parallel for reduction(min : bad) schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) &&
-                    std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
-    if (!ok) bad = std::min(bad, i);
+#pragma omp parallel reduction(min : bad)
+  {
+    const auto [b, e] = thread_block(n);
+    for (Index i = b; i < e; ++i) {
+      const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) &&
+                      std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
+      if (!ok) bad = std::min(bad, i);
+    }
   }
   if (bad == n) return;
   const Index i = bad;
@@ -251,7 +260,6 @@ void Simulation::check_finite() const {
                      : !std::isfinite(p_.rho[i]) ? "density"
                      : !(p_.rho[i] > 0.0)        ? "density (not positive)"
                                                  : "internal energy";
-  (void)field;
   std::ostringstream m;
   m << "step " << step_ << ", t = " << t_ << " s: particle " << i << " of body '"
     << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' has a non-finite " << what;

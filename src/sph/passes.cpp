@@ -1,5 +1,7 @@
 #include "gransph/sph/passes.hpp"
 
+#include "gransph/core/parallel.hpp"
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +13,15 @@ void KinematicRates::resize(Index n) {
   drho.resize(s);
   L.resize(s);
   G.resize(s);
+}
+
+void PairTerms::resize(Index n) {
+  const auto s = static_cast<std::size_t>(n);
+  f.resize(s);
+  fn.resize(s);
+  w.resize(s);
+  pi.resize(s);
+  mu.resize(s);
 }
 
 void ForceRates::resize(Index n) {
@@ -27,147 +38,237 @@ namespace {
 // only keeps 0/0 out of the gradient.
 constexpr double kTiny = 1e-300;
 
-/// 1/h_ij for the pair, h_ij = (h_i + h_j)/2; a compile-time shortcut when all h are equal.
-template <bool UniformH>
-inline double inv_pair_h(double hi, double hj, double inv_h_uniform) {
-  if constexpr (UniformH) return inv_h_uniform;
-  else return 2.0 / (hi + hj);
-}
-
-/// grad_i W for the pair and the kernel argument q = r/h_ij (for W-dependent terms).
-template <class K>
-inline Vec kernel_gradient(const Vec& r, double r2, double inv_h, double& q) {
-  const double inv_r = 1.0 / std::sqrt(r2);
-  q = r2 * inv_r * inv_h;
-  return (K::norm_inv(inv_h) * inv_h * K::dshape(q) * inv_r) * r;
-}
+/// The kernel-dependent constants of a pair: with uniform h they are computed once per pass.
+template <class K, bool UniformH>
+struct PairH {
+  double inv_h0, grad0, w0;  // 1/h, norm(h)/h, norm(h) for the uniform case
+  explicit PairH(const std::vector<double>& h)
+      : inv_h0(h.empty() ? 0.0 : 1.0 / h.front()), grad0(K::norm_inv(inv_h0) * inv_h0), w0(K::norm_inv(inv_h0)) {}
+  double inv_h(double hi, double hj) const {
+    if constexpr (UniformH) return inv_h0;
+    else return 2.0 / (hi + hj);
+  }
+  double grad(double inv_h) const {  // norm(h)/h
+    if constexpr (UniformH) return grad0;
+    else return K::norm_inv(inv_h) * inv_h;
+  }
+  double w(double inv_h) const {  // norm(h)
+    if constexpr (UniformH) return w0;
+    else return K::norm_inv(inv_h);
+  }
+};
 
 bool uniform(const std::vector<double>& h) {
   return std::all_of(h.begin(), h.end(), [&](double x) { return x == h.front(); });
 }
 
-template <class K, bool UniformH>
-void kinematics_impl(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                     const Settings& s, const Prepared& pre, KinematicRates& out) {
-  const Index n = p.n_real;
-  const Vec* x = p.x.data();
-  const Vec* v = p.v.data();
-  const double* m = p.m.data();
-  const double* vol = pre.volume.data();
-  const double* h = p.h.data();
-  const bool correct = s.correct_gradient;
-  const double inv_h0 = p.h.empty() ? 0.0 : 1.0 / p.h.front();
-
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    const Vec xi = x[i], vi = v[i];
-    const double hi = h[i];
-    double drho = 0.0;
-    MatD Lraw = MatD::Zero(), B = MatD::Zero(), G = MatD::Zero();
-    for (const std::int32_t j : nl.of(i)) {
-      const Vec r = xi - x[j];
-      double q;
-      const Vec g = kernel_gradient<K>(r, std::max(r.squaredNorm(), kTiny),
-                                       inv_pair_h<UniformH>(hi, h[j], inv_h0), q);  // 0 beyond support
-      const Vec vij = vi - v[j];
-      const Vec mvij = m[j] * vij;
-      drho += mvij.dot(g);  // continuity: drho_i/dt = sum m_j v_ij . g
-      G.noalias() -= mvij * g.transpose();
-      Lraw.noalias() -= (vol[j] * vij) * g.transpose();
-      B.noalias() -= (vol[j] * r) * g.transpose();
-    }
-    MatD L = Lraw;
-    if (correct) {
-      // L = Lraw B^-1 reproduces any linear velocity field exactly (Randles & Libersky 1996);
-      // B is near-singular only for a particle with too few neighbours, which keeps Lraw.
-      const double det = B.determinant();
-      if (std::abs(det) > 1e-3 * B.squaredNorm()) L = Lraw * B.inverse();
-    }
-    out.drho[i] = drho;
-    out.L[i] = L;
-    out.G[i] = G;
+/// f^n for the artificial-stress factor, n in 0..15, by a fixed square-and-multiply.
+inline double pow_bits(double f, int n) {
+  double out = 1.0;
+  for (int bit = 0; bit < 4; ++bit) {
+    if (n & (1 << bit)) out *= f;
+    f *= f;
   }
+  return out;
 }
 
+/// grad_i W = f (x_i - x_j) for every unordered pair (the kinematics pass's symmetric term).
 template <class K, bool UniformH>
-void force_impl(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                const Settings& s, const Prepared& pre, ForceRates& out) {
+void gradient_factors(const particles::ParticleSet& p, const neighbors::NeighborList& nl, std::vector<double>& f) {
+  const Index n = p.n_real;
+  const Vec* x = p.x.data();
+  const double* h = p.h.data();
+  const PairH<K, UniformH> ph(p.h);
+  double* tf = f.data();
+  parallel_for(n, [&](Index i) {
+    const Vec xi = x[i];
+    const double hi = h[i];
+    Index id = nl.first_pair[i];
+    for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
+      const std::int32_t j = nl.index[k];
+      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
+      const double r = std::sqrt(std::max(rx * rx + ry * ry, kTiny));
+      const double inv_h = ph.inv_h(hi, h[j]);
+      tf[id] = ph.grad(inv_h) * K::dshape(r * inv_h) / r;  // (norm/h) f'(q)/r; zero beyond the support
+    }
+  });
+}
+
+void kinematics_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                       const std::vector<double>& f, KinematicRates& out) {
   const Index n = p.n_real;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
   const double* m = p.m.data();
+  const double* tf = f.data();
+  const bool correct = s.correct_gradient;
+
+  parallel_for(n, [&](Index i) {
+    const Vec xi = x[i], vi = v[i];
+    // G = sum_j m_j (v_j - v_i) (x) g and Bm = sum_j m_j (x_j - x_i) (x) g (symmetric: g || r).
+    double g00 = 0, g01 = 0, g10 = 0, g11 = 0, b00 = 0, b01 = 0, b11 = 0;
+    for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+      const std::int32_t j = nl.index[k];
+      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
+      const double mf = m[j] * tf[nl.pair[k]];
+      const double gx = mf * rx, gy = mf * ry;  // m_j grad_i W
+      const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
+      g00 -= vx * gx; g01 -= vx * gy; g10 -= vy * gx; g11 -= vy * gy;
+      b00 -= rx * gx; b01 -= rx * gy; b11 -= ry * gy;
+    }
+    MatD G, B;
+    G << g00, g01, g10, g11;
+    B << b00, b01, b01, b11;
+    // Continuity: drho_i/dt = sum_j m_j v_ij . g = -tr G.
+    out.drho[i] = -(g00 + g11);
+    out.G[i] = G;
+    // Corrected gradient L = G Bm^-1: exact for any linear velocity field (Randles & Libersky
+    // 1996; the mass weights, like volume weights, cancel for a linear field). Uncorrected:
+    // L = G / rho_i. Bm is near-singular only for a particle with too few neighbours.
+    MatD L = G / p.rho[i];
+    if (correct) {
+      const double det = B.determinant();
+      if (std::abs(det) > 1e-3 * B.squaredNorm()) L = G * B.inverse();
+    }
+    out.L[i] = L;
+  });
+}
+
+// The force pass in two stages. Stage 1 computes, once per unordered pair, the terms symmetric
+// in i and j: the kernel-gradient factor f (grad_i W = f r_ij), the artificial-stress factor f^n,
+// XSPH's W/rho_bar, and the viscosity's Pi_ij and mu_ij. Stage 2 gathers them per particle with
+// the terms that are not symmetric (stresses, velocities, masses). Both stages write only to
+// their own rows, so the result does not depend on the thread count.
+template <class K, bool UniformH>
+void force_pair_terms(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
+                      const Settings& s, const Prepared& pre, PairTerms& t) {
+  const Index n = p.n_real;
+  const Vec* x = p.x.data();
+  const Vec* v = p.v.data();
   const double* rho = p.rho.data();
   const double* h = p.h.data();
-  const Sym2* A = pre.A.data();
-  const Sym2* R = pre.R.data();
   const double* c = pre.c.data();
   const bool art = s.art_stress_epsilon > 0.0;
-  const bool xsph = s.xsph_epsilon > 0.0;
   // Artificial-stress factor f = W(r)/W(dp) = shape(r/h)/shape(1/h_over_dx), dp the spacing.
   const double inv_wdp = art ? 1.0 / K::shape(1.0 / s.h_over_dx) : 0.0;
   const int nexp = s.art_stress_exponent;
-  const auto& visc = s.viscosity;
-  const double inv_h0 = p.h.empty() ? 0.0 : 1.0 / p.h.front();
+  const double alpha = s.viscosity.alpha, beta = s.viscosity.beta, eta2 = s.viscosity.eta2;
+  const PairH<K, UniformH> ph(p.h);
+  double* tf = t.f.data();
+  double* tfn = t.fn.data();
+  double* tw = t.w.data();
+  double* tpi = t.pi.data();
+  double* tmu = t.mu.data();
 
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
     const double hi = h[i], rhoi = rho[i], ci = c[i];
-    const Sym2 Ai = A[i], Ri = R[i];
-    Vec acc = Vec::Zero(), dv = Vec::Zero();
-    double heat = 0.0, mu_max = 0.0;
-    for (const std::int32_t j : nl.of(i)) {
-      const Vec r = xi - x[j];
-      const double r2 = std::max(r.squaredNorm(), kTiny);
-      const double inv_h = inv_pair_h<UniformH>(hi, h[j], inv_h0);
-      double q;
-      const Vec g = kernel_gradient<K>(r, r2, inv_h, q);
-      const Vec vij = vi - v[j];
-      const double mj = m[j];
-      const double inv_rho_bar = 2.0 / (rhoi + rho[j]);
-      // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
-      Vec f = (Ai + A[j]).dot(g);
-      if (art) {
-        // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, and its work as heat.
-        const Vec fr = ((Ri + R[j]).dot(g)) * pow_n(K::shape(q) * inv_wdp, nexp);
-        f += fr;
-        heat -= 0.5 * mj * vij.dot(fr);
-      }
-      const double mu = visc.mu(vij, r, r2, 1.0 / inv_h);
-      const double pi = visc.pi(mu, 0.5 * (ci + c[j]), inv_rho_bar);
-      f -= pi * g;
-      heat += 0.5 * mj * pi * vij.dot(g);  // viscous heating, Monaghan (1992)
-      mu_max = std::max(mu_max, -mu);
-      acc += mj * f;
-      if (xsph) dv -= (mj * inv_rho_bar * K::norm_inv(inv_h) * K::shape(q)) * vij;  // XSPH (Monaghan 1989)
+    Index id = nl.first_pair[i];
+    for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
+      const std::int32_t j = nl.index[k];
+      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
+      const double r2 = std::max(rx * rx + ry * ry, kTiny);
+      const double r = std::sqrt(r2);
+      const double inv_h = ph.inv_h(hi, h[j]);
+      const double hij = UniformH ? 1.0 / ph.inv_h0 : 0.5 * (hi + h[j]);
+      const double q = r * inv_h;
+      // One division serves 1/r, 1/(r^2 + eta2 h^2) (viscosity) and 1/rho_bar.
+      const double den = r2 + eta2 * hij * hij;
+      const double rho_sum = rhoi + rho[j];
+      const double inv = 1.0 / (r * den * rho_sum);
+      const double inv_rho_bar = 2.0 * r * den * inv;
+      tf[id] = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
+      tfn[id] = art ? pow_bits(K::shape(q) * inv_wdp, nexp) : 0.0;
+      tw[id] = inv_rho_bar * ph.w(inv_h) * K::shape(q);
+      // Monaghan (1992): mu = h min(v.r, 0)/(r^2 + eta2 h^2), Pi = (-alpha c_bar mu + beta mu^2)/rho_bar.
+      const double vr = (vi[0] - v[j][0]) * rx + (vi[1] - v[j][1]) * ry;
+      const double mu = hij * std::min(vr, 0.0) * r * rho_sum * inv;
+      tmu[id] = mu;
+      tpi[id] = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) * inv_rho_bar;
     }
-    out.a[i] = acc;
-    out.xsph[i] = s.xsph_epsilon * dv;
+  });
+}
+
+void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                  const Prepared& pre, const PairTerms& t, ForceRates& out) {
+  const Index n = p.n_real;
+  const Vec* x = p.x.data();
+  const Vec* v = p.v.data();
+  const double* m = p.m.data();
+  const Sym2* A = pre.A.data();
+  const Sym2* R = pre.R.data();
+  const bool art = s.art_stress_epsilon > 0.0;
+  const bool xsph = s.xsph_epsilon > 0.0;
+  const double* tf = t.f.data();
+  const double* tfn = t.fn.data();
+  const double* tw = t.w.data();
+  const double* tpi = t.pi.data();
+  const double* tmu = t.mu.data();
+
+  parallel_for(n, [&](Index i) {
+    const Vec xi = x[i], vi = v[i];
+    const Sym2 Ai = A[i], Ri = R[i];
+    double ax = 0, ay = 0, dvx = 0, dvy = 0, heat = 0, mu_min = 0;
+    for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+      const std::int32_t j = nl.index[k];
+      const std::int32_t id = nl.pair[k];
+      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
+      const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
+      const double gx = tf[id] * rx, gy = tf[id] * ry;  // grad_i W
+      // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
+      const Sym2 T = Ai + A[j];
+      double fx = T.xx * gx + T.xy * gy, fy = T.xy * gx + T.yy * gy;
+      if (art) {
+        // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
+        const Sym2 Rs = Ri + R[j];
+        const double fax = tfn[id] * (Rs.xx * gx + Rs.xy * gy), fay = tfn[id] * (Rs.xy * gx + Rs.yy * gy);
+        fx += fax;
+        fy += fay;
+        heat -= 0.5 * m[j] * (vx * fax + vy * fay);
+      }
+      // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
+      fx -= tpi[id] * gx;
+      fy -= tpi[id] * gy;
+      heat += 0.5 * m[j] * tpi[id] * (vx * gx + vy * gy);
+      mu_min = std::min(mu_min, tmu[id]);
+      ax += m[j] * fx;
+      ay += m[j] * fy;
+      if (xsph) {  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
+        dvx -= m[j] * tw[id] * vx;
+        dvy -= m[j] * tw[id] * vy;
+      }
+    }
+    out.a[i] = Vec(ax, ay);
+    out.xsph[i] = s.xsph_epsilon * Vec(dvx, dvy);
     out.heat[i] = heat;
-    out.mu_max[i] = mu_max;
-  }
+    out.mu_max[i] = -mu_min;
+  });
 }
 
 }  // namespace
 
 void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                     const Settings& s, const Prepared& pre, KinematicRates& out) {
+                     const Settings& s, KinematicRates& out) {
   out.resize(p.n_real);
+  out.pair_f.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   const bool u = uniform(p.h);
   std::visit([&](const auto& k) {
     using K = std::decay_t<decltype(k)>;
-    u ? kinematics_impl<K, true>(p, nl, s, pre, out) : kinematics_impl<K, false>(p, nl, s, pre, out);
+    u ? gradient_factors<K, true>(p, nl, out.pair_f) : gradient_factors<K, false>(p, nl, out.pair_f);
   }, s.kernel);
+  kinematics_gather(p, nl, s, out.pair_f, out);
 }
 
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                 const Settings& s, const Prepared& pre, ForceRates& out) {
   out.resize(p.n_real);
+  out.pairs.resize(nl.n_unique_pairs());
   const bool u = uniform(p.h);
   std::visit([&](const auto& k) {
     using K = std::decay_t<decltype(k)>;
-    u ? force_impl<K, true>(p, nl, s, pre, out) : force_impl<K, false>(p, nl, s, pre, out);
+    u ? force_pair_terms<K, true>(p, nl, s, pre, out.pairs) : force_pair_terms<K, false>(p, nl, s, pre, out.pairs);
   }, s.kernel);
+  force_gather(p, nl, s, pre, out.pairs, out);
 }
 
 }  // namespace gransph::sph

@@ -41,8 +41,6 @@ Patch make_patch(const MatD& L, const Vec& v0, bool irregular = true) {
   t.pre.A.assign(n, {});
   t.pre.R.assign(n, {});
   t.pre.c.assign(n, 5000.0);
-  t.pre.volume.resize(n);
-  for (std::size_t i = 0; i < n; ++i) t.pre.volume[i] = t.p.m[i] / t.p.rho[i];
   return t;
 }
 
@@ -55,13 +53,13 @@ TEST_CASE("corrected velocity gradient reproduces a linear field exactly, surfac
     Patch t = make_patch(L, Vec(3.0, -1.0));
     if (wendland) t.s.kernel = kernels::WendlandC2{};
     sph::KinematicRates k;
-    sph::kinematics_pass(t.p, t.nl, t.s, t.pre, k);
+    sph::kinematics_pass(t.p, t.nl, t.s, k);
     double worst = 0;
     for (Index i = 0; i < t.p.n_real; ++i) worst = std::max(worst, (k.L[i] - L).norm() / L.norm());
     CHECK(worst < 1e-10);
     // Without the correction the rim is wrong by tens of percent: the correction is doing the work.
     t.s.correct_gradient = false;
-    sph::kinematics_pass(t.p, t.nl, t.s, t.pre, k);
+    sph::kinematics_pass(t.p, t.nl, t.s, k);
     double worst_raw = 0;
     for (Index i = 0; i < t.p.n_real; ++i) worst_raw = std::max(worst_raw, (k.L[i] - L).norm() / L.norm());
     CHECK(worst_raw > 0.1);
@@ -72,7 +70,7 @@ TEST_CASE("continuity: drho/dt = -rho div v for a uniform dilatation, away from 
   MatD L = MatD::Identity() * 50.0;  // div v = 100 /s
   Patch t = make_patch(L, Vec::Zero(), false);
   sph::KinematicRates k;
-  sph::kinematics_pass(t.p, t.nl, t.s, t.pre, k);
+  sph::kinematics_pass(t.p, t.nl, t.s, k);
   int checked = 0;
   for (Index i = 0; i < t.p.n_real; ++i) {
     if ((t.p.x[i] - Vec(0.01, -0.02)).lpNorm<Eigen::Infinity>() > 0.0065) continue;  // > 2h from the edge

@@ -16,11 +16,18 @@ namespace gransph::neighbors {
 struct NeighborList {
   std::vector<Index> offsets;          ///< size n_query + 1
   std::vector<std::int32_t> index;     ///< neighbour indices (may point at ghosts)
+  // Unordered pairs, for terms symmetric in i and j that are computed once per pair: the pair
+  // {i, j} is owned by row min(i, j) (a ghost always has the larger index). Row i owns its
+  // entries [upper[i], offsets[i+1]), whose pair ids are first_pair[i], first_pair[i] + 1, ...
+  std::vector<Index> upper;            ///< first entry of row i with index > i
+  std::vector<Index> first_pair;       ///< pair id of entry upper[i]; size n_query + 1
+  std::vector<std::int32_t> pair;      ///< pair id of every entry
   std::span<const std::int32_t> of(Index i) const {
     return {index.data() + offsets[i], static_cast<std::size_t>(offsets[i + 1] - offsets[i])};
   }
   Index n_query() const { return offsets.empty() ? 0 : static_cast<Index>(offsets.size()) - 1; }
-  Index n_pairs() const { return static_cast<Index>(index.size()); }
+  Index n_pairs() const { return static_cast<Index>(index.size()); }  ///< entries (ordered pairs)
+  Index n_unique_pairs() const { return first_pair.empty() ? 0 : first_pair.back(); }
 };
 
 /// Search settings: kernel support in units of h, and the skin (m) added to the search radius.

@@ -3,9 +3,9 @@
 // writes only to itself, so the result does not depend on the thread count).
 //
 //  kinematics: at the mid-step configuration with the mid-step velocity: density rate
-//    (continuity), velocity gradient with the kernel-gradient correction (Randles & Libersky 1996;
-//    Bonet & Lok 1999) for the material update, and the uncorrected stress-power sum G_i that
-//    pairs exactly with the momentum equation.
+//    (continuity), the stress-power sum G_i that pairs exactly with the momentum equation, and
+//    from it the velocity gradient with the kernel-gradient correction (Randles & Libersky 1996;
+//    Bonet & Lok 1999) for the material update.
 //  forces: at the end-of-step configuration with the end-of-step stress: acceleration from the
 //    symmetric stress form, artificial viscosity and artificial stress, the heating by both
 //    (their work, so that energy is conserved), and the XSPH correction.
@@ -33,13 +33,23 @@ struct Prepared {
   std::vector<Sym2> A;       ///< sigma / rho^2 (in-plane)
   std::vector<Sym2> R;       ///< artificial stress (zero when off)
   std::vector<double> c;     ///< bulk sound speed for viscosity, m/s
-  std::vector<double> volume; ///< m / rho, m^3 (m^2 in plane strain)
 };
 
 struct KinematicRates {
   std::vector<double> drho;   ///< density rate, kg/m^3/s
   std::vector<MatD> L;        ///< velocity gradient dv_a/dx_b, 1/s (corrected)
   std::vector<MatD> G;        ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
+  std::vector<double> pair_f; ///< scratch: grad_i W = f (x_i - x_j) per unordered pair
+  void resize(Index n);
+};
+
+/// Terms of the force pass symmetric in i and j, one per unordered pair (NeighborList::pair).
+struct PairTerms {
+  std::vector<double> f;   ///< grad_i W = f (x_i - x_j), 1/m^4
+  std::vector<double> fn;  ///< artificial-stress factor (W/W(dp))^n
+  std::vector<double> w;   ///< W / rho_bar, m/kg
+  std::vector<double> pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
+  std::vector<double> mu;  ///< viscosity mu_ij (<= 0), m/s
   void resize(Index n);
 };
 
@@ -48,11 +58,12 @@ struct ForceRates {
   std::vector<Vec> xsph;      ///< XSPH velocity correction, m/s
   std::vector<double> heat;   ///< specific heating by viscosity and artificial stress, W/kg
   std::vector<double> mu_max; ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
+  PairTerms pairs;            ///< scratch of the pass
   void resize(Index n);
 };
 
 void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                     const Settings& s, const Prepared& pre, KinematicRates& out);
+                     const Settings& s, KinematicRates& out);
 
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                 const Settings& s, const Prepared& pre, ForceRates& out);
