@@ -87,3 +87,29 @@ TEST_CASE("periodic wrap brings particles back into the cell") {
   CHECK(p.x[0][0] == doctest::Approx(0.25));
   CHECK(p.x[1][0] == doctest::Approx(0.75));
 }
+
+TEST_CASE("pair ids: both entries of a pair share one id, each id belongs to exactly one pair") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  particles::ParticleSet p;
+  for (int i = 0; i < 1500; ++i) p.add(Vec(u(rng), u(rng)), 1.0, 1.0, 0.02, 0, 0, 0);
+  boundary::make_ghosts(p, {{0, 0.0, 1.0}}, 0.05);  // ghosts appear in one row only
+  const auto nl = neighbors::build_kdtree(p, {2.0, 0.005});
+  std::vector<int> uses(static_cast<std::size_t>(nl.n_unique_pairs()), 0);
+  for (Index i = 0; i < nl.n_query(); ++i)
+    for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+      const Index j = nl.index[k];
+      const auto id = nl.pair[k];
+      REQUIRE(id >= 0);
+      REQUIRE(id < nl.n_unique_pairs());
+      ++uses[static_cast<std::size_t>(id)];
+      if (j < p.n_real) {  // the partner entry (j, i) carries the same id
+        const auto row = nl.of(j);
+        const auto it = std::lower_bound(row.begin(), row.end(), static_cast<std::int32_t>(i));
+        REQUIRE(it != row.end());
+        CHECK(nl.pair[nl.offsets[j] + (it - row.begin())] == id);
+      }
+    }
+  for (Index k = 0; k < nl.n_unique_pairs(); ++k) CHECK((uses[k] == 2 || uses[k] == 1));
+  CHECK(2 * nl.n_unique_pairs() > nl.n_pairs());
+}
