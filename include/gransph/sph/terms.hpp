@@ -42,15 +42,15 @@ struct ArtificialViscosity {
 /// f = W(r)/W(dp), dp the initial spacing.
 inline Sym2 artificial_stress(const Sym2& s, double rho, double epsilon) {
   const double mean = 0.5 * (s.xx + s.yy);
-  const double half_diff = 0.5 * (s.xx - s.yy);
-  const double rad = std::hypot(half_diff, s.xy);
-  const double s1 = mean + rad, s2 = mean - rad;
-  const double theta = 0.5 * std::atan2(s.xy, half_diff);  // principal direction of s1
-  const double c = std::cos(theta), sn = std::sin(theta);
+  const double rad = std::hypot(0.5 * (s.xx - s.yy), s.xy);
+  const double s1 = mean + rad, s2 = mean - rad;  // principal stresses, s1 >= s2
   const double k = -epsilon / (rho * rho);
   const double r1 = s1 > 0.0 ? k * s1 : 0.0;
   const double r2 = s2 > 0.0 ? k * s2 : 0.0;
-  return {c * c * r1 + sn * sn * r2, c * sn * (r1 - r2), sn * sn * r1 + c * c * r2};
+  if (!(rad > 1e-12 * (std::abs(mean) + rad))) return {r1, 0.0, r1};  // isotropic: any frame
+  // R = r1 P1 + r2 (I - P1) with the projector P1 = (S - s2 I)/(s1 - s2) onto the s1 direction.
+  const double a = (r1 - r2) / (2.0 * rad);
+  return {r2 + a * (s.xx - s2), a * s.xy, r2 + a * (s.yy - s2)};
 }
 
 /// Integer-exponent power for the artificial-stress factor f^n (n is an integer in practice).
