@@ -4,6 +4,7 @@
 #include <nanoflann.hpp>
 #include <omp.h>
 
+#include "gransph/core/parallel.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph::neighbors {
@@ -41,27 +42,21 @@ struct PairCollector {
   }
 };
 
-/// Contiguous block of queries for thread t of nt: keeps the CSR assembly deterministic.
-std::pair<Index, Index> block(Index n, int t, int nt) {
-  return {n * t / nt, n * (t + 1) / nt};
-}
-
 /// Pair ids: row i owns the pairs with j > i (a suffix of its sorted row); an entry with j < i
 /// takes the id that row j gave the pair. Lists are symmetric, so the partner entry exists.
 void index_pairs(NeighborList& nl) {
   const Index n = nl.n_query();
   nl.upper.resize(static_cast<std::size_t>(n));
-  nl.first_pair.assign(static_cast<std::size_t>(n) + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  nl.first_pair.resize(static_cast<std::size_t>(n) + 1);
+  nl.first_pair[0] = 0;
+  parallel_for(n, [&](Index i) {
     const auto b = nl.index.begin() + nl.offsets[i], e = nl.index.begin() + nl.offsets[i + 1];
     nl.upper[i] = std::upper_bound(b, e, static_cast<std::int32_t>(i)) - nl.index.begin();
     nl.first_pair[i + 1] = nl.offsets[i + 1] - nl.upper[i];
-  }
+  });
   for (Index i = 0; i < n; ++i) nl.first_pair[i + 1] += nl.first_pair[i];
   nl.pair.resize(nl.index.size());
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  parallel_for(n, [&](Index i) {
     for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
       const Index j = nl.index[k];
       Index id;
@@ -74,21 +69,20 @@ void index_pairs(NeighborList& nl) {
       }
       nl.pair[k] = static_cast<std::int32_t>(id);
     }
-  }
+  });
 }
 
 template <class Collect>
-NeighborList assemble(Index n, Collect&& collect) {
-  NeighborList nl;
-  nl.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+void assemble(Index n, Collect&& collect, NeighborList& nl) {
+  nl.offsets.resize(static_cast<std::size_t>(n) + 1);
+  nl.offsets[0] = 0;
   const int nt = omp_get_max_threads();
-  std::vector<std::vector<std::int32_t>> buf(static_cast<std::size_t>(nt));
+  nl.build_buffers.resize(static_cast<std::size_t>(nt));
 #pragma omp parallel num_threads(nt)
   {
-    const int t = omp_get_thread_num();
-    auto [b, e] = block(n, t, nt);
-    auto& out = buf[static_cast<std::size_t>(t)];
-    out.reserve(static_cast<std::size_t>((e - b) * 32));
+    const auto [b, e] = thread_block(n);
+    auto& out = nl.build_buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    out.clear();
     for (Index i = b; i < e; ++i) {
       const std::size_t start = out.size();
       collect(i, out);
@@ -100,39 +94,51 @@ NeighborList assemble(Index n, Collect&& collect) {
   nl.index.resize(static_cast<std::size_t>(nl.offsets[n]));
 #pragma omp parallel num_threads(nt)
   {
-    const int t = omp_get_thread_num();
-    auto [b, e] = block(n, t, nt);
+    const auto [b, e] = thread_block(n);
     (void)e;
-    const auto& src = buf[static_cast<std::size_t>(t)];
+    const auto& src = nl.build_buffers[static_cast<std::size_t>(omp_get_thread_num())];
     std::copy(src.begin(), src.end(), nl.index.begin() + nl.offsets[b]);
   }
   index_pairs(nl);
-  return nl;
 }
 
 }  // namespace
 
-NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r) {
+void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, NeighborList& out) {
   const Index n = p.n_real;
-  if (p.size() == 0) return assemble(0, [](Index, auto&) {});
+  if (p.size() == 0) return assemble(0, [](Index, auto&) {}, out);
   PositionsAdaptor adaptor{p.x.data(), static_cast<std::size_t>(p.size())};
   Tree tree(dim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double h_max = *std::max_element(p.h.begin(), p.h.end());
-  return assemble(n, [&](Index i, std::vector<std::int32_t>& out) {
-    const double rad = r.support * 0.5 * (p.h[i] + h_max) + r.skin;
-    PairCollector c{p, r, i, rad * rad, out};
-    tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
-  });
+  assemble(
+      n,
+      [&](Index i, std::vector<std::int32_t>& list) {
+        const double rad = r.support * 0.5 * (p.h[i] + h_max) + r.skin;
+        PairCollector c{p, r, i, rad * rad, list};
+        tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
+      },
+      out);
+}
+
+NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r) {
+  NeighborList nl;
+  build_kdtree(p, r, nl);
+  return nl;
 }
 
 NeighborList build_brute_force(const particles::ParticleSet& p, const SearchRadius& r) {
-  return assemble(p.n_real, [&](Index i, std::vector<std::int32_t>& out) {
-    for (Index j = 0; j < p.size(); ++j) {
-      if (j == i || p.group[j] != p.group[i]) continue;
-      const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
-      if ((p.x[j] - p.x[i]).squaredNorm() < cut * cut) out.push_back(static_cast<std::int32_t>(j));
-    }
-  });
+  NeighborList nl;
+  assemble(
+      p.n_real,
+      [&](Index i, std::vector<std::int32_t>& out) {
+        for (Index j = 0; j < p.size(); ++j) {
+          if (j == i || p.group[j] != p.group[i]) continue;
+          const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
+          if ((p.x[j] - p.x[i]).squaredNorm() < cut * cut) out.push_back(static_cast<std::int32_t>(j));
+        }
+      },
+      nl);
+  return nl;
 }
 
 }  // namespace gransph::neighbors

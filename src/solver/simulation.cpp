@@ -108,7 +108,7 @@ void Simulation::rebuild_neighbors() {
   const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; },
                                     case_.sph.kernel);
   boundary::make_ghosts(p_, case_.periodic, support * h_max + skin_);
-  nl_ = neighbors::build_kdtree(p_, {support, skin_});
+  neighbors::build_kdtree(p_, {support, skin_}, nl_);
   x_ref_.assign(p_.x.begin(), p_.x.begin() + p_.n_real);
   ++rebuilds_;
   prepare();

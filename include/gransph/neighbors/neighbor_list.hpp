@@ -22,6 +22,8 @@ struct NeighborList {
   std::vector<Index> upper;            ///< first entry of row i with index > i
   std::vector<Index> first_pair;       ///< pair id of entry upper[i]; size n_query + 1
   std::vector<std::int32_t> pair;      ///< pair id of every entry
+  /// Per-thread scratch of the builder, kept so that a rebuild reuses its memory.
+  std::vector<std::vector<std::int32_t>> build_buffers;
   std::span<const std::int32_t> of(Index i) const {
     return {index.data() + offsets[i], static_cast<std::size_t>(offsets[i + 1] - offsets[i])};
   }
@@ -39,6 +41,8 @@ struct SearchRadius {
 /// Lists for the real particles [0, p.n_real) against all particles (reals and ghosts) with the
 /// kd-tree. Parallel over queries (OpenMP); the result does not depend on the thread count.
 NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r);
+/// The same, rebuilding `out` in place (its storage is reused: no allocation in steady state).
+void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, NeighborList& out);
 
 /// The same lists by an O(N^2) scan: the reference for tests.
 NeighborList build_brute_force(const particles::ParticleSet& p, const SearchRadius& r);
