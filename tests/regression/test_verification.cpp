@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <numbers>
+#include <omp.h>
 
 #include "gransph/io/case_file.hpp"
 #include "gransph/solver/simulation.hpp"
@@ -120,4 +121,25 @@ TEST_CASE("rotation_objectivity") {
   for (long k = 0; k < sim.steps(); ++k) s += dt * (W * s - s * W);
   const Eigen::Vector3d evn = Eigen::SelfAdjointEigenSolver<Mat3>(s).eigenvalues();
   CHECK((evn - ev0).norm() / ev0.norm() > 1e-4);
+}
+
+TEST_CASE("threads_determinism") {
+  // Gather form with one fixed partition: the state after 300 steps is bit-identical at 1 and 2
+  // threads (positions, velocities, stresses, densities, energies).
+  io::Case c = io::read_case(case_path("rings.toml"),
+                             {"bodies.left_ring.dx=1.25e-3", "bodies.right_ring.dx=1.25e-3", "simulation.dt=5e-8"});
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    solver::Simulation sim(c);
+    for (int k = 0; k < 300; ++k) sim.step();
+    return sim.particles();
+  };
+  const auto a = run(1), b = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  REQUIRE(a.n_real == b.n_real);
+  bool same = true;
+  for (Index i = 0; i < a.n_real; ++i)
+    same = same && a.x[i] == b.x[i] && a.v[i] == b.v[i] && a.stress[i] == b.stress[i] && a.rho[i] == b.rho[i] &&
+           a.e[i] == b.e[i];
+  CHECK(same);
 }
