@@ -15,15 +15,6 @@ void KinematicRates::resize(Index n) {
   G.resize(s);
 }
 
-void PairTerms::resize(Index n) {
-  const auto s = static_cast<std::size_t>(n);
-  f.resize(s);
-  fn.resize(s);
-  w.resize(s);
-  pi.resize(s);
-  mu.resize(s);
-}
-
 void ForceRates::resize(Index n) {
   const auto s = static_cast<std::size_t>(n);
   a.resize(s);
@@ -141,7 +132,7 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 // their own rows, so the result does not depend on the thread count.
 template <class K, bool UniformH>
 void force_pair_terms(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                      const Settings& s, const Prepared& pre, PairTerms& t) {
+                      const Settings& s, const Prepared& pre, std::vector<PairTerm>& t) {
   const Index n = p.n_real;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -154,11 +145,7 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
   const int nexp = s.art_stress_exponent;
   const double alpha = s.viscosity.alpha, beta = s.viscosity.beta, eta2 = s.viscosity.eta2;
   const PairH<K, UniformH> ph(p.h);
-  double* tf = t.f.data();
-  double* tfn = t.fn.data();
-  double* tw = t.w.data();
-  double* tpi = t.pi.data();
-  double* tmu = t.mu.data();
+  PairTerm* pt = t.data();
 
   parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
@@ -177,20 +164,21 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
       const double rho_sum = rhoi + rho[j];
       const double inv = 1.0 / (r * den * rho_sum);
       const double inv_rho_bar = 2.0 * r * den * inv;
-      tf[id] = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
-      tfn[id] = art ? pow_bits(K::shape(q) * inv_wdp, nexp) : 0.0;
-      tw[id] = inv_rho_bar * ph.w(inv_h) * K::shape(q);
+      PairTerm& out = pt[id];
+      out.f = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
+      out.fn = art ? pow_bits(K::shape(q) * inv_wdp, nexp) : 0.0;
+      out.w = inv_rho_bar * ph.w(inv_h) * K::shape(q);
       // Monaghan (1992): mu = h min(v.r, 0)/(r^2 + eta2 h^2), Pi = (-alpha c_bar mu + beta mu^2)/rho_bar.
       const double vr = (vi[0] - v[j][0]) * rx + (vi[1] - v[j][1]) * ry;
       const double mu = hij * std::min(vr, 0.0) * r * rho_sum * inv;
-      tmu[id] = mu;
-      tpi[id] = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) * inv_rho_bar;
+      out.mu = mu;
+      out.pi = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) * inv_rho_bar;
     }
   });
 }
 
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                  const Prepared& pre, const PairTerms& t, ForceRates& out) {
+                  const Prepared& pre, const std::vector<PairTerm>& t, ForceRates& out) {
   const Index n = p.n_real;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -199,11 +187,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
   const Sym2* R = pre.R.data();
   const bool art = s.art_stress_epsilon > 0.0;
   const bool xsph = s.xsph_epsilon > 0.0;
-  const double* tf = t.f.data();
-  const double* tfn = t.fn.data();
-  const double* tw = t.w.data();
-  const double* tpi = t.pi.data();
-  const double* tmu = t.mu.data();
+  const PairTerm* pt = t.data();
 
   parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
@@ -211,31 +195,31 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
     double ax = 0, ay = 0, dvx = 0, dvy = 0, heat = 0, mu_min = 0;
     for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
-      const std::int32_t id = nl.pair[k];
+      const PairTerm& tij = pt[nl.pair[k]];
       const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
       const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
-      const double gx = tf[id] * rx, gy = tf[id] * ry;  // grad_i W
+      const double gx = tij.f * rx, gy = tij.f * ry;  // grad_i W
       // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
       const Sym2 T = Ai + A[j];
       double fx = T.xx * gx + T.xy * gy, fy = T.xy * gx + T.yy * gy;
       if (art) {
         // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
         const Sym2 Rs = Ri + R[j];
-        const double fax = tfn[id] * (Rs.xx * gx + Rs.xy * gy), fay = tfn[id] * (Rs.xy * gx + Rs.yy * gy);
+        const double fax = tij.fn * (Rs.xx * gx + Rs.xy * gy), fay = tij.fn * (Rs.xy * gx + Rs.yy * gy);
         fx += fax;
         fy += fay;
         heat -= 0.5 * m[j] * (vx * fax + vy * fay);
       }
       // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
-      fx -= tpi[id] * gx;
-      fy -= tpi[id] * gy;
-      heat += 0.5 * m[j] * tpi[id] * (vx * gx + vy * gy);
-      mu_min = std::min(mu_min, tmu[id]);
+      fx -= tij.pi * gx;
+      fy -= tij.pi * gy;
+      heat += 0.5 * m[j] * tij.pi * (vx * gx + vy * gy);
+      mu_min = std::min(mu_min, tij.mu);
       ax += m[j] * fx;
       ay += m[j] * fy;
       if (xsph) {  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
-        dvx -= m[j] * tw[id] * vx;
-        dvy -= m[j] * tw[id] * vy;
+        dvx -= m[j] * tij.w * vx;
+        dvy -= m[j] * tij.w * vy;
       }
     }
     out.a[i] = Vec(ax, ay);
@@ -262,7 +246,7 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                 const Settings& s, const Prepared& pre, ForceRates& out) {
   out.resize(p.n_real);
-  out.pairs.resize(nl.n_unique_pairs());
+  out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   const bool u = uniform(p.h);
   std::visit([&](const auto& k) {
     using K = std::decay_t<decltype(k)>;

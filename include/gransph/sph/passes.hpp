@@ -43,14 +43,14 @@ struct KinematicRates {
   void resize(Index n);
 };
 
-/// Terms of the force pass symmetric in i and j, one per unordered pair (NeighborList::pair).
-struct PairTerms {
-  std::vector<double> f;   ///< grad_i W = f (x_i - x_j), 1/m^4
-  std::vector<double> fn;  ///< artificial-stress factor (W/W(dp))^n
-  std::vector<double> w;   ///< W / rho_bar, m/kg
-  std::vector<double> pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
-  std::vector<double> mu;  ///< viscosity mu_ij (<= 0), m/s
-  void resize(Index n);
+/// Terms of the force pass symmetric in i and j, one per unordered pair (NeighborList::pair);
+/// kept together so that the gather reads one cache line per neighbour.
+struct PairTerm {
+  double f;   ///< grad_i W = f (x_i - x_j), 1/m^4
+  double fn;  ///< artificial-stress factor (W/W(dp))^n
+  double w;   ///< W / rho_bar, m/kg
+  double pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
+  double mu;  ///< viscosity mu_ij (<= 0), m/s
 };
 
 struct ForceRates {
@@ -58,7 +58,7 @@ struct ForceRates {
   std::vector<Vec> xsph;      ///< XSPH velocity correction, m/s
   std::vector<double> heat;   ///< specific heating by viscosity and artificial stress, W/kg
   std::vector<double> mu_max; ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
-  PairTerms pairs;            ///< scratch of the pass
+  std::vector<PairTerm> pairs;  ///< scratch of the pass
   void resize(Index n);
 };
 
