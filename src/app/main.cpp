@@ -1,12 +1,15 @@
-// gransph: the command-line program. Subcommands: run, check.
+// gransph: the command-line program. Subcommands: run, check, render.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <iostream>
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/io/render.hpp"
 #include "gransph/particles/geometry.hpp"
 #include "gransph/solver/run.hpp"
 
@@ -25,6 +28,55 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
   }
   std::printf("%s: valid (%zu materials, %zu bodies, %ld particles, end time %.4e s)\n", path.c_str(),
               c.materials.size(), c.bodies.size(), n, c.simulation.end_time);
+  return 0;
+}
+
+struct RenderArgs {
+  std::string run_dir, field = "pressure", frames = "last";
+  int component = -1, width = 1000;
+  std::vector<double> range;
+};
+
+int render(const RenderArgs& a) {
+  namespace fs = std::filesystem;
+  const auto series = io::read_series(a.run_dir);
+  if (series.empty()) throw InputError("render: the series in " + a.run_dir + " lists no frame");
+  std::vector<std::size_t> pick;
+  if (a.frames == "last") {
+    pick.push_back(series.size() - 1);
+  } else if (a.frames == "all") {
+    for (std::size_t k = 0; k < series.size(); ++k) pick.push_back(k);
+  } else {
+    std::stringstream ss(a.frames);
+    for (std::string tok; std::getline(ss, tok, ',');) {
+      std::size_t k;
+      try {
+        k = std::stoul(tok);
+      } catch (const std::exception&) {
+        throw InputError("render: --frames expects last, all or frame numbers like 0,10,50; got '" + a.frames + "'");
+      }
+      if (k >= series.size())
+        throw InputError("render: frame " + tok + " does not exist (" + std::to_string(series.size()) + " frames)");
+      pick.push_back(k);
+    }
+  }
+  io::RenderOptions o;
+  o.width = a.width;
+  if (!a.range.empty()) {
+    if (a.range.size() != 2 || !(a.range[1] > a.range[0])) throw InputError("render: --range expects MIN,MAX with MAX > MIN");
+    o.range = std::make_pair(a.range[0], a.range[1]);
+  }
+  const fs::path out = fs::path(a.run_dir) / "png";
+  fs::create_directories(out);
+  for (const auto k : pick) {
+    const auto pts = io::read_frame_field(series[k].second, a.field, a.component);
+    char name[128];
+    std::snprintf(name, sizeof name, "%s%s_%06zu.png", a.field.c_str(),
+                  a.component >= 0 ? ("_" + std::to_string(a.component)).c_str() : "", k);
+    const auto [lo, hi] = io::render_png(pts, o, (out / name).string());
+    std::printf("%s  t = %.4e s  %s in [%.4e, %.4e]\n", (out / name).string().c_str(), series[k].first,
+                a.field.c_str(), lo, hi);
+  }
   return 0;
 }
 
@@ -52,9 +104,19 @@ int main(int argc, char** argv) {
   chk->add_option("case", case_path, "Case file (TOML)")->required()->check(CLI::ExistingFile);
   chk->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
 
+  RenderArgs ra;
+  auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
+  ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  ren->add_option("--field", ra.field, "Point array to colour by (default: pressure; vectors: magnitude)");
+  ren->add_option("--component", ra.component, "Component of a vector or tensor field (0-based)");
+  ren->add_option("--frames", ra.frames, "last (default), all, or frame numbers: 0,10,50");
+  ren->add_option("--width", ra.width, "Image width in pixels")->check(CLI::Range(200, 8000));
+  ren->add_option("--range", ra.range, "Colour range MIN,MAX (default: the frame's)")->delimiter(',');
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (chk->parsed()) return check(case_path, sets);
+    if (ren->parsed()) return render(ra);
     const io::Case c = io::read_case(case_path, sets);
     solver::RunOptions o;
     o.out_dir = out_dir;
