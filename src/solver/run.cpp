@@ -89,7 +89,10 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
 
   std::ofstream hist(dir / "histories.csv");
   hist << "time,step,dt,kinetic,strain,internal,total,momentum_x,momentum_y\n" << std::setprecision(12);
+  long history_step = -1;  // the step of the last row written
   auto write_history = [&](double dt) {
+    if (sim.steps() == history_step) return;
+    history_step = sim.steps();
     const auto E = sim.energies();
     hist << sim.time() << ',' << sim.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
          << E.internal << ',' << E.total() << ',' << E.momentum[0] << ',' << E.momentum[1] << '\n';
@@ -133,7 +136,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     progress.update(sim.time(), sim.steps());
   }
   if (!last_frame_written) write_frame();
-  if (out.history_interval > 0) write_history(dt);
+  write_history(dt);  // the final state (once)
   progress.update(sim.time(), sim.steps(), true);
   const auto t_end = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(t_end - t_start).count();
