@@ -63,6 +63,27 @@ materials::Law read_law(TableReader& t, const std::string& model) {
       p.poisson_ratio = t.number("poisson_ratio");
       return materials::Elastic(p);
     }
+    if (model == "zerilli_armstrong") {
+      materials::ZerilliArmstrong::Params p;
+      p.density = t.number("density");
+      p.youngs_modulus = t.number("youngs_modulus");
+      p.poisson_ratio = t.number("poisson_ratio");
+      p.c1 = t.number("c1");
+      p.c2 = t.number("c2");
+      p.c3 = t.number("c3");
+      p.c4 = t.number("c4");
+      p.c5 = t.number("c5");
+      p.reference_strain_rate = t.number("reference_strain_rate");
+      p.taylor_quinney = t.number("taylor_quinney");
+      p.specific_heat = t.number("specific_heat");
+      p.initial_temperature = t.number("initial_temperature");
+      TableReader e = t.table("eos");
+      e.choice("model", {"mie_gruneisen"});
+      p.eos = {p.density, e.number("sound_speed"), e.number("s1"), e.number("s2"), e.number("s3"),
+               e.number("gamma0"), e.number("a")};
+      e.finish();
+      return materials::ZerilliArmstrong(p);
+    }
   } catch (const std::invalid_argument& e) {
     // The law validates its own parameters and names the offending one first: point at it.
     const std::string msg = e.what();
@@ -72,9 +93,24 @@ materials::Law read_law(TableReader& t, const std::string& model) {
   t.fail("model", "unknown model \"" + model + "\"");
 }
 
-materials::Material read_material(TableReader t) {
+const std::vector<std::string> kModels = {"elastic", "zerilli_armstrong"};
+
+/// A [[materials]] entry: name, and either the model and its parameters inline or
+/// `file = "path"` (relative to the case file) holding them.
+materials::Material read_material(TableReader t, const std::string& case_path) {
   const std::string name = t.string("name");
-  const std::string model = t.choice("model", {"elastic"});
+  if (t.has("file")) {
+    const auto path = (std::filesystem::path(case_path).parent_path() / t.string("file")).string();
+    t.finish();
+    if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
+    const toml::value root = parse_file(path);
+    TableReader m(root, "");
+    const std::string model = m.choice("model", kModels);
+    materials::Material mat{name, read_law(m, model)};
+    m.finish();
+    return mat;
+  }
+  const std::string model = t.choice("model", kModels);
   materials::Material m{name, read_law(t, model)};
   t.finish();
   return m;
@@ -171,7 +207,7 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   std::map<std::string, int> seen;
   for (auto& m : top.array_of_tables("materials")) {
     const auto& raw = m.value();
-    c.materials.push_back(read_material(std::move(m)));
+    c.materials.push_back(read_material(std::move(m), path));
     if (seen[c.materials.back().name]++)
       throw InputError(where(raw) + ": material \"" + c.materials.back().name + "\" defined twice");
   }

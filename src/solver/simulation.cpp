@@ -83,7 +83,9 @@ void Simulation::build_particles() {
     p_.bodies.push_back(b);
     ++body_id;
   }
-  p_.state.resize(p_.bodies.size());
+  for (const auto& b : p_.bodies)
+    std::visit([&](const auto& law) { p_.state.push_back(materials::initial_block(law, b.size())); },
+               case_.materials[static_cast<std::size_t>(b.material)].law);
   x0_ = p_.x;
   for (const auto& spec : case_.bodies) rigid_.push_back(spec.motion == io::Motion::rigid ? 1 : 0);
   // A prestress holds stored energy: it is part of the specific internal energy from the start.

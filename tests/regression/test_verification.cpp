@@ -143,3 +143,46 @@ TEST_CASE("threads_determinism") {
            a.e[i] == b.e[i];
   CHECK(same);
 }
+
+TEST_CASE("copper_hugoniot") {
+  // Symmetric copper impact (Zerilli-Armstrong + Mie-Grueneisen): behind the shock, u_p = V/2
+  // and -sigma_xx = rho0 (C + S1 u_p) u_p within 3%; the shock front runs at about U_s (5%);
+  // kinetic + strain + internal energy conserved within 1%.
+  io::Case c = io::read_case(case_path("copper_impact.toml"));
+  const auto& cu = std::get<materials::ZerilliArmstrong>(c.materials[0].law);
+  const auto& eos = cu.params().eos;
+  const double V = c.bodies[0].velocity[0], up = 0.5 * V;
+  const double Us = eos.c + eos.s1 * up;
+  const double sigma_h = eos.rho0 * Us * up;
+  solver::Simulation sim(c);
+  const double E0 = sim.energies().total();
+  const auto& p = sim.particles();
+  auto front = [&]() {  // the largest x in the target moving faster than u_p/2
+    double f = 0;
+    for (Index i = p.bodies[1].begin; i < p.bodies[1].end; ++i)
+      if (p.v[i][0] > 0.5 * up) f = std::max(f, p.x[i][0]);
+    return f;
+  };
+  while (sim.time() < 5e-6) sim.step();
+  const double f1 = front(), t1 = sim.time();
+  while (sim.time() < c.simulation.end_time) sim.step();
+  const double f2 = front(), t2 = sim.time();
+  const double shock_speed = (f2 - f1) / (t2 - t1);
+  // Behind the front, ahead of the release from the flyer's rear face: a window 5-15 mm behind it.
+  double sxx = 0, vx = 0;
+  int n = 0;
+  for (Index i = p.bodies[1].begin; i < p.bodies[1].end; ++i) {
+    const double d = f2 - p.x[i][0];
+    if (d < 5e-3 || d > 15e-3) continue;
+    sxx += p.stress[i](0, 0);
+    vx += p.v[i][0];
+    ++n;
+  }
+  REQUIRE(n > 50);
+  MESSAGE("copper: -sigma_xx = ", -sxx / n, " Pa (Hugoniot ", sigma_h, "), u_p = ", vx / n, " m/s, shock ",
+          shock_speed, " m/s (U_s ", Us, "), energy error ", sim.energies().total() / E0 - 1);
+  CHECK(-sxx / n == doctest::Approx(sigma_h).epsilon(0.03));
+  CHECK(vx / n == doctest::Approx(up).epsilon(0.02));
+  CHECK(shock_speed == doctest::Approx(Us).epsilon(0.05));
+  CHECK(std::abs(sim.energies().total() / E0 - 1) < 0.01);
+}

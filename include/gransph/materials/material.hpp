@@ -1,14 +1,16 @@
 #pragma once
 // The list of laws a case file can name. A body's law is visited once per step (std::visit) and
 // the per-particle loop is a template on the law: no virtual call per particle or pair.
+#include <array>
 #include <string>
 #include <variant>
 
 #include "gransph/materials/elastic.hpp"
+#include "gransph/materials/zerilli_armstrong.hpp"
 
 namespace gransph::materials {
 
-using Law = std::variant<Elastic>;
+using Law = std::variant<Elastic, ZerilliArmstrong>;
 
 struct Material {
   std::string name;
@@ -24,19 +26,51 @@ struct Material {
 
 namespace gransph::materials {
 
-/// The law's State of particle i, gathered from the particle set (stress here; laws with
-/// internal variables add theirs from the body's StateBlock).
+/// The law's State of particle i (a real particle), gathered from the particle set: the stress,
+/// the SPH density and specific internal energy for laws that take them as inputs, and the
+/// law's internal variables (`Law::state_names`) from the body's StateBlock.
 template <class Law>
 typename Law::State load_state(const Law&, const particles::ParticleSet& p, Index i) {
   typename Law::State s;
   s.stress = p.stress[static_cast<std::size_t>(i)];
+  if constexpr (requires { s.density; }) s.density = p.rho[static_cast<std::size_t>(i)];
+  if constexpr (requires { s.energy; }) s.energy = p.e[static_cast<std::size_t>(i)];
+  if constexpr (requires { Law::state_names; }) {
+    const auto b = static_cast<std::size_t>(p.body[static_cast<std::size_t>(i)]);
+    const auto local = static_cast<std::size_t>(i - p.bodies[b].begin);
+    std::array<double, Law::state_names.size()> v;
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = p.state[b].fields[k][local];
+    Law::unpack(s, v);
+  }
   return s;
 }
 
-/// Scatter a State back into the particle set.
+/// Scatter a State back into the particle set: stress and internal variables. Density and
+/// internal energy belong to the SPH equations (continuity, energy) and are not written.
 template <class Law>
 void store_state(const Law&, particles::ParticleSet& p, Index i, const typename Law::State& s) {
   p.stress[static_cast<std::size_t>(i)] = s.stress;
+  if constexpr (requires { Law::state_names; }) {
+    const auto b = static_cast<std::size_t>(p.body[static_cast<std::size_t>(i)]);
+    const auto local = static_cast<std::size_t>(i - p.bodies[b].begin);
+    const auto v = Law::pack(s);
+    for (std::size_t k = 0; k < v.size(); ++k) p.state[b].fields[k][local] = v[k];
+  }
+}
+
+/// The StateBlock of a body of `n` particles with this law: its internal variables, each at the
+/// law's initial value.
+template <class Law>
+particles::StateBlock initial_block(const Law& law, Index n) {
+  particles::StateBlock blk;
+  if constexpr (requires { Law::state_names; }) {
+    const auto v = Law::pack(law.initial_state());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      blk.names.emplace_back(Law::state_names[k]);
+      blk.fields.emplace_back(static_cast<std::size_t>(n), v[k]);
+    }
+  }
+  return blk;
 }
 
 }  // namespace gransph::materials
