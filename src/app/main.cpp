@@ -1,4 +1,4 @@
-// gransph: the command-line program. Subcommands: run, check, render.
+// gransph: the command-line program. Subcommands: run, check, point, render.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
@@ -11,6 +11,7 @@
 #include "gransph/io/case_file.hpp"
 #include "gransph/io/render.hpp"
 #include "gransph/particles/geometry.hpp"
+#include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
 
 using namespace gransph;
@@ -104,6 +105,12 @@ int main(int argc, char** argv) {
   chk->add_option("case", case_path, "Case file (TOML)")->required()->check(CLI::ExistingFile);
   chk->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
 
+  std::string point_out;
+  auto* pnt = app.add_subcommand("point", "Drive one material point along an imposed path (writes a CSV)");
+  pnt->add_option("case", case_path, "Material-point case file (TOML)")->required()->check(CLI::ExistingFile);
+  pnt->add_option("--out", point_out, "CSV file (default: <case name>.csv in the current directory)");
+  pnt->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
+
   RenderArgs ra;
   auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
   ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
@@ -117,6 +124,13 @@ int main(int argc, char** argv) {
   try {
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
+    if (pnt->parsed()) {
+      const auto pc = io::read_point_case(case_path, sets);
+      const std::string csv = point_out.empty() ? pc.name + ".csv" : point_out;
+      const long n = solver::run_point(pc, csv);
+      std::printf("%s: %ld rows (material %s)\n", csv.c_str(), n, pc.material.name.c_str());
+      return 0;
+    }
     const io::Case c = io::read_case(case_path, sets);
     solver::RunOptions o;
     o.out_dir = out_dir;

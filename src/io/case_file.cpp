@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <cmath>
 #include <numbers>
 
 #include "gransph/io/toml_reader.hpp"
@@ -143,6 +144,16 @@ particles::Shape read_shape(TableReader g) {
   return out;
 }
 
+Mat3 read_stress(TableReader s) {
+  Mat3 m = Mat3::Zero();
+  m(0, 0) = s.number("xx", 0.0);
+  m(1, 1) = s.number("yy", 0.0);
+  m(2, 2) = s.number("zz", 0.0);
+  m(0, 1) = m(1, 0) = s.number("xy", 0.0);
+  s.finish();
+  return m;
+}
+
 BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) {
   BodySpec b;
   b.name = t.string("name");
@@ -162,13 +173,7 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) 
     b.rotation_center = t.vec("rotation_center");
     b.has_rotation_center = true;
   }
-  if (auto s = t.optional_table("initial_stress")) {
-    b.initial_stress(0, 0) = s->number("xx", 0.0);
-    b.initial_stress(1, 1) = s->number("yy", 0.0);
-    b.initial_stress(2, 2) = s->number("zz", 0.0);
-    b.initial_stress(0, 1) = b.initial_stress(1, 0) = s->number("xy", 0.0);
-    s->finish();
-  }
+  if (auto s = t.optional_table("initial_stress")) b.initial_stress = read_stress(*s);
   b.motion = t.choice("motion", {"free", "rigid"}, "free") == "rigid" ? Motion::rigid : Motion::free;
   t.finish();
   return b;
@@ -193,7 +198,64 @@ OutputSettings read_outputs(TableReader t) {
   return o;
 }
 
+materials::PathSegment read_segment(TableReader t) {
+  using materials::PathKind;
+  static const std::vector<std::pair<std::string, PathKind>> kinds = {
+      {"velocity_gradient", PathKind::velocity_gradient},
+      {"hydrostatic", PathKind::hydrostatic},
+      {"uniaxial_strain", PathKind::uniaxial_strain},
+      {"simple_shear", PathKind::simple_shear},
+      {"simple_shear_constant_normal_stress", PathKind::simple_shear_constant_normal_stress},
+      {"plane_strain_compression", PathKind::plane_strain_compression},
+      {"triaxial", PathKind::triaxial}};
+  std::vector<std::string> names;
+  for (const auto& k : kinds) names.push_back(k.first);
+  const std::string path = t.choice("path", names);
+  materials::PathSegment seg;
+  for (const auto& k : kinds)
+    if (k.first == path) seg.kind = k.second;
+  seg.duration = t.positive("duration");
+  if (seg.kind == PathKind::velocity_gradient) {
+    const toml::value& L = t.raw("L");
+    if (!L.is_array() || L.as_array().size() != 3) t.fail("L", "expected a 3x3 array of numbers (1/s)");
+    for (int r = 0; r < 3; ++r) {
+      const auto& row = L.as_array()[static_cast<std::size_t>(r)];
+      if (!row.is_array() || row.as_array().size() != 3) t.fail("L", "expected a 3x3 array of numbers (1/s)");
+      for (int c = 0; c < 3; ++c) {
+        const auto& x = row.as_array()[static_cast<std::size_t>(c)];
+        if (!x.is_floating() && !x.is_integer()) t.fail("L", "expected a 3x3 array of numbers (1/s)");
+        seg.L(r, c) = x.is_floating() ? x.as_floating() : static_cast<double>(x.as_integer());
+        if (!std::isfinite(seg.L(r, c))) t.fail("L", "must be finite");
+      }
+    }
+  } else {
+    seg.rate = t.number("rate");
+  }
+  if (seg.kind == PathKind::simple_shear_constant_normal_stress) seg.normal_stress = t.number("normal_stress");
+  if (seg.kind == PathKind::triaxial) seg.confining_stress = t.number("confining_stress");
+  t.finish();
+  return seg;
+}
+
 }  // namespace
+
+PointCase read_point_case(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::value root = parse_file(path);
+  for (const auto& o : overrides) apply_override(root, o);
+  TableReader top(root, "");
+  PointCase c{path, std::filesystem::path(path).stem().string(), read_material(top.table("material"), path), {}, {}, 0.0, {}};
+  TableReader pt = top.table("point");
+  c.settings.dt = pt.positive("dt");
+  c.settings.output_every = pt.integer("output_every", 1);
+  if (c.settings.output_every < 1) pt.fail("output_every", "must be >= 1");
+  c.density = pt.positive("density", c.material.density());
+  if (auto s = pt.optional_table("initial_stress")) c.initial_stress = read_stress(*s);
+  pt.finish();
+  for (auto& s : top.array_of_tables("segments")) c.segments.push_back(read_segment(std::move(s)));
+  if (c.segments.empty()) top.fail("", "no [[segments]] given");
+  top.finish();
+  return c;
+}
 
 Case read_case(const std::string& path, const std::vector<std::string>& overrides) {
   toml::value root = parse_file(path);

@@ -67,6 +67,17 @@ TEST_CASE("the shipped verification cases are valid") {
   }
 }
 
+TEST_CASE("the shipped material-point cases are valid") {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(GRANSPH_SOURCE_DIR) / "cases" / "point")) {
+    if (e.path().extension() != ".toml") continue;
+    CAPTURE(e.path().string());
+    CHECK_NOTHROW(io::read_point_case(e.path().string()));
+    ++n;
+  }
+  CHECK(n >= 1);
+}
+
 TEST_CASE("a valid case reads into the expected settings") {
   const auto c = io::read_case(write_case("valid.toml", kValid));
   CHECK(c.name == "valid");

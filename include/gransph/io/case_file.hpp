@@ -6,6 +6,7 @@
 
 #include "gransph/boundary/periodic.hpp"
 #include "gransph/materials/material.hpp"
+#include "gransph/materials/point_driver.hpp"
 #include "gransph/particles/geometry.hpp"
 #include "gransph/sph/passes.hpp"
 
@@ -59,5 +60,18 @@ struct Case {
 /// Read and validate a case file, with command-line overrides ("dotted.key=value") applied first.
 /// Throws InputError naming file, line and key.
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// A material-point case (`gransph point`): one material, the driver settings, the initial state
+/// and the path segments (README: "Material-point cases").
+struct PointCase {
+  std::string path, name;
+  materials::Material material;
+  materials::PointSettings settings;
+  Mat3 initial_stress = Mat3::Zero();
+  double density = 0.0;  ///< initial density, kg/m^3 (default: the material's)
+  std::vector<materials::PathSegment> segments;
+};
+
+PointCase read_point_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 }  // namespace gransph::io
