@@ -1,0 +1,79 @@
+#pragma once
+// The pieces of the Anand-Gu two-mechanism granular model as read in Gailly & Espinosa (2001),
+// Section 2, with ../shared/MODEL_NOTES.md: density-dependent elasticity, cohesion, friction
+// saturation and hardening, dilatancy, the consolidation cap, the tension limit, and the two
+// yield functions with their flow tensors in the principal frame. Pure functions of validated
+// parameters; the return mapping (issue 3) builds on them. Stresses tension positive, Pa.
+#include <array>
+#include <string_view>
+
+namespace gransph::materials::anand_gu {
+
+struct Params {
+  double solid_density = 3970.0;       ///< rho_s, kg/m^3 (Table 3 "initial density")
+  double dense_youngs_modulus = 374e9; ///< E at eta = 1, Pa (Table 3, fully dense reading)
+  double dense_poisson_ratio = 0.22;   ///< nu at eta = 1 (Table 3)
+  double e2 = 3.6619;                  ///< E = E1 exp(E2 eta), eq. 3
+  double nu2 = 0.18149;                ///< nu = nu1 exp(-nu2 eta), eq. 3
+  double cap_b = 500e6;                ///< B, Pa, eq. 23
+  double cap_n = 5.0;                  ///< n, eq. 23
+  double eta_m = 0.3;                  ///< eta_m, eqs. 8 and 23
+  double cap_shape = 0.6;              ///< M, eq. 22
+  double cohesion_a = 10e6;            ///< A, Pa, eq. 8 (MODEL_NOTES: c(1) = 10 MPa)
+  double cohesion_m = 3.0;             ///< m, eq. 8
+  double s_star = 500e6;               ///< s*, Pa, eq. 4 (Section 3.1.2)
+  double h_mu = 300.0;                 ///< h_mu, eq. 10
+  double p_exp = 1.88;                 ///< p, eq. 10
+  double mu_cv = 0.05;                 ///< mu_cv, eq. 11 (Table 3; disputed, MODEL_NOTES)
+  double b = 0.071;                    ///< b, eq. 11
+  double q = 1.0;                      ///< q, eq. 11
+  double eta_cr = 0.3;                 ///< eta_cr, eq. 11
+  double h_beta = 2.5;                 ///< h_beta, eq. 14
+  double mu0 = 0.05;                   ///< mu(0), eq. 9 (not in the paper; cases state it)
+  double relaxation_time = 1e-13;      ///< T_R, s, eqs. 27-29
+};
+
+/// Throws std::invalid_argument naming the first parameter out of its range.
+void validate(const Params& p);
+
+struct Moduli {
+  double E, nu, K, G, lambda;
+};
+/// eq. 3, fully dense reading: E = E1 exp(E2 eta), nu = nu1 exp(-nu2 eta) with E(1), nu(1) the
+/// dense values.
+Moduli elastic_moduli(const Params& p, double eta);
+
+double cohesion(const Params& p, double eta);                  ///< c(eta), eq. 8, Pa
+double cap_pressure(const Params& p, double eta);              ///< p_c(eta), eq. 23, Pa
+double saturation_friction(const Params& p, double eta);       ///< mu_s(eta), eq. 11
+double friction_hardening(const Params& p, double mu, double eta);  ///< h(mu), eq. 10
+double dilatancy(const Params& p, double mu);                  ///< beta = h_beta (mu - mu_cv), eq. 14
+/// s(sigma) = c + s* tanh(mu sigma / s*), eq. 4; sigma the plane's normal stress, compression positive.
+double shear_strength(const Params& p, double sigma, double mu, double c);
+/// p0 = -(s*/mu) atanh(c/s*), eq. 26 as read in MODEL_NOTES (the root of s(sigma) = 0): the mean
+/// stress is limited to -p0 in tension, where the distortion surface closes. Pa (<= 0).
+double tension_limit(const Params& p, double mu, double c);
+
+/// Which principal-stress case of eqs. 15-21 holds.
+enum class Corner { none, lower_edge, upper_edge };  ///< (i) s1>s2>s3; (ii) s2 = s3; (iii) s1 = s2
+
+/// The distortion mechanism on the critical plane (eqs. 4-7) for sorted principal stresses
+/// s1 >= s2 >= s3: the plane's normal stress sigma (compression positive) solved from
+/// sigma = -(s1+s3)/2 - (1/2) sin(phi) (s1 - s3), phi = atan(mu~(sigma)), mu~ = mu / cosh^2(mu sigma/s*);
+/// tau = (1/2) cos(phi) (s1 - s3); phi1 = tau - s(sigma).
+struct Distortion {
+  double phi1, tau, sigma, xi, mu_tilde;
+  std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
+};
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);
+
+/// The consolidation cap (eq. 22) with p-bar = -tr/3, tau-bar = sqrt(S:S/2): phi2 and its gradient
+/// M2 = d phi2 / d sigma_i in the principal frame (associated flow, eq. 24). The mechanism exists
+/// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0.
+struct Cap {
+  double phi2, p_bar, tau_bar;
+  std::array<double, 3> M2;
+};
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta);
+
+}  // namespace gransph::materials::anand_gu

@@ -1,0 +1,165 @@
+#include "gransph/materials/anand_gu_functions.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace gransph::materials::anand_gu {
+namespace {
+
+void require(bool ok, const char* name, double value, const char* range) {
+  if (!ok || !std::isfinite(value))
+    throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) + " must be " + range);
+}
+
+}  // namespace
+
+void validate(const Params& p) {
+  require(p.solid_density > 0, "solid_density", p.solid_density, "> 0 (kg/m^3)");
+  require(p.dense_youngs_modulus > 0, "dense_youngs_modulus", p.dense_youngs_modulus, "> 0 (Pa)");
+  require(p.dense_poisson_ratio > -1 && p.dense_poisson_ratio < 0.5, "dense_poisson_ratio", p.dense_poisson_ratio,
+          "in (-1, 0.5)");
+  require(p.e2 >= 0, "e2", p.e2, ">= 0");
+  require(p.nu2 >= 0, "nu2", p.nu2, ">= 0");
+  require(p.cap_b > 0, "cap_b", p.cap_b, "> 0 (Pa)");
+  require(p.cap_n >= 0, "cap_n", p.cap_n, ">= 0");
+  require(p.eta_m >= 0 && p.eta_m < 1, "eta_m", p.eta_m, "in [0, 1)");
+  require(p.cap_shape > 0, "cap_shape", p.cap_shape, "> 0 (M)");
+  require(p.cohesion_a >= 0, "cohesion_a", p.cohesion_a, ">= 0 (Pa)");
+  require(p.cohesion_m >= 0, "cohesion_m", p.cohesion_m, ">= 0");
+  require(p.s_star > 0, "s_star", p.s_star, "> 0 (Pa)");
+  // c(eta) <= c(1) = A must stay below s*: the tension limit atanh(c/s*) needs c < s*.
+  require(p.cohesion_a < p.s_star, "cohesion_a", p.cohesion_a, "< s_star (the tension limit needs c < s*)");
+  require(p.h_mu >= 0, "h_mu", p.h_mu, ">= 0");
+  require(p.p_exp > 0, "p_exp", p.p_exp, "> 0");
+  require(p.mu_cv > 0, "mu_cv", p.mu_cv, "> 0");
+  require(p.b >= 0, "b", p.b, ">= 0");
+  require(p.q > 0, "q", p.q, "> 0");
+  require(p.eta_cr >= 0 && p.eta_cr < 1, "eta_cr", p.eta_cr, "in [0, 1)");
+  require(p.h_beta >= 0, "h_beta", p.h_beta, ">= 0");
+  require(p.mu0 > 0, "mu0", p.mu0, "> 0");
+  require(p.relaxation_time >= 0, "relaxation_time", p.relaxation_time, ">= 0 (s)");
+  // nu must stay in (-1, 0.5) for every eta in [0, 1].
+  require(p.dense_poisson_ratio * std::exp(p.nu2) < 0.5, "nu2", p.nu2,
+          "small enough that nu(0) = nu_dense exp(nu2) < 0.5");
+}
+
+Moduli elastic_moduli(const Params& p, double eta) {
+  // eq. 3 with E(1) = E_dense and nu(1) = nu_dense (MODEL_NOTES): E1 = E_dense exp(-E2), nu1 = nu_dense exp(nu2).
+  const double E = p.dense_youngs_modulus * std::exp(p.e2 * (eta - 1.0));
+  const double nu = p.dense_poisson_ratio * std::exp(-p.nu2 * (eta - 1.0));
+  const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
+  return {E, nu, K, G, K - 2.0 * G / 3.0};
+}
+
+double cohesion(const Params& p, double eta) {  // eq. 8
+  if (eta <= p.eta_m) return 0.0;
+  return p.cohesion_a * std::pow(eta, p.cohesion_m) * (eta - p.eta_m) / (1.0 - p.eta_m);
+}
+
+double cap_pressure(const Params& p, double eta) {  // eq. 23, unbounded as eta -> 1
+  if (eta <= p.eta_m) return 0.0;
+  if (eta >= 1.0) return std::numeric_limits<double>::infinity();
+  return p.cap_b * std::pow(eta, p.cap_n) * (eta - p.eta_m) / (1.0 - eta);
+}
+
+double saturation_friction(const Params& p, double eta) {  // eq. 11
+  return eta > p.eta_cr ? p.mu_cv + p.b * std::pow(eta - p.eta_cr, p.q) : p.mu_cv;
+}
+
+double friction_hardening(const Params& p, double mu, double eta) {  // eq. 10
+  const double x = 1.0 - mu / saturation_friction(p, eta);
+  return p.h_mu * std::pow(std::abs(x), p.p_exp) * (x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0));
+}
+
+double dilatancy(const Params& p, double mu) { return p.h_beta * (mu - p.mu_cv); }  // eq. 14
+
+double shear_strength(const Params& p, double sigma, double mu, double c) {  // eq. 4
+  return c + p.s_star * std::tanh(mu * sigma / p.s_star);
+}
+
+double tension_limit(const Params& p, double mu, double c) {  // eq. 26 (atanh reading)
+  return -(p.s_star / mu) * std::atanh(c / p.s_star);
+}
+
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner) {
+  const double s1 = s[0], s3 = s[2];
+  const double d = s1 - s3, mid = 0.5 * (s1 + s3);
+  // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
+  // Solved by Newton on g(sigma) = sigma + mid + (d/2) sin(atan(mu~(sigma))), whose slope is
+  // 1 - O(mu^2 d / s*): close to 1 for the stresses of interest (a unit slope is used if not).
+  auto mu_t = [&](double sg) {
+    const double ch = std::cosh(mu * sg / p.s_star);
+    return mu / (ch * ch);
+  };
+  auto g = [&](double sg) {
+    const double mt = mu_t(sg);
+    return sg + mid + 0.5 * d * mt / std::sqrt(1.0 + mt * mt);
+  };
+  double sigma = -mid;
+  for (int it = 0; it < 60; ++it) {
+    const double h = 1e-7 * (std::abs(sigma) + p.s_star * 1e-3);
+    const double gs = g(sigma);
+    const double slope = (g(sigma + h) - g(sigma - h)) / (2 * h);
+    const double next = sigma - gs / (slope > 0.1 ? slope : 1.0);
+    if (std::abs(next - sigma) <= 1e-14 * (std::abs(sigma) + p.s_star)) {
+      sigma = next;
+      break;
+    }
+    sigma = next;
+  }
+  const double mt = mu_t(sigma);
+  const double phi = std::atan(mt);
+  const double xi = 0.25 * std::numbers::pi + 0.5 * phi;  // eq. 7
+  Distortion out;
+  out.sigma = sigma;
+  out.mu_tilde = mt;
+  out.xi = xi;
+  out.tau = 0.5 * std::sin(2 * xi) * d;  // eq. 5 = (1/2) cos(phi) (s1 - s3)
+  out.phi1 = out.tau - shear_strength(p, sigma, mu, c);
+  const double a = 0.5 * std::sin(2 * xi), sn2 = std::sin(xi) * std::sin(xi), cs2 = std::cos(xi) * std::cos(xi);
+  switch (corner) {
+    case Corner::none:  // eqs. 16-17
+      out.P = {a, 0.0, -a};
+      out.N = {sn2, 0.0, cs2};
+      break;
+    case Corner::lower_edge:  // s2 = s3, eqs. 18-19 without the leading 1/2 (MODEL_NOTES)
+      out.P = {a, -0.5 * a, -0.5 * a};
+      out.N = {sn2, 0.5 * cs2, 0.5 * cs2};
+      break;
+    case Corner::upper_edge:  // s1 = s2, eqs. 20-21 without the leading 1/2 (MODEL_NOTES)
+      out.P = {0.5 * a, 0.5 * a, -a};
+      out.N = {0.5 * sn2, 0.5 * sn2, cs2};
+      break;
+  }
+  return out;
+}
+
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta) {
+  Cap out;
+  const double mean = (s[0] + s[1] + s[2]) / 3.0;
+  out.p_bar = -mean;
+  const std::array<double, 3> dev{s[0] - mean, s[1] - mean, s[2] - mean};
+  out.tau_bar = std::sqrt(0.5 * (dev[0] * dev[0] + dev[1] * dev[1] + dev[2] * dev[2]));
+  const double pc = cap_pressure(p, eta);
+  if (!(out.p_bar > 0.5 * pc)) {
+    out.phi2 = -std::numeric_limits<double>::infinity();
+    out.M2 = {0.0, 0.0, 0.0};
+    return out;
+  }
+  const double M = p.cap_shape;
+  const double a = out.p_bar - 0.5 * pc, b = out.tau_bar / M;
+  const double R = std::hypot(a, b);
+  out.phi2 = R - 0.5 * pc;  // eq. 22
+  // d phi2/d sigma_i = [a d p_bar/d sigma_i + b/M d tau_bar/d sigma_i] / R, with
+  // d p_bar/d sigma_i = -1/3 and d tau_bar/d sigma_i = dev_i / (2 tau_bar).
+  for (int i = 0; i < 3; ++i) {
+    const double dtau = out.tau_bar > 0 ? dev[static_cast<std::size_t>(i)] / (2.0 * out.tau_bar) : 0.0;
+    out.M2[static_cast<std::size_t>(i)] = (a * (-1.0 / 3.0) + (b / M) * dtau) / R;
+  }
+  return out;
+}
+
+}  // namespace gransph::materials::anand_gu

@@ -1,0 +1,122 @@
+// The Anand-Gu model's pieces against MODEL_NOTES.md's tables and closed forms.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <stdexcept>
+
+#include "gransph/materials/anand_gu_functions.hpp"
+
+using namespace gransph::materials::anand_gu;
+
+TEST_CASE("Anand-Gu moduli, fully dense reading (MODEL_NOTES table)") {
+  const Params p;
+  struct Row { double eta, E, nu; };
+  for (const Row r : {Row{0.378, 38.3e9, 0.246}, Row{0.84, 208e9, 0.2265}, Row{0.85, 216e9, 0.2261}, Row{1.0, 374e9, 0.22}}) {
+    CAPTURE(r.eta);
+    const auto m = elastic_moduli(p, r.eta);
+    CHECK(m.E == doctest::Approx(r.E).epsilon(0.005));   // the table rounds to 3 figures
+    CHECK(m.nu == doctest::Approx(r.nu).epsilon(0.002));
+    CHECK(m.K == doctest::Approx(m.E / (3 * (1 - 2 * m.nu))));
+  }
+}
+
+TEST_CASE("cap pressure eq. 23 (MODEL_NOTES table) and the other density functions") {
+  const Params p;
+  struct Row { double eta, pc; };
+  for (const Row r : {Row{0.378, 0.48e6}, Row{0.5, 6.25e6}, Row{0.7, 112e6}, Row{0.84, 706e6}, Row{0.85, 813e6},
+                      Row{0.9, 1771e6}, Row{0.95, 5030e6}}) {
+    CAPTURE(r.eta);
+    CHECK(cap_pressure(p, r.eta) == doctest::Approx(r.pc).epsilon(0.01));
+  }
+  CHECK(cap_pressure(p, 0.25) == 0.0);
+  CHECK(std::isinf(cap_pressure(p, 1.0)));
+  CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));       // c(1) = A (MODEL_NOTES)
+  CHECK(cohesion(p, 0.3) == 0.0);
+  CHECK(saturation_friction(p, 1.0) == doctest::Approx(0.05 + 0.071 * 0.7));
+  CHECK(friction_hardening(p, saturation_friction(p, 0.8), 0.8) == doctest::Approx(0.0));
+  CHECK(friction_hardening(p, 0.01, 0.8) > 0.0);  // mu below saturation grows
+  CHECK(friction_hardening(p, 0.5, 0.8) < 0.0);   // above, it softens back
+  CHECK(dilatancy(p, 0.05) == 0.0);
+  // Tension limit: s(p0) = 0 (eq. 26 in its atanh reading).
+  const double c = cohesion(p, 0.9), mu = 0.3;
+  CHECK(shear_strength(p, tension_limit(p, mu, c), mu, c) == doctest::Approx(0.0).scale(1e6));
+  CHECK(tension_limit(p, mu, c) < 0.0);
+}
+
+TEST_CASE("distortion yield: the critical plane maximises tau - s(sigma) over the plane angle") {
+  const Params p;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-3e9, 5e8);
+  for (int k = 0; k < 200; ++k) {
+    std::array<double, 3> s{u(rng), u(rng), u(rng)};
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double mu = 0.05 + 0.6 * (k % 7) / 6.0, c = 5e6;
+    const auto d = distortion(p, s, mu, c, Corner::none);
+    // Brute force over the angle: tau(xi) - s(sigma(xi)), eqs. 5-6.
+    double best = -1e300;
+    for (int j = 0; j <= 20000; ++j) {
+      const double xi = 0.5 * std::numbers::pi * j / 20000;
+      const double tau = 0.5 * std::sin(2 * xi) * (s[0] - s[2]);
+      const double sg = -0.5 * (s[0] + s[2]) + 0.5 * std::cos(2 * xi) * (s[0] - s[2]);
+      best = std::max(best, tau - shear_strength(p, sg, mu, c));
+    }
+    CHECK(d.phi1 == doctest::Approx(best).scale(std::abs(s[0] - s[2]) + 1e6).epsilon(1e-7));
+    // P:T = tau and -N:T = sigma on the critical plane (eqs. 15-17).
+    CHECK(d.P[0] * s[0] + d.P[2] * s[2] == doctest::Approx(d.tau).scale(1e6));
+    CHECK(-(d.N[0] * s[0] + d.N[2] * s[2]) == doctest::Approx(d.sigma).scale(1e6));
+  }
+}
+
+TEST_CASE("distortion gradient is P + mu~ N (envelope theorem), against finite differences") {
+  const Params p;
+  const std::array<double, 3> s{-2e8, -6e8, -1.5e9};
+  const double mu = 0.4, c = 8e6;
+  const auto d = distortion(p, s, mu, c, Corner::none);
+  for (int i = 0; i < 3; ++i) {
+    auto sp = s, sm = s;
+    sp[static_cast<std::size_t>(i)] += 1e3;
+    sm[static_cast<std::size_t>(i)] -= 1e3;
+    const double fd = (distortion(p, sp, mu, c, Corner::none).phi1 - distortion(p, sm, mu, c, Corner::none).phi1) / 2e3;
+    CHECK(fd == doctest::Approx(d.P[static_cast<std::size_t>(i)] + d.mu_tilde * d.N[static_cast<std::size_t>(i)]).epsilon(1e-6).scale(1e-3));
+  }
+}
+
+TEST_CASE("flow tensors: P traceless, N of trace 1 in all three cases (MODEL_NOTES corner forms)") {
+  const Params p;
+  for (const auto corner : {Corner::none, Corner::lower_edge, Corner::upper_edge}) {
+    const auto d = distortion(p, {-1e8, -5e8, -5e8}, 0.3, 1e6, corner);
+    CHECK(d.P[0] + d.P[1] + d.P[2] == doctest::Approx(0.0));
+    CHECK(d.N[0] + d.N[1] + d.N[2] == doctest::Approx(1.0));
+  }
+}
+
+TEST_CASE("cap: phi2 = 0 on the surface, gradient against finite differences, inactive below p_c/2") {
+  const Params p;
+  const double eta = 0.7, pc = cap_pressure(p, eta);
+  // A hydrostatic state at p_bar = p_c is on the cap's apex: phi2 = 0.
+  CHECK(cap(p, {-pc, -pc, -pc}, eta).phi2 == doctest::Approx(0.0).scale(pc));
+  const std::array<double, 3> s{-0.6 * pc, -0.8 * pc, -1.1 * pc};
+  const auto c0 = cap(p, s, eta);
+  for (int i = 0; i < 3; ++i) {
+    auto sp = s, sm = s;
+    sp[static_cast<std::size_t>(i)] += 1e2;
+    sm[static_cast<std::size_t>(i)] -= 1e2;
+    const double fd = (cap(p, sp, eta).phi2 - cap(p, sm, eta).phi2) / 2e2;
+    CHECK(fd == doctest::Approx(c0.M2[static_cast<std::size_t>(i)]).epsilon(1e-6));
+  }
+  CHECK(std::isinf(cap(p, {-0.1 * pc, -0.2 * pc, -0.3 * pc}, eta).phi2));
+}
+
+TEST_CASE("Anand-Gu parameter validation names the parameter") {
+  Params p;
+  p.cohesion_a = 600e6;
+  CHECK_THROWS_WITH_AS(validate(p), doctest::Contains("cohesion_a"), std::invalid_argument);
+  p = {};
+  p.eta_m = 1.0;
+  CHECK_THROWS_WITH_AS(validate(p), doctest::Contains("eta_m"), std::invalid_argument);
+  CHECK_NOTHROW(validate(Params{}));
+}
