@@ -85,6 +85,31 @@ materials::Law read_law(TableReader& t, const std::string& model) {
       e.finish();
       return materials::ZerilliArmstrong(p);
     }
+    if (model == "anand_gu") {
+      materials::anand_gu::Params p;
+      p.solid_density = t.number("solid_density");
+      p.dense_youngs_modulus = t.number("dense_youngs_modulus");
+      p.dense_poisson_ratio = t.number("dense_poisson_ratio");
+      p.e2 = t.number("e2");
+      p.nu2 = t.number("nu2");
+      p.cap_b = t.number("cap_b");
+      p.cap_n = t.number("cap_n");
+      p.eta_m = t.number("eta_m");
+      p.cap_shape = t.number("cap_shape");
+      p.cohesion_a = t.number("cohesion_a");
+      p.cohesion_m = t.number("cohesion_m");
+      p.s_star = t.number("s_star");
+      p.h_mu = t.number("h_mu");
+      p.p_exp = t.number("p_exp");
+      p.mu_cv = t.number("mu_cv");
+      p.b = t.number("b");
+      p.q = t.number("q");
+      p.eta_cr = t.number("eta_cr");
+      p.h_beta = t.number("h_beta");
+      p.mu0 = t.number("mu0");
+      p.relaxation_time = t.number("relaxation_time");
+      return materials::AnandGu(p, t.number("initial_relative_density"));
+    }
   } catch (const std::invalid_argument& e) {
     // The law validates its own parameters and names the offending one first: point at it.
     const std::string msg = e.what();
@@ -94,7 +119,7 @@ materials::Law read_law(TableReader& t, const std::string& model) {
   t.fail("model", "unknown model \"" + model + "\"");
 }
 
-const std::vector<std::string> kModels = {"elastic", "zerilli_armstrong"};
+const std::vector<std::string> kModels = {"elastic", "zerilli_armstrong", "anand_gu"};
 
 /// A [[materials]] entry: name, and either the model and its parameters inline or
 /// `file = "path"` (relative to the case file) holding them.

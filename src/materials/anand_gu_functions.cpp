@@ -137,21 +137,21 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   return out;
 }
 
-Cap cap(const Params& p, const std::array<double, 3>& s, double eta) {
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended) {
   Cap out;
   const double mean = (s[0] + s[1] + s[2]) / 3.0;
   out.p_bar = -mean;
   const std::array<double, 3> dev{s[0] - mean, s[1] - mean, s[2] - mean};
   out.tau_bar = std::sqrt(0.5 * (dev[0] * dev[0] + dev[1] * dev[1] + dev[2] * dev[2]));
   const double pc = cap_pressure(p, eta);
-  if (!(out.p_bar > 0.5 * pc)) {
+  if (!(out.p_bar > 0.5 * pc) && !extended) {
     out.phi2 = -std::numeric_limits<double>::infinity();
     out.M2 = {0.0, 0.0, 0.0};
     return out;
   }
   const double M = p.cap_shape;
-  const double a = out.p_bar - 0.5 * pc, b = out.tau_bar / M;
-  const double R = std::hypot(a, b);
+  const double a = std::max(out.p_bar - 0.5 * pc, 0.0), b = out.tau_bar / M;
+  const double R = std::max(std::hypot(a, b), 1e-300);
   out.phi2 = R - 0.5 * pc;  // eq. 22
   // d phi2/d sigma_i = [a d p_bar/d sigma_i + b/M d tau_bar/d sigma_i] / R, with
   // d p_bar/d sigma_i = -1/3 and d tau_bar/d sigma_i = dev_i / (2 tau_bar).

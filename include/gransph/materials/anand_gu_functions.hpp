@@ -69,11 +69,13 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
 
 /// The consolidation cap (eq. 22) with p-bar = -tr/3, tau-bar = sqrt(S:S/2): phi2 and its gradient
 /// M2 = d phi2 / d sigma_i in the principal frame (associated flow, eq. 24). The mechanism exists
-/// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0.
+/// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0, unless `extended`: then
+/// the pressure term is clipped at p_c/2 (phi2 = tau-bar/M - p_c/2), a continuous extension that
+/// lets Newton iterates of the return cross p_c/2 (an accepted cap return has p-bar > p_c/2).
 struct Cap {
   double phi2, p_bar, tau_bar;
   std::array<double, 3> M2;
 };
-Cap cap(const Params& p, const std::array<double, 3>& s, double eta);
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended = false);
 
 }  // namespace gransph::materials::anand_gu

@@ -5,18 +5,23 @@
 #include <string>
 #include <variant>
 
+#include "gransph/materials/anand_gu.hpp"
 #include "gransph/materials/elastic.hpp"
 #include "gransph/materials/zerilli_armstrong.hpp"
 
 namespace gransph::materials {
 
-using Law = std::variant<Elastic, ZerilliArmstrong>;
+using Law = std::variant<Elastic, ZerilliArmstrong, AnandGu>;
 
 struct Material {
   std::string name;
   Law law;
+  /// The density a body of this material starts at by default, kg/m^3.
   double density() const {
-    return std::visit([](const auto& l) { return l.params().density; }, law);
+    return std::visit([](const auto& l) {
+      if constexpr (requires { l.density(); }) return l.density();
+      else return l.params().density;
+    }, law);
   }
 };
 

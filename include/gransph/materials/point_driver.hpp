@@ -104,7 +104,7 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
           scale = std::max(scale, 1.0);
           const auto r = residual(next);
           double rn = 0;
-          for (const double v : r) rn = std::max(rn, std::abs(v));
+          for (const double v : r) rn = std::max(rn, std::isfinite(v) ? std::abs(v) : 1e300);
           if (rn <= o.mixed_tolerance * scale) { ok = true; break; }
           const std::size_t m = comps.size();
           Eigen::MatrixXd J(m, m);
@@ -125,6 +125,9 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
           throw NumericalError("point driver: mixed control did not converge at step " + std::to_string(step) +
                                ", t = " + std::to_string(t) + " s");
       }
+      if (!next.stress.allFinite())
+        throw NumericalError("point driver: non-finite stress at step " + std::to_string(step) + ", t = " +
+                             std::to_string(t) + " s");
       const Mat3 L = path_velocity_gradient(seg, u);
       const Mat3 D = 0.5 * (L + L.transpose());
       const double rho_next = rho * std::exp(-D.trace() * dt);

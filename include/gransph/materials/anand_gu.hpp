@@ -1,0 +1,83 @@
+#pragma once
+// The Anand-Gu two-mechanism granular law with Duvaut-Lions rate dependence, Gailly & Espinosa
+// (2001) eqs. 1-29 as read in ../shared/MODEL_NOTES.md, written to the material-point contract.
+//
+// Return mapping (rate independent) in the principal frame of the trial stress, which isotropic
+// elasticity and the coaxial flow tensors keep fixed. The distortion mechanism acts on the planes
+// of principal pairs (1,3), (1,2) and (2,3) (sorted s1 >= s2 >= s3): the main plane is (1,3); at
+// the edge s1 = s2 the planes (1,3) and (2,3) are active together, at s2 = s3 the planes (1,3)
+// and (1,2) (their combined flow is the trace-1 corner form of MODEL_NOTES when the two
+// multipliers are equal); beyond the tension limit the stress returns to the apex
+// s1 = s2 = s3 = -p0 (eq. 26). The cap (eqs. 22-24) acts alone or with the distortion planes.
+// Each active set is solved by Newton's method for the principal stresses, the multipliers
+// (>= 0: Koiter), the friction mu (eqs. 9-11, implicit) and ln eta (eq. 25, implicit); the first
+// admissible set in a fixed order is taken, and failure throws with the state that caused it.
+#include <array>
+#include <string_view>
+
+#include "gransph/core/types.hpp"
+#include "gransph/materials/anand_gu_functions.hpp"
+
+namespace gransph::materials {
+
+struct AnandGu {
+  static constexpr std::string_view model = "anand_gu";
+  using Params = anand_gu::Params;
+
+  /// Active set of the last step (written as a number to outputs).
+  enum Active : int {
+    elastic = 0, main_plane = 1, upper_edge = 2, lower_edge = 3, apex = 4, cap = 5,
+    main_plane_cap = 6, upper_edge_cap = 7, lower_edge_cap = 8, cap_cone_split = 9
+  };
+
+  struct State {
+    Mat3 stress = Mat3::Zero();  ///< Pa, tension positive
+    double eta = 0.378;          ///< relative density rho/rho_s (eq. 25)
+    double mu = 0.05;            ///< friction coefficient (eq. 9)
+    double gamma1 = 0.0;         ///< accumulated plastic shear strain of the distortion mechanism
+    double gamma2 = 0.0;         ///< accumulated multiplier of the consolidation mechanism
+    double plastic_volume = 0.0; ///< accumulated plastic volumetric strain, ln(eta0/eta)
+    double active = 0.0;         ///< Active of the last step
+    double phi1 = 0.0, phi2 = 0.0;  ///< yield functions at the end of the step, Pa (phi2 = -inf: cap inactive)
+  };
+
+  static constexpr std::array<std::string_view, 8> state_names{"eta", "mu", "gamma1", "gamma2", "plastic_volume",
+                                                               "active_set", "phi1", "phi2"};
+  static std::array<double, 8> pack(const State& s) {
+    return {s.eta, s.mu, s.gamma1, s.gamma2, s.plastic_volume, s.active, s.phi1, s.phi2};
+  }
+  static void unpack(State& s, const std::array<double, 8>& v) {
+    s.eta = v[0]; s.mu = v[1]; s.gamma1 = v[2]; s.gamma2 = v[3]; s.plastic_volume = v[4];
+    s.active = v[5]; s.phi1 = v[6]; s.phi2 = v[7];
+  }
+
+  /// `initial_eta`: the relative density the bodies start at (their density / rho_s).
+  AnandGu(const Params& p, double initial_eta);
+  State initial_state() const;
+
+  /// Hughes-Winget rotation, elastic trial with the moduli at eta_n (eq. 3), rate-independent
+  /// return (above), Duvaut-Lions blend (eqs. 27-29, MODEL_NOTES's corrected discrete form).
+  State update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+
+  /// The rate-independent return from a trial state in principal values (sorted s1 >= s2 >= s3);
+  /// exposed for tests. Returns the principal stresses, mu, eta, the multipliers and the set.
+  struct Return {
+    std::array<double, 3> s;
+    double mu, eta, dgamma1, dgamma2;
+    Active active;
+  };
+  Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n) const;
+
+  double wave_speed(const State& s, double rho) const;
+  double bulk_sound_speed(const State& s, double rho) const;
+  double stored_energy(const State& s) const;  ///< p^2/(2K) + S:S/(4G) at the state's eta, J/m^3
+
+  const Params& params() const { return p_; }
+  double density() const { return p_.solid_density * eta0_; }  ///< the bodies' initial density
+
+ private:
+  Params p_;
+  double eta0_;
+};
+
+}  // namespace gransph::materials

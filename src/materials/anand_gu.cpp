@@ -1,0 +1,334 @@
+#include "gransph/materials/anand_gu.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "gransph/core/error.hpp"
+#include "gransph/core/tensor.hpp"
+#include "gransph/materials/objective.hpp"
+
+namespace gransph::materials {
+
+using namespace anand_gu;
+using Arr3 = std::array<double, 3>;
+
+namespace {
+
+/// A surface of the active set: a distortion plane of principal pair (a, b), a > b in value, or the cap.
+struct Surface {
+  bool is_cap;
+  int a, b;
+};
+
+constexpr Surface kP13{false, 0, 2}, kP12{false, 0, 1}, kP23{false, 1, 2}, kCap{true, 0, 0};
+
+struct SurfaceEval {
+  double F;
+  Arr3 M;  ///< flow direction in the principal frame
+};
+
+/// phi1 on plane (a, b) and the non-associated flow M1 = (P + beta N)/|P + beta N| (eqs. 12-17).
+SurfaceEval plane(const Params& p, const Arr3& s, const Surface& sf, double mu, double eta) {
+  const double c = cohesion(p, eta);
+  const auto d = distortion(p, {s[sf.a], 0.5 * (s[sf.a] + s[sf.b]), s[sf.b]}, mu, c, Corner::none);
+  const double beta = dilatancy(p, mu);
+  Arr3 M{0, 0, 0};
+  M[sf.a] = d.P[0] + beta * d.N[0];
+  M[sf.b] = d.P[2] + beta * d.N[2];
+  const double nrm = std::hypot(M[sf.a], M[sf.b]);
+  M[sf.a] /= nrm;
+  M[sf.b] /= nrm;
+  return {d.phi1, M};
+}
+
+SurfaceEval evaluate(const Params& p, const Arr3& s, const Surface& sf, double mu, double eta, bool extended = false) {
+  if (!sf.is_cap) return plane(p, s, sf, mu, eta);
+  const auto c = cap(p, s, eta, extended);
+  return {c.phi2, c.M2};
+}
+
+struct Candidate {
+  std::vector<Surface> surfaces;
+  AnandGu::Active active;
+};
+
+const std::vector<Candidate>& candidates() {
+  static const std::vector<Candidate> c = {
+      {{kP13}, AnandGu::main_plane},
+      {{kCap}, AnandGu::cap},
+      {{kP13, kCap}, AnandGu::main_plane_cap},
+      {{kP13, kP23}, AnandGu::upper_edge},
+      {{kP13, kP12}, AnandGu::lower_edge},
+      {{kP13, kP23, kCap}, AnandGu::upper_edge_cap},
+      {{kP13, kP12, kCap}, AnandGu::lower_edge_cap},
+  };
+  return c;
+}
+
+}  // namespace
+
+AnandGu::AnandGu(const Params& p, double initial_eta) : p_(p), eta0_(initial_eta) {
+  validate(p);
+  if (!(initial_eta > 0 && initial_eta < 1))
+    throw std::invalid_argument("initial_relative_density = " + std::to_string(initial_eta) + " must be in (0, 1)");
+}
+
+AnandGu::State AnandGu::initial_state() const {
+  State s;
+  s.eta = eta0_;
+  s.mu = p_.mu0;
+  s.phi2 = -std::numeric_limits<double>::infinity();
+  return s;
+}
+
+namespace {
+
+/// Which surfaces an accepted return must satisfy: all of them, or (for the split fallback) only
+/// the distortion planes or only the cap.
+enum class Scope { all, cone, cap };
+
+std::array<double, 4> all_F(const Params& p, const Arr3& s, double mu, double eta) {
+  return {evaluate(p, s, kP13, mu, eta).F, evaluate(p, s, kP12, mu, eta).F, evaluate(p, s, kP23, mu, eta).F,
+          evaluate(p, s, kCap, mu, eta).F};
+}
+
+bool admissible_F(const std::array<double, 4>& F, Scope scope, double ftol) {
+  for (int i = 0; i < 4; ++i) {
+    if (scope == Scope::cone && i == 3) continue;
+    if (scope == Scope::cap && i != 3) continue;
+    const double f = F[static_cast<std::size_t>(i)];
+    if (std::isfinite(f) && f > ftol) return false;
+  }
+  return true;
+}
+
+/// Solve one active set by Newton's method from the trial (start values mu_n, eta_n; elastic
+/// moduli `mod`, fixed through the step); the result if it is admissible in `scope`.
+std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+                                       double eta_n, const Candidate& cand, Scope scope) {
+  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});  // stress scale
+  const double ftol = 1e-9 * S;
+  using Return = AnandGu::Return;
+
+    const int k = static_cast<int>(cand.surfaces.size());
+    const int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
+    // Unknowns scaled: x = [s/S, dgamma, mu, ln eta].
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
+    for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
+    x[3 + k] = mu_n;
+    x[4 + k] = std::log(eta_n);
+    bool bad = false;
+    auto residual = [&](const Eigen::VectorXd& y) {
+      Eigen::VectorXd r(n);
+      const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
+      const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+      Arr3 flow{0, 0, 0};
+      double dg1 = 0, trflow = 0;
+      for (int j = 0; j < k; ++j) {
+        const auto e = evaluate(p_, s, cand.surfaces[static_cast<std::size_t>(j)], mu, eta, true);
+        if (!std::isfinite(e.F)) bad = true;
+        r[3 + j] = std::isfinite(e.F) ? e.F / S : 1.0;
+        const double dg = y[3 + j];
+        for (int i = 0; i < 3; ++i) flow[static_cast<std::size_t>(i)] += dg * e.M[static_cast<std::size_t>(i)];
+        if (!cand.surfaces[static_cast<std::size_t>(j)].is_cap) dg1 += dg;
+        trflow += dg * (e.M[0] + e.M[1] + e.M[2]);
+      }
+      const double trf = flow[0] + flow[1] + flow[2];
+      for (int i = 0; i < 3; ++i)  // s = s_trial - C : (sum dgamma M)
+        r[i] = (s[static_cast<std::size_t>(i)] - trial[static_cast<std::size_t>(i)] +
+                mod.lambda * trf + 2.0 * mod.G * flow[static_cast<std::size_t>(i)]) / S;
+      r[3 + k] = mu - mu_n - dg1 * friction_hardening(p_, mu, eta);     // eqs. 9-10, implicit
+      r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                   // eq. 25, implicit
+      return r;
+    };
+    Eigen::VectorXd r = residual(x);
+    bool converged = false;
+    for (int it = 0; it < 60 && !bad; ++it) {
+      if (r.lpNorm<Eigen::Infinity>() < 1e-12) {
+        converged = true;
+        break;
+      }
+      Eigen::MatrixXd J(n, n);
+      for (int c = 0; c < n; ++c) {
+        Eigen::VectorXd y = x;
+        const double h = 1e-8 * std::max(std::abs(x[c]), c >= 3 && c < 3 + k ? 1e-3 : 1.0);
+        y[c] += h;
+        J.col(c) = (residual(y) - r) / h;
+      }
+      const Eigen::VectorXd dx = J.fullPivLu().solve(-r);
+      double step = 1.0;
+      Eigen::VectorXd xn = x + dx, rn = residual(xn);
+      for (int ls = 0; ls < 8 && rn.lpNorm<Eigen::Infinity>() > r.lpNorm<Eigen::Infinity>(); ++ls) {
+        step *= 0.5;
+        xn = x + step * dx;
+        rn = residual(xn);
+      }
+      x = xn;
+      r = rn;
+    }
+    if (std::getenv("GRANSPH_DEBUG_RETURN")) {
+      std::fprintf(stderr, "set %d: converged %d bad %d |r| %.3e x =", cand.active, converged, bad, r.lpNorm<Eigen::Infinity>());
+      for (int q = 0; q < n; ++q) std::fprintf(stderr, " %.6e", q < 3 ? x[q] * S : x[q]);
+      std::fprintf(stderr, "\n");
+    }
+    if (!converged || bad) return std::nullopt;
+    // Admissibility: Koiter (multipliers >= 0), the ordering the set assumes, eta in (0, 1), and
+    // every surface of the model <= 0 at the final state.
+    Return out;
+    out.s = {x[0] * S, x[1] * S, x[2] * S};
+    out.mu = x[3 + k];
+    out.eta = std::exp(x[4 + k]);
+    out.dgamma1 = out.dgamma2 = 0;
+    bool ok = out.eta > 0 && out.eta < 1;
+    // An active cap must be on its defined branch, p-bar > p_c/2 (eq. 22).
+    for (const auto& sf : cand.surfaces)
+      if (sf.is_cap) ok = ok && -(out.s[0] + out.s[1] + out.s[2]) / 3.0 > 0.5 * cap_pressure(p_, out.eta);
+    for (int j = 0; j < k; ++j) {
+      ok = ok && x[3 + j] >= -1e-14;
+      (cand.surfaces[static_cast<std::size_t>(j)].is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
+    }
+    const double otol = 1e-9 * S;
+    ok = ok && out.s[0] >= out.s[1] - otol && out.s[1] >= out.s[2] - otol;
+    ok = ok && admissible_F(all_F(p_, out.s, out.mu, out.eta), scope, ftol);
+    if (!ok) return std::nullopt;
+    out.active = cand.active;
+    return out;
+  }
+
+/// The apex of the distortion cone (tension limit, eq. 26): s1 = s2 = s3 = -p0(mu, c(eta)), the
+/// plastic volume change taking up the rest of the trial's mean stress; mu unchanged (the
+/// multipliers of the planes meeting at the apex are not resolved individually).
+std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+                                           double eta_n, Scope scope) {
+  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});
+  const double ftol = 1e-9 * S;
+  const double mean_trial = (trial[0] + trial[1] + trial[2]) / 3.0;
+  double eta = eta_n, apex_mean = 0;
+  for (int it = 0; it < 100; ++it) {
+    apex_mean = -tension_limit(p_, mu_n, cohesion(p_, eta));
+    const double dv = (mean_trial - apex_mean) / mod.K;  // plastic volumetric strain (dilation > 0)
+    const double next = eta_n * std::exp(-dv);
+    if (std::abs(next - eta) <= 1e-15) break;
+    eta = next;
+  }
+  // Beyond the tension limit the apex is the tension cut-off (dilation). Below it, a return to
+  // the apex compacts, which only a contractive flow (beta < 0, mu < mu_cv; eqs. 13-14) can do.
+  if (mean_trial < apex_mean - ftol && dilatancy(p_, mu_n) >= 0) return std::nullopt;
+  const Arr3 s{apex_mean, apex_mean, apex_mean};
+  if (!admissible_F(all_F(p_, s, mu_n, eta), scope, ftol)) return std::nullopt;
+  return AnandGu::Return{s, mu_n, eta, 0.0, 0.0, AnandGu::apex};
+}
+
+}  // namespace
+
+AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n) const {
+  const auto mod = elastic_moduli(p_, eta_n);
+  for (const auto& cand : candidates())
+    if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+  if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
+
+  // No single active set is admissible: at the cone-cap corner the non-associated, dilatant
+  // distortion flow can need a negative multiplier in the joint return (the consistency
+  // problem then has no admissible solution). Fall back to the operator split of the two
+  // mechanisms: alternate the distortion return (planes, edges or apex) and the cap return,
+  // each with non-negative multipliers, until the state satisfies both; reported as
+  // `cap_cone_split` so it is never silent.
+  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});
+  const double ftol = 1e-9 * S;
+  Return cur{trial, mu_n, eta_n, 0.0, 0.0, cap_cone_split};
+  for (int it = 0; it < 200; ++it) {
+    const auto F = all_F(p_, cur.s, cur.mu, cur.eta);
+    const double top = -tension_limit(p_, cur.mu, cohesion(p_, cur.eta));
+    const bool cone_ok = admissible_F(F, Scope::cone, ftol) && (cur.s[0] + cur.s[1] + cur.s[2]) / 3.0 <= top + ftol;
+    const bool cap_ok = admissible_F(F, Scope::cap, ftol);
+    if (cone_ok && cap_ok) return cur;
+    if (!cone_ok) {
+      std::optional<Return> r;
+      for (const auto& cand : candidates())
+        if (!r && (cand.active == main_plane || cand.active == upper_edge || cand.active == lower_edge))
+          r = try_set(p_, mod, cur.s, cur.mu, cur.eta, cand, Scope::cone);
+      if (!r) r = apex_return(p_, mod, cur.s, cur.mu, cur.eta, Scope::cone);
+      if (!r) break;
+      cur = {r->s, r->mu, r->eta, cur.dgamma1 + r->dgamma1, cur.dgamma2, cap_cone_split};
+    }
+    if (!admissible_F(all_F(p_, cur.s, cur.mu, cur.eta), Scope::cap, ftol)) {
+      const auto r = try_set(p_, mod, cur.s, cur.mu, cur.eta, candidates()[1], Scope::cap);
+      if (!r) break;
+      cur = {r->s, r->mu, r->eta, cur.dgamma1, cur.dgamma2 + r->dgamma2, cap_cone_split};
+    }
+  }
+  std::ostringstream m;
+  m.precision(17);
+  m << "Anand-Gu return mapping found no admissible active set for trial principal stresses (" << trial[0] << ", "
+    << trial[1] << ", " << trial[2] << ") Pa, mu = " << mu_n << ", eta = " << eta_n;
+  throw NumericalError(m.str());
+}
+
+AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+  State s = s0;
+  const auto mod = elastic_moduli(p_, s0.eta);
+  const Mat3 rotated = rotate_hughes_winget(s0.stress, W, dt);
+  const Mat3 trial = rotated + dt * (mod.lambda * D.trace() * Mat3::Identity() + 2.0 * mod.G * D);  // eq. 1
+  Eigen::SelfAdjointEigenSolver<Mat3> es(trial);
+  // Descending order: s1 >= s2 >= s3.
+  const Arr3 ts{es.eigenvalues()[2], es.eigenvalues()[1], es.eigenvalues()[0]};
+  const Eigen::Matrix3d V = es.eigenvectors().rowwise().reverse();
+  const auto c = cohesion(p_, s0.eta);
+  const double S = std::max({std::abs(ts[0]), std::abs(ts[2]), p_.s_star});
+  const double f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1;
+  const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
+  const bool trial_mean_ok = (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c);
+  if (f1 <= 1e-9 * S && (!std::isfinite(f2) || f2 <= 1e-9 * S) && trial_mean_ok) {
+    s.stress = trial;
+    s.active = elastic;
+  } else {
+    const Return ret = return_map(ts, s0.mu, s0.eta);
+    const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
+    // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
+    // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.
+    const double TR = p_.relaxation_time;
+    const double one_minus_e = TR > 0 ? -std::expm1(-dt / TR) : 1.0;
+    const double e = 1.0 - one_minus_e;
+    const double relax = TR > 0 ? one_minus_e * TR / dt : 0.0;
+    s.stress = e * rotated + one_minus_e * Tbar + relax * (trial - rotated);
+    s.mu = e * s0.mu + one_minus_e * ret.mu;
+    s.eta = e * s0.eta + one_minus_e * ret.eta;
+    s.gamma1 = s0.gamma1 + one_minus_e * ret.dgamma1;
+    s.gamma2 = s0.gamma2 + one_minus_e * ret.dgamma2;
+    s.active = ret.active;
+  }
+  s.stress = 0.5 * (s.stress + s.stress.transpose());
+  s.plastic_volume = std::log(eta0_ / s.eta);
+  Eigen::SelfAdjointEigenSolver<Mat3> fin(s.stress, Eigen::EigenvaluesOnly);
+  const Arr3 fs{fin.eigenvalues()[2], fin.eigenvalues()[1], fin.eigenvalues()[0]};
+  s.phi1 = distortion(p_, fs, s.mu, cohesion(p_, s.eta), Corner::none).phi1;
+  s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
+  return s;
+}
+
+double AnandGu::bulk_sound_speed(const State& s, double rho) const {
+  return std::sqrt(elastic_moduli(p_, s.eta).K / rho);
+}
+
+double AnandGu::wave_speed(const State& s, double rho) const {
+  const auto m = elastic_moduli(p_, s.eta);
+  return std::sqrt((m.K + 4.0 * m.G / 3.0) / rho);
+}
+
+double AnandGu::stored_energy(const State& s) const {
+  const auto m = elastic_moduli(p_, s.eta);
+  const double pr = pressure(s.stress);
+  const Mat3 Sd = deviator(s.stress);
+  return pr * pr / (2.0 * m.K) + ddot(Sd, Sd) / (4.0 * m.G);
+}
+
+}  // namespace gransph::materials

@@ -1,0 +1,181 @@
+// The Anand-Gu return mapping: admissibility over random trial states covering every active set,
+// hydrostatic and uniaxial-strain compaction on the cap, Duvaut-Lions limits.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <functional>
+#include <cmath>
+#include <Eigen/Eigenvalues>
+#include <map>
+#include <random>
+
+#include "gransph/core/tensor.hpp"
+#include "gransph/materials/anand_gu.hpp"
+#include "gransph/materials/point_driver.hpp"
+
+using namespace gransph;
+using namespace gransph::materials;
+using namespace gransph::materials::anand_gu;
+
+namespace {
+// Table 3 with mu0 = mu_cv (as the shipped sets) and no rate dependence.
+Params rate_independent() {
+  Params p;
+  p.relaxation_time = 0.0;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("Anand-Gu return mapping: admissible over thousands of random trials, every active set reached") {
+  const Params p = rate_independent();
+  const AnandGu law(p, 0.8);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::map<int, int> seen;
+  int plastic = 0;
+  for (int k = 0; k < 4000; ++k) {
+    // Friction near its saturation value mu_s(eta), where eqs. 9-11 keep it: far above mu_s the
+    // softening h(mu) is so steep that a single step would drive mu through mu_s.
+    const double eta = 0.45 + 0.5 * u(rng), mu = saturation_friction(p, eta) * (0.6 + 0.8 * u(rng));
+    const double pc = cap_pressure(p, eta), c = cohesion(p, eta);
+    // Trials as an explicit step makes them: a state near the yield surfaces plus an elastic
+    // increment of up to 2e-3 strain. The mean runs from beyond the cap to beyond the tension
+    // limit; the deviator reaches past the distortion surface at that mean; one trial in four
+    // has s1 = s2 and one in four s2 = s3 (edges).
+    const double top = -tension_limit(p, mu, c);
+    const double mean = top - (1.3 * pc + top) * u(rng) + 0.05 * (pc + 1e6) * (u(rng) - 0.5);
+    const double reach = 2.0 * (c + p.s_star * std::tanh(mu * std::max(-mean, 0.0) / p.s_star)) + 0.2 * pc;
+    const double E = elastic_moduli(p, eta).E;
+    const double kick = 2e-3 * E * u(rng);
+    std::array<double, 3> s{mean + reach * u(rng), mean + reach * (u(rng) - 0.5), mean - reach * u(rng)};
+    for (auto& v : s) v += kick * (u(rng) - 0.5);
+    const int mode = k % 4;
+    if (mode == 1) s[1] = s[0];
+    if (mode == 2) s[1] = s[2];
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double f1 = distortion(p, s, mu, c, Corner::none).phi1;
+    const double f2 = anand_gu::cap(p, s, eta).phi2;
+    if (f1 <= 0 && !(f2 > 0) && (s[0] + s[1] + s[2]) / 3 <= -tension_limit(p, mu, c)) continue;
+    ++plastic;
+    AnandGu::Return r;
+    REQUIRE_NOTHROW(r = law.return_map(s, mu, eta));
+    ++seen[r.active];
+    const double S = std::max({std::abs(s[0]), std::abs(s[2]), p.s_star});
+    CHECK(distortion(p, r.s, r.mu, cohesion(p, r.eta), Corner::none).phi1 <= 1e-8 * S);
+    const double g2 = anand_gu::cap(p, r.s, r.eta).phi2;
+    CHECK((!std::isfinite(g2) || g2 <= 1e-8 * S));
+    CHECK(r.dgamma1 >= -1e-14);
+    CHECK(r.dgamma2 >= -1e-14);
+    CHECK(r.eta > 0.0);
+    CHECK(r.eta < 1.0);
+  }
+  MESSAGE("plastic trials ", plastic, "; main ", seen[AnandGu::main_plane], ", upper edge ", seen[AnandGu::upper_edge],
+          ", lower edge ", seen[AnandGu::lower_edge], ", apex ", seen[AnandGu::apex], ", cap ", seen[AnandGu::cap],
+          ", main+cap ", seen[AnandGu::main_plane_cap], ", edges+cap ", seen[AnandGu::upper_edge_cap] + seen[AnandGu::lower_edge_cap], ", split ",
+          seen[AnandGu::cap_cone_split]);
+  for (const auto a : {AnandGu::main_plane, AnandGu::upper_edge, AnandGu::lower_edge, AnandGu::apex, AnandGu::cap,
+                       AnandGu::main_plane_cap})
+    CHECK(seen[a] > 0);
+}
+
+TEST_CASE("Anand-Gu hydrostatic compaction: the pressure follows the cap apex p_c(eta)") {
+  const Params p = rate_independent();
+  const AnandGu law(p, 0.378);
+  PathSegment seg;
+  seg.kind = PathKind::hydrostatic;
+  seg.rate = -1e3;  // 1/s per axis
+  seg.duration = 2e-4;  // ln(V) = -0.6: eta to about 0.69
+  const auto rows = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {seg}, {1e-7, 50, 1e-10});
+  double eta_prev = 0.0;
+  int checked = 0;
+  for (const auto& r : rows) {
+    const double eta = r.state[0];
+    CHECK(eta >= eta_prev);
+    eta_prev = eta;
+    if (static_cast<int>(r.state[5]) == AnandGu::cap) {
+      CHECK(pressure(r.stress) == doctest::Approx(cap_pressure(p, eta)).epsilon(1e-6));
+      ++checked;
+    }
+  }
+  CHECK(checked > 20);
+  CHECK(eta_prev > 0.6);
+}
+
+TEST_CASE("Anand-Gu uniaxial-strain compaction from eta0 = 0.378: eta rises monotonically on the cap") {
+  const Params p = rate_independent();
+  const AnandGu law(p, 0.378);
+  PathSegment seg;
+  seg.kind = PathKind::uniaxial_strain;
+  seg.rate = -1e3;
+  seg.duration = 5e-4;
+  const auto rows = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {seg}, {1e-7, 100, 1e-10});
+  double eta_prev = 0.0;
+  int on_cap = 0;
+  for (const auto& r : rows) {
+    CHECK(r.state[0] >= eta_prev - 1e-15);
+    eta_prev = r.state[0];
+    const int a = static_cast<int>(r.state[5]);
+    if (a == AnandGu::cap || a == AnandGu::main_plane_cap || a == AnandGu::upper_edge_cap || a == AnandGu::lower_edge_cap) {
+      CHECK(std::abs(r.state[7]) <= 1e-7 * cap_pressure(p, r.state[0]));  // phi2 = 0
+      ++on_cap;
+    }
+  }
+  CHECK(on_cap > 20);
+  CHECK(eta_prev > 0.6);
+}
+
+TEST_CASE("Duvaut-Lions: T_R -> inf is elastic, T_R = 0 rate independent, held strain relaxes as exp(-t/T_R)") {
+  Params p = rate_independent();
+  PathSegment load;
+  load.kind = PathKind::uniaxial_strain;
+  load.rate = -1e3;
+  load.duration = 2e-4;
+  auto final_stress = [&](double TR) {
+    Params q = p;
+    q.relaxation_time = TR;
+    const AnandGu law(q, 0.6);
+    return drive(law, law.initial_state(), 3970 * 0.6, 0.0, {load}, {1e-7, 2000, 1e-10}).back().stress;
+  };
+  // Elastic reference: the trial path with eta fixed.
+  const auto m = elastic_moduli(p, 0.6);
+  const double eps = -0.2;  // rate * duration
+  const Mat3 sig_inf = final_stress(1e6);
+  CHECK(sig_inf(0, 0) == doctest::Approx((m.K + 4 * m.G / 3) * eps).epsilon(1e-4));
+  const Mat3 sig_0 = final_stress(0.0), sig_tiny = final_stress(1e-15);
+  CHECK((sig_tiny - sig_0).norm() < 1e-6 * sig_0.norm());
+  CHECK(std::abs(sig_0(0, 0)) < 0.5 * std::abs(sig_inf(0, 0)));  // plasticity limits the stress
+
+  // Relaxation: load fast with T_R = 1 us, then hold (D = W = 0). Each step the overstress with
+  // respect to the current projection Tbar = P(T_n, q_n) shrinks by exactly exp(-dt/T_R) (eq. 28
+  // with T_trial = T_n), so over a hold with a steady projection it decays as exp(-t/T_R).
+  Params q = p;
+  q.relaxation_time = 1e-6;
+  const AnandGu law(q, 0.6);
+  PathSegment fast = load;
+  fast.rate = -1e5;
+  fast.duration = 2e-7;
+  auto st = law.initial_state();
+  const double dt = 1e-9;
+  for (int k = 0; k < 200; ++k) {
+    Mat3 D = Mat3::Zero();
+    D(0, 0) = fast.rate;
+    st = law.update(st, D, Mat3::Zero(), dt);
+  }
+  const double e = std::exp(-dt / 1e-6);
+  double over0 = -1, over = 0;
+  for (int k = 0; k < 500; ++k) {
+    Eigen::SelfAdjointEigenSolver<Mat3> es(st.stress);
+    const std::array<double, 3> ps{es.eigenvalues()[2], es.eigenvalues()[1], es.eigenvalues()[0]};
+    const auto ret = law.return_map(ps, st.mu, st.eta);
+    const Mat3 V = es.eigenvectors().rowwise().reverse();
+    const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
+    const auto next = law.update(st, Mat3::Zero(), Mat3::Zero(), dt);
+    CHECK((next.stress - (e * st.stress + (1 - e) * Tbar)).norm() <= 1e-9 * st.stress.norm());
+    over = (st.stress - Tbar).norm();
+    if (over0 < 0) over0 = over;
+    st = next;
+  }
+  // The overstress shrank, by about exp(-0.5) over the 0.5 us hold (the projection drifts a little).
+  CHECK(over < over0);
+  CHECK(over / over0 == doctest::Approx(std::exp(-0.5)).epsilon(0.2));
+}
