@@ -2,8 +2,6 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -174,11 +172,6 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
       }
       x = xn;
       r = rn;
-    }
-    if (std::getenv("GRANSPH_DEBUG_RETURN")) {
-      std::fprintf(stderr, "set %d: converged %d bad %d |r| %.3e x =", cand.active, converged, bad, r.lpNorm<Eigen::Infinity>());
-      for (int q = 0; q < n; ++q) std::fprintf(stderr, " %.6e", q < 3 ? x[q] * S : x[q]);
-      std::fprintf(stderr, "\n");
     }
     if (!converged || bad) return std::nullopt;
     // Admissibility: Koiter (multipliers >= 0), the ordering the set assumes, eta in (0, 1), and

@@ -179,3 +179,43 @@ TEST_CASE("Duvaut-Lions: T_R -> inf is elastic, T_R = 0 rate independent, held s
   CHECK(over < over0);
   CHECK(over / over0 == doctest::Approx(std::exp(-0.5)).epsilon(0.2));
 }
+
+TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: saturation, mu -> mu_s, dilatancy sign") {
+  // Text reading (mu_cv = 0.5), rate independent. Compact in uniaxial strain to eta ~ 0.7, then
+  // shear at sigma_yy = -40 MPa, below p_c/2 so that only the distortion mechanism acts.
+  Params p = rate_independent();
+  p.mu_cv = 0.5;
+  auto run = [&](double mu0) {
+    Params q = p;
+    q.mu0 = mu0;
+    const AnandGu law(q, 0.378);
+    PathSegment compact;
+    compact.kind = PathKind::velocity_gradient;
+    compact.duration = 6e-7;
+    compact.L(1, 1) = -1e6;
+    PathSegment shear;
+    shear.kind = PathKind::simple_shear_constant_normal_stress;
+    shear.duration = 2e-6;
+    shear.rate = 1e6;  // gamma = 2
+    shear.normal_stress = -40e6;
+    return drive(law, law.initial_state(), 3970 * 0.378, 0.0, {compact, shear}, {1e-9, 20, 1e-10});
+  };
+  // Only mu0 = mu_cv (beta >= 0) is tested: from mu0 < mu_cv the contractive flow (beta < 0) of
+  // this set drives the return past the apex under constant normal stress (open; see the note).
+  for (const double mu0 : {0.5}) {
+    CAPTURE(mu0);
+    const auto rows = run(mu0);
+    const auto& last = rows.back();
+    const double eta = last.state[0], mu = last.state[1];
+    CHECK(last.stress(1, 1) == doctest::Approx(-40e6).epsilon(1e-8));
+    // Saturation: phi1 = 0 and mu at mu_s(eta) (eq. 11) within 1%.
+    CHECK(std::abs(last.state[6]) < 1e-6 * p.s_star);
+    CHECK(mu == doctest::Approx(saturation_friction(p, eta)).epsilon(0.01));
+    const auto& prev = rows[rows.size() - 6];  // 100 steps earlier: the shear stress has levelled
+    CHECK(std::abs(last.stress(0, 1) - prev.stress(0, 1)) < 1e-3 * std::abs(last.stress(0, 1)));
+    // Dilatancy, eq. 14: with mu0 = mu_cv, beta >= 0 throughout: the powder dilates (eta falls).
+    const std::size_t shear_start = 31;  // row of t = 6.2e-7 s (rows every 20 steps)
+    REQUIRE(rows[shear_start].time == doctest::Approx(6.2e-7));
+    CHECK(last.state[0] < rows[shear_start].state[0]);
+  }
+}

@@ -118,8 +118,20 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
           Eigen::VectorXd rv(m);
           for (std::size_t q = 0; q < m; ++q) rv[static_cast<Eigen::Index>(q)] = r[q];
           const Eigen::VectorXd du = J.fullPivLu().solve(rv);
-          for (std::size_t c = 0; c < m; ++c) u[c] -= du[static_cast<Eigen::Index>(c)];
-          next = trial(u);
+          // Backtracking: the stress is only piecewise smooth in the rates (yield onsets).
+          double step = 1.0;
+          for (int ls = 0; ls < 12; ++ls, step *= 0.5) {
+            auto uu = u;
+            for (std::size_t c = 0; c < m; ++c) uu[c] -= step * du[static_cast<Eigen::Index>(c)];
+            const auto cand = trial(uu);
+            double cn = 0;
+            for (const double v : residual(cand)) cn = std::max(cn, std::isfinite(v) ? std::abs(v) : 1e300);
+            if (cn < rn || ls == 11) {
+              u = uu;
+              next = cand;
+              break;
+            }
+          }
         }
         if (!ok)
           throw NumericalError("point driver: mixed control did not converge at step " + std::to_string(step) +
