@@ -20,3 +20,7 @@ foreach(name rings_energy wave_speed rotation_objectivity threads_determinism co
   # Each run uses every core (OpenMP): PROCESSORS keeps ctest -j from oversubscribing them.
   set_tests_properties(regression.${name} PROPERTIES LABELS regression PROCESSORS 2)
 endforeach()
+
+# Benchmarks: built, never run by ctest (tools/bench runs them and prints their figures).
+add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
+target_link_libraries(bench_laws PRIVATE gransph_lib)

@@ -170,6 +170,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     << "  \"simulated_time_s\": " << s.simulated_time << ",\n"
     << "  \"wall_time_s\": " << s.wall_time << ",\n"
     << "  \"step_loop_wall_time_s\": " << s.step_wall_time << ",\n"
+    << "  \"material_update_wall_time_s\": " << sim.material_seconds() << ",\n"
     << "  \"particle_steps_per_second\": " << s.particle_steps_per_second << ",\n"
     << "  \"neighbor_rebuilds\": " << s.rebuilds << ",\n"
     << "  \"frames\": " << s.frames << ",\n"

@@ -1,6 +1,7 @@
 #include "gransph/solver/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -179,6 +180,7 @@ void Simulation::set_rigid(double t, bool positions) {
 }
 
 void Simulation::update_materials(double dt) {
+  const auto t0 = std::chrono::steady_clock::now();
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
       const Mat3 L3 = embed(kin_.L[i]);
@@ -187,6 +189,7 @@ void Simulation::update_materials(double dt) {
       materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
     }
   });
+  material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 double Simulation::step() {

@@ -32,6 +32,8 @@ class Simulation {
   double time() const { return t_; }
   long steps() const { return step_; }
   long rebuilds() const { return rebuilds_; }
+  /// Wall time spent in the material laws' updates so far, s.
+  double material_seconds() const { return material_seconds_; }
   const io::Case& config() const { return case_; }
   const particles::ParticleSet& particles() const { return p_; }
   particles::ParticleSet& particles() { return p_; }
@@ -68,6 +70,7 @@ class Simulation {
   long step_ = 0;
   long rebuilds_ = 0;
   double skin_ = 0.0;
+  double material_seconds_ = 0.0;
 };
 
 }  // namespace gransph::solver
