@@ -223,10 +223,16 @@ std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, 
 
 }  // namespace
 
-AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n) const {
+AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
   const auto mod = elastic_moduli(p_, eta_n);
+  // The last step's set first (loading paths keep their set for many steps): any admissible set
+  // is a solution, so the order only saves work; then the fixed order.
   for (const auto& cand : candidates())
-    if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+    if (cand.active == hint)
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+  for (const auto& cand : candidates())
+    if (cand.active != hint)
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
   if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
 
   // No single active set is admissible: at the cone-cap corner the non-associated, dilatant
@@ -284,7 +290,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
     s.stress = trial;
     s.active = elastic;
   } else {
-    const Return ret = return_map(ts, s0.mu, s0.eta);
+    const Return ret = return_map(ts, s0.mu, s0.eta, static_cast<int>(s0.active));
     const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
     // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
     // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.

@@ -94,15 +94,17 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
     const double ch = std::cosh(mu * sg / p.s_star);
     return mu / (ch * ch);
   };
-  auto g = [&](double sg) {
-    const double mt = mu_t(sg);
-    return sg + mid + 0.5 * d * mt / std::sqrt(1.0 + mt * mt);
-  };
   double sigma = -mid;
   for (int it = 0; it < 60; ++it) {
-    const double h = 1e-7 * (std::abs(sigma) + p.s_star * 1e-3);
-    const double gs = g(sigma);
-    const double slope = (g(sigma + h) - g(sigma - h)) / (2 * h);
+    // g = sigma + mid + (d/2) mt/sqrt(1 + mt^2), mt = mu sech^2(x), x = mu sigma/s*;
+    // g' = 1 + (d/2) (1 + mt^2)^(-3/2) dmt/dsigma, dmt/dsigma = -2 (mu^2/s*) sech^2(x) tanh(x).
+    const double x = mu * sigma / p.s_star;
+    const double sech2 = 1.0 / (std::cosh(x) * std::cosh(x));
+    const double mt = mu * sech2;
+    const double root = std::sqrt(1.0 + mt * mt);
+    const double gs = sigma + mid + 0.5 * d * mt / root;
+    const double dmt = -2.0 * mu * mu / p.s_star * sech2 * std::tanh(x);
+    const double slope = 1.0 + 0.5 * d * dmt / (root * root * root);
     const double next = sigma - gs / (slope > 0.1 ? slope : 1.0);
     if (std::abs(next - sigma) <= 1e-14 * (std::abs(sigma) + p.s_star)) {
       sigma = next;

@@ -66,7 +66,8 @@ struct AnandGu {
     double mu, eta, dgamma1, dgamma2;
     Active active;
   };
-  Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n) const;
+  /// `hint`: the active set of the previous step, tried first.
+  Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n, int hint = -1) const;
 
   double wave_speed(const State& s, double rho) const;
   double bulk_sound_speed(const State& s, double rho) const;
