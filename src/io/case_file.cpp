@@ -191,7 +191,12 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) 
   b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
                                                                           : particles::Lattice::square;
   b.dx = t.positive("dx");
-  b.density = t.positive("density", mats[static_cast<std::size_t>(b.material_index)].density());
+  const auto& mat = mats[static_cast<std::size_t>(b.material_index)];
+  b.density = t.positive("density", mat.density());
+  // The granular law carries the relative density itself (eq. 25): the body must start at it.
+  if (std::holds_alternative<materials::AnandGu>(mat.law) && std::abs(b.density - mat.density()) > 1e-9 * mat.density())
+    t.fail("density", "must equal solid_density x initial_relative_density = " + std::to_string(mat.density()) +
+                          " kg/m^3 for the anand_gu material \"" + mat.name + "\" (or leave it out)");
   b.velocity = t.vec("velocity", Vec::Zero());
   b.angular_velocity = t.number("angular_velocity", 0.0);
   if (t.has("rotation_center")) {
