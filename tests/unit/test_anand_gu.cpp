@@ -7,6 +7,7 @@
 #include <cmath>
 #include <Eigen/Eigenvalues>
 #include <map>
+#include <numbers>
 #include <random>
 
 #include "gransph/core/tensor.hpp"
@@ -218,4 +219,35 @@ TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: sat
     REQUIRE(rows[shear_start].time == doctest::Approx(6.2e-7));
     CHECK(last.state[0] < rows[shear_start].state[0]);
   }
+}
+
+TEST_CASE("Anand-Gu objectivity: a rotated path gives the rotated stress; a rigid spin keeps the invariants") {
+  const Params p = rate_independent();
+  const AnandGu law(p, 0.378);
+  const double th = 0.5236;  // 30 degrees
+  Mat3 Q = Mat3::Identity();
+  Q.topLeftCorner<2, 2>() << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+  PathSegment a;
+  a.kind = PathKind::velocity_gradient;
+  a.duration = 4e-7;
+  a.L << -1e6, 3e5, 0, 1e5, -2e5, 0, 0, 0, 0;  // compaction with shear
+  PathSegment b = a;
+  b.L = Q * a.L * Q.transpose();
+  const auto ra = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {a}, {1e-9, 400, 1e-10}).back();
+  const auto rb = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {b}, {1e-9, 400, 1e-10}).back();
+  CHECK((rb.stress - Q * ra.stress * Q.transpose()).norm() < 1e-8 * ra.stress.norm());
+  CHECK(rb.state[0] == doctest::Approx(ra.state[0]).epsilon(1e-10));  // eta
+  // A quarter-turn rigid spin of the compacted state: invariants and internal variables unchanged.
+  PathSegment spin;
+  spin.kind = PathKind::velocity_gradient;
+  spin.duration = 0.5 * std::numbers::pi / 1e4;
+  spin.L(0, 1) = -1e4;
+  spin.L(1, 0) = 1e4;
+  const auto rows = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {a, spin}, {1e-8, 1000000, 1e-10});
+  const auto before = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {a}, {1e-8, 1000000, 1e-10}).back();
+  const auto& after = rows.back();
+  Eigen::SelfAdjointEigenSolver<Mat3> e0(before.stress), e1(after.stress);
+  CHECK((e1.eigenvalues() - e0.eigenvalues()).norm() < 1e-9 * e0.eigenvalues().norm());
+  CHECK(after.state[0] == doctest::Approx(before.state[0]).epsilon(1e-12));
+  CHECK(after.state[1] == doctest::Approx(before.state[1]).epsilon(1e-12));
 }
