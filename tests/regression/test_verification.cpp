@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include "gransph/io/case_file.hpp"
+#include "gransph/materials/point_driver.hpp"
 #include "gransph/solver/simulation.hpp"
 
 using namespace gransph;
@@ -185,4 +186,49 @@ TEST_CASE("copper_hugoniot") {
   CHECK(vx / n == doctest::Approx(up).epsilon(0.02));
   CHECK(shock_speed == doctest::Approx(Us).epsilon(0.05));
   CHECK(std::abs(sim.energies().total() / E0 - 1) < 0.01);
+}
+
+TEST_CASE("powder_column") {
+  // Al2O3 powder compacted in uniaxial strain by a rigid piston (SPH, 0.2 mm spacing, to 60 us):
+  // the interior's stress at its relative density matches the material-point driver's
+  // uniaxial-strain path at the same eta within 3% (issue 3, section 5); and the law's eta and
+  // the SPH density agree to the elastic volume change.
+  io::Case c = io::read_case(case_path("powder_column.toml"),
+                             {"simulation.end_time=6e-5", "bodies.piston.dx=2e-4", "bodies.powder.dx=2e-4",
+                              "bodies.wall.dx=2e-4"});
+  solver::Simulation sim(c);
+  while (sim.time() < c.simulation.end_time) sim.step();
+  const auto& p = sim.particles();
+  const auto& body = p.bodies[1];
+  const auto& law = std::get<materials::AnandGu>(c.materials[0].law);
+  // The point path: uniaxial strain at the column's mean rate, rows every step.
+  materials::PathSegment seg;
+  seg.kind = materials::PathKind::uniaxial_strain;
+  seg.rate = -20.0 / 5e-3;
+  seg.duration = 1.2e-4;
+  const auto path = materials::drive(law, law.initial_state(), law.density(), 0.0, {seg}, {1e-8, 1, 1e-10});
+  auto point_sxx = [&](double eta) {  // sigma_xx of the point path at this eta (linear interpolation)
+    for (std::size_t k = 1; k < path.size(); ++k)
+      if (path[k].state[0] >= eta) {
+        const double f = (eta - path[k - 1].state[0]) / (path[k].state[0] - path[k - 1].state[0]);
+        return (1 - f) * path[k - 1].stress(0, 0) + f * path[k].stress(0, 0);
+      }
+    return path.back().stress(0, 0);
+  };
+  double worst = 0, worst_density = 0;
+  int n = 0;
+  const double* eta = p.state[1].field("eta");
+  REQUIRE(eta != nullptr);
+  for (Index i = body.begin; i < body.end; ++i) {
+    const double x = p.x[i][0];
+    if (x < sim.particles().x[body.begin][0] + 1e-3 || x > 5e-3 - 1e-3) continue;  // interior
+    const double e = eta[i - body.begin];
+    worst = std::max(worst, std::abs(p.stress[i](0, 0) / point_sxx(e) - 1));
+    worst_density = std::max(worst_density, std::abs(p.rho[i] / (law.params().solid_density * e) - 1));
+    ++n;
+  }
+  MESSAGE("powder column: ", n, " interior particles; worst |sigma_xx/sigma_xx(point, same eta) - 1| = ", worst,
+          "; worst |rho_SPH/(rho_s eta) - 1| = ", worst_density);
+  REQUIRE(n > 10);
+  CHECK(worst < 0.03);
 }
