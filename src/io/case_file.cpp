@@ -1,6 +1,7 @@
 #include "gransph/io/case_file.hpp"
 
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <cmath>
 #include <numbers>
@@ -55,59 +56,41 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   return s;
 }
 
+/// Read the required numeric parameters named in `fields` into their members.
+void read_numbers(TableReader& t, std::initializer_list<std::pair<const char*, double*>> fields) {
+  for (const auto& [key, member] : fields) *member = t.number(key);
+}
+
 materials::Law read_law(TableReader& t, const std::string& model) {
   try {
     if (model == "elastic") {
       materials::Elastic::Params p;
-      p.density = t.number("density");
-      p.youngs_modulus = t.number("youngs_modulus");
-      p.poisson_ratio = t.number("poisson_ratio");
+      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio}});
       return materials::Elastic(p);
     }
     if (model == "zerilli_armstrong") {
       materials::ZerilliArmstrong::Params p;
-      p.density = t.number("density");
-      p.youngs_modulus = t.number("youngs_modulus");
-      p.poisson_ratio = t.number("poisson_ratio");
-      p.c1 = t.number("c1");
-      p.c2 = t.number("c2");
-      p.c3 = t.number("c3");
-      p.c4 = t.number("c4");
-      p.c5 = t.number("c5");
-      p.reference_strain_rate = t.number("reference_strain_rate");
-      p.taylor_quinney = t.number("taylor_quinney");
-      p.specific_heat = t.number("specific_heat");
-      p.initial_temperature = t.number("initial_temperature");
+      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio},
+                       {"c1", &p.c1}, {"c2", &p.c2}, {"c3", &p.c3}, {"c4", &p.c4}, {"c5", &p.c5},
+                       {"reference_strain_rate", &p.reference_strain_rate}, {"taylor_quinney", &p.taylor_quinney},
+                       {"specific_heat", &p.specific_heat}, {"initial_temperature", &p.initial_temperature}});
       TableReader e = t.table("eos");
       e.choice("model", {"mie_gruneisen"});
-      p.eos = {p.density, e.number("sound_speed"), e.number("s1"), e.number("s2"), e.number("s3"),
-               e.number("gamma0"), e.number("a")};
+      p.eos.rho0 = p.density;
+      read_numbers(e, {{"sound_speed", &p.eos.c}, {"s1", &p.eos.s1}, {"s2", &p.eos.s2}, {"s3", &p.eos.s3},
+                       {"gamma0", &p.eos.gamma0}, {"a", &p.eos.a}});
       e.finish();
       return materials::ZerilliArmstrong(p);
     }
     if (model == "anand_gu") {
       materials::anand_gu::Params p;
-      p.solid_density = t.number("solid_density");
-      p.dense_youngs_modulus = t.number("dense_youngs_modulus");
-      p.dense_poisson_ratio = t.number("dense_poisson_ratio");
-      p.e2 = t.number("e2");
-      p.nu2 = t.number("nu2");
-      p.cap_b = t.number("cap_b");
-      p.cap_n = t.number("cap_n");
-      p.eta_m = t.number("eta_m");
-      p.cap_shape = t.number("cap_shape");
-      p.cohesion_a = t.number("cohesion_a");
-      p.cohesion_m = t.number("cohesion_m");
-      p.s_star = t.number("s_star");
-      p.h_mu = t.number("h_mu");
-      p.p_exp = t.number("p_exp");
-      p.mu_cv = t.number("mu_cv");
-      p.b = t.number("b");
-      p.q = t.number("q");
-      p.eta_cr = t.number("eta_cr");
-      p.h_beta = t.number("h_beta");
-      p.mu0 = t.number("mu0");
-      p.relaxation_time = t.number("relaxation_time");
+      read_numbers(t, {{"solid_density", &p.solid_density}, {"dense_youngs_modulus", &p.dense_youngs_modulus},
+                       {"dense_poisson_ratio", &p.dense_poisson_ratio}, {"e2", &p.e2}, {"nu2", &p.nu2},
+                       {"cap_b", &p.cap_b}, {"cap_n", &p.cap_n}, {"eta_m", &p.eta_m}, {"cap_shape", &p.cap_shape},
+                       {"cohesion_a", &p.cohesion_a}, {"cohesion_m", &p.cohesion_m}, {"s_star", &p.s_star},
+                       {"h_mu", &p.h_mu}, {"p_exp", &p.p_exp}, {"mu_cv", &p.mu_cv}, {"b", &p.b}, {"q", &p.q},
+                       {"eta_cr", &p.eta_cr}, {"h_beta", &p.h_beta}, {"mu0", &p.mu0},
+                       {"relaxation_time", &p.relaxation_time}});
       return materials::AnandGu(p, t.number("initial_relative_density"));
     }
   } catch (const std::invalid_argument& e) {
