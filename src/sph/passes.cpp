@@ -53,14 +53,15 @@ bool uniform(const std::vector<double>& h) {
   return std::all_of(h.begin(), h.end(), [&](double x) { return x == h.front(); });
 }
 
-/// f^n for the artificial-stress factor, n in 0..15, by a fixed square-and-multiply.
-inline double pow_bits(double f, int n) {
-  double out = 1.0;
-  for (int bit = 0; bit < 4; ++bit) {
-    if (n & (1 << bit)) out *= f;
-    f *= f;
-  }
-  return out;
+/// f.operator()<K, UniformH>() for the settings' kernel K and whether all smoothing lengths are
+/// equal: the one place where the run-time choices become template parameters of the loops.
+template <class F>
+void dispatch(const Settings& s, const particles::ParticleSet& p, F&& f) {
+  const bool u = uniform(p.h);
+  std::visit([&](const auto& k) {
+    using K = std::decay_t<decltype(k)>;
+    u ? f.template operator()<K, true>() : f.template operator()<K, false>();
+  }, s.kernel);
 }
 
 /// grad_i W = f (x_i - x_j) for every unordered pair (the kinematics pass's symmetric term).
@@ -143,7 +144,8 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
   // Artificial-stress factor f = W(r)/W(dp) = shape(r/h)/shape(1/h_over_dx), dp the spacing.
   const double inv_wdp = art ? 1.0 / K::shape(1.0 / s.h_over_dx) : 0.0;
   const int nexp = s.art_stress_exponent;
-  const double alpha = s.viscosity.alpha, beta = s.viscosity.beta, eta2 = s.viscosity.eta2;
+  const auto& visc = s.viscosity;
+  const double eta2 = visc.eta2;
   const PairH<K, UniformH> ph(p.h);
   PairTerm* pt = t.data();
 
@@ -166,13 +168,12 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
       const double inv_rho_bar = 2.0 * r * den * inv;
       PairTerm& out = pt[id];
       out.f = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
-      out.fn = art ? pow_bits(K::shape(q) * inv_wdp, nexp) : 0.0;
+      out.fn = art ? pow_n(K::shape(q) * inv_wdp, nexp) : 0.0;
       out.w = inv_rho_bar * ph.w(inv_h) * K::shape(q);
-      // Monaghan (1992): mu = h min(v.r, 0)/(r^2 + eta2 h^2), Pi = (-alpha c_bar mu + beta mu^2)/rho_bar.
+      // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
       const double vr = (vi[0] - v[j][0]) * rx + (vi[1] - v[j][1]) * ry;
-      const double mu = hij * std::min(vr, 0.0) * r * rho_sum * inv;
-      out.mu = mu;
-      out.pi = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) * inv_rho_bar;
+      out.mu = visc.mu(vr, hij, r * rho_sum * inv);
+      out.pi = visc.pi(out.mu, 0.5 * (ci + c[j]), inv_rho_bar);
     }
   });
 }
@@ -235,11 +236,7 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
                      const Settings& s, KinematicRates& out) {
   out.resize(p.n_real);
   out.pair_f.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
-  const bool u = uniform(p.h);
-  std::visit([&](const auto& k) {
-    using K = std::decay_t<decltype(k)>;
-    u ? gradient_factors<K, true>(p, nl, out.pair_f) : gradient_factors<K, false>(p, nl, out.pair_f);
-  }, s.kernel);
+  dispatch(s, p, [&]<class K, bool U>() { gradient_factors<K, U>(p, nl, out.pair_f); });
   kinematics_gather(p, nl, s, out.pair_f, out);
 }
 
@@ -247,11 +244,7 @@ void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& 
                 const Settings& s, const Prepared& pre, ForceRates& out) {
   out.resize(p.n_real);
   out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
-  const bool u = uniform(p.h);
-  std::visit([&](const auto& k) {
-    using K = std::decay_t<decltype(k)>;
-    u ? force_pair_terms<K, true>(p, nl, s, pre, out.pairs) : force_pair_terms<K, false>(p, nl, s, pre, out.pairs);
-  }, s.kernel);
+  dispatch(s, p, [&]<class K, bool U>() { force_pair_terms<K, U>(p, nl, s, pre, out.pairs); });
   force_gather(p, nl, s, pre, out.pairs, out);
 }
 

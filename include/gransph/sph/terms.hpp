@@ -23,14 +23,13 @@ struct Sym2 {
 /// Monaghan (1992) artificial viscosity Pi_ij (Pa m^3/kg): Pi = (-alpha c mu + beta mu^2)/rho_bar
 /// with mu = h min(v.r, 0) / (r^2 + eta2 h^2), so Pi = 0 for separating pairs (branch-free).
 /// It enters the momentum sum as -m_j Pi g and the energy equation as (1/2) m_j Pi v.g.
+/// The reciprocals are arguments: the force pass gets them from one division per pair.
 struct ArtificialViscosity {
   double alpha = 1.0;
   double beta = 1.0;
   double eta2 = 0.01;
-  /// mu_ij (<= 0), m/s.
-  double mu(const Vec& v, const Vec& r, double r2, double h) const {
-    return h * std::min(v.dot(r), 0.0) / (r2 + eta2 * h * h);
-  }
+  /// mu_ij (<= 0), m/s, from v.r and 1/(r^2 + eta2 h^2).
+  double mu(double v_dot_r, double h, double inv_den) const { return h * std::min(v_dot_r, 0.0) * inv_den; }
   double pi(double mu, double c_bar, double inv_rho_bar) const {
     return (-alpha * c_bar * mu + beta * mu * mu) * inv_rho_bar;
   }
@@ -53,10 +52,13 @@ inline Sym2 artificial_stress(const Sym2& s, double rho, double epsilon) {
   return {r2 + a * (s.xx - s2), a * s.xy, r2 + a * (s.yy - s2)};
 }
 
-/// Integer-exponent power for the artificial-stress factor f^n (n is an integer in practice).
+/// f^n for the artificial-stress factor, n in 0..15, by a fixed square-and-multiply.
 inline double pow_n(double f, int n) {
   double out = 1.0;
-  for (int k = 0; k < n; ++k) out *= f;
+  for (int bit = 0; bit < 4; ++bit) {
+    if (n & (1 << bit)) out *= f;
+    f *= f;
+  }
   return out;
 }
 
