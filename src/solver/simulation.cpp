@@ -1,5 +1,7 @@
 #include "gransph/solver/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -139,25 +141,21 @@ double Simulation::next_dt() const {
   const auto& s = case_.simulation;
   if (s.dt > 0) return s.dt;
   const auto& visc = case_.sph.viscosity;
-  double dt = std::numeric_limits<double>::infinity();
-#pragma omp parallel reduction(min : dt)
-  {
-    const auto [b, e] = thread_block(p_.n_real);
-    for (const auto& body : p_.bodies) {
-      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
-      std::visit([&](const auto& law) {
-        for (Index i = lo; i < hi; ++i) {
-          const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
-          const double c = pre_.c[i];
-          // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
-          const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
-          dt = std::min(dt, p_.h[i] / sig);
-          const double an = p_.a[i].norm();
-          if (an > 0) dt = std::min(dt, std::sqrt(p_.h[i] / an));
-        }
-      }, case_.materials[static_cast<std::size_t>(body.material)].law);
+  // Per-thread minima (a min is exact in any order, so the step does not depend on the threads).
+  std::vector<double> local(static_cast<std::size_t>(omp_get_max_threads()), std::numeric_limits<double>::infinity());
+  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+    double& dt = local[static_cast<std::size_t>(omp_get_thread_num())];
+    for (Index i = b; i < e; ++i) {
+      const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      const double c = pre_.c[i];
+      // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
+      const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
+      dt = std::min(dt, p_.h[i] / sig);
+      const double an = p_.a[i].norm();
+      if (an > 0) dt = std::min(dt, std::sqrt(p_.h[i] / an));
     }
-  }
+  });
+  const double dt = *std::min_element(local.begin(), local.end());
   return s.cfl * dt;
 }
 
