@@ -41,7 +41,7 @@ SurfaceEval plane(const Params& p, const Arr3& s, const Surface& sf, double mu, 
   Arr3 M{0, 0, 0};
   M[sf.a] = d.P[0] + beta * d.N[0];
   M[sf.b] = d.P[2] + beta * d.N[2];
-  const double nrm = std::hypot(M[sf.a], M[sf.b]);
+  const double nrm = std::sqrt(M[sf.a] * M[sf.a] + M[sf.b] * M[sf.b]);
   M[sf.a] /= nrm;
   M[sf.b] /= nrm;
   return {d.phi1, M};
@@ -93,117 +93,183 @@ namespace {
 /// the distortion planes or only the cap.
 enum class Scope { all, cone, cap };
 
-std::array<double, 4> all_F(const Params& p, const Arr3& s, double mu, double eta) {
-  return {evaluate(p, s, kP13, mu, eta).F, evaluate(p, s, kP12, mu, eta).F, evaluate(p, s, kP23, mu, eta).F,
-          evaluate(p, s, kCap, mu, eta).F};
+/// phi1 on the main plane and phi2. The planes (1,2) and (2,3) need no check: their Mohr circles
+/// lie inside that of (1,3) and s(sigma) rises with sigma, so their phi1 never exceeds the main
+/// plane's (unit test "the main plane (1,3) bounds the others").
+std::array<double, 2> all_F(const Params& p, const Arr3& s, double mu, double eta) {
+  return {evaluate(p, s, kP13, mu, eta).F, evaluate(p, s, kCap, mu, eta).F};
 }
 
-bool admissible_F(const std::array<double, 4>& F, Scope scope, double ftol) {
-  for (int i = 0; i < 4; ++i) {
-    if (scope == Scope::cone && i == 3) continue;
-    if (scope == Scope::cap && i != 3) continue;
-    const double f = F[static_cast<std::size_t>(i)];
-    if (std::isfinite(f) && f > ftol) return false;
+bool admissible_F(const std::array<double, 2>& F, Scope scope, double ftol) {
+  const bool cone = !(std::isfinite(F[0]) && F[0] > ftol), capped = !(std::isfinite(F[1]) && F[1] > ftol);
+  return scope == Scope::cone ? cone : (scope == Scope::cap ? capped : cone && capped);
+}
+
+double stress_scale(const Params& p, const Arr3& trial) {
+  return std::max({std::abs(trial[0]), std::abs(trial[2]), p.s_star});
+}
+
+/// Koiter (multiplier >= 0), eta in (0, 1), an active cap on its defined branch p-bar > p_c/2
+/// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state.
+bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S,
+                Scope scope) {
+  const double tol = 1e-9 * S;
+  bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
+  if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
+  ok = ok && r.s[0] >= r.s[1] - tol && r.s[1] >= r.s[2] - tol;
+  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta), scope, tol);
+}
+
+/// The cap alone (eqs. 22-25), reduced to two scalars. The associated flow keeps the trial
+/// deviator's direction; with x = dgamma2 / R (R the cap radius) and the moduli K, G of eta_n:
+///   a = p-bar - p_c/2 = (p-bar_trial - p_c(eta)/2) / (1 + K x),  tau-bar = tau-bar_trial / (1 + G x / M^2),
+///   ln eta = ln eta_n + x a  (eq. 25: the plastic volume strain is -x a),
+///   sqrt(a^2 + (tau-bar/M)^2) = p_c(eta)/2  (phi2 = 0, eq. 22).
+/// Newton on (x, ln eta) with the analytic Jacobian; mu is unchanged (no distortion flow).
+std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n,
+                                          double eta_n, Scope scope) {
+  const double S = stress_scale(p, trial), M = p.cap_shape;
+  const double mean_t = (trial[0] + trial[1] + trial[2]) / 3.0, pbar_t = -mean_t;
+  const Arr3 dev_t{trial[0] - mean_t, trial[1] - mean_t, trial[2] - mean_t};
+  const double tau_t = std::sqrt(0.5 * (dev_t[0] * dev_t[0] + dev_t[1] * dev_t[1] + dev_t[2] * dev_t[2]));
+  const double yn = std::log(eta_n);
+  double x = 0.0, y = yn;
+  struct Eval {
+    double g1, g2, a, tau, R, pc;
+  };
+  auto eval = [&](double xx, double yy) {
+    Eval e;
+    e.pc = cap_pressure(p, std::exp(yy));
+    e.a = (pbar_t - 0.5 * e.pc) / (1.0 + mod.K * xx);
+    e.tau = tau_t / (1.0 + mod.G * xx / (M * M));
+    e.R = std::sqrt(e.a * e.a + e.tau * e.tau / (M * M));
+    e.g1 = yy - yn - xx * e.a;
+    e.g2 = (e.R - 0.5 * e.pc) / S;
+    return e;
+  };
+  auto norm = [](const Eval& e) { return std::max(std::abs(e.g1), std::abs(e.g2)); };
+  Eval e = eval(x, y);
+  bool converged = false;
+  for (int it = 0; it < 60; ++it) {
+    if (!std::isfinite(e.g1) || !std::isfinite(e.g2)) return std::nullopt;
+    if (norm(e) < 1e-13) {
+      converged = true;
+      break;
+    }
+    const double eta = std::exp(y), dpc_dy = cap_pressure_slope(p, eta) * eta;
+    const double da_dx = -mod.K * e.a / (1.0 + mod.K * x), da_dy = -0.5 * dpc_dy / (1.0 + mod.K * x);
+    const double dtau_dx = -e.tau * (mod.G / (M * M)) / (1.0 + mod.G * x / (M * M));
+    const double R = std::max(e.R, 1e-300);
+    const double j11 = -e.a - x * da_dx, j12 = 1.0 - x * da_dy;
+    const double j21 = (e.a * da_dx + e.tau * dtau_dx / (M * M)) / (R * S), j22 = (e.a * da_dy / R - 0.5 * dpc_dy) / S;
+    const double det = j11 * j22 - j12 * j21;
+    if (!(std::abs(det) > 0)) return std::nullopt;
+    const double dx = (-e.g1 * j22 + j12 * e.g2) / det, dy = (-j11 * e.g2 + j21 * e.g1) / det;
+    double step = 1.0;
+    Eval en = eval(x + dx, y + dy);
+    for (int ls = 0; ls < 8 && !(norm(en) <= norm(e)); ++ls) {
+      step *= 0.5;
+      en = eval(x + step * dx, y + step * dy);
+    }
+    x += step * dx;
+    y += step * dy;
+    e = en;
   }
-  return true;
+  if (!converged) return std::nullopt;
+  const double shrink = 1.0 / (1.0 + mod.G * x / (M * M)), pbar = e.a + 0.5 * e.pc;
+  AnandGu::Return out{{-pbar + shrink * dev_t[0], -pbar + shrink * dev_t[1], -pbar + shrink * dev_t[2]},
+                      mu_n, std::exp(y), 0.0, x * e.R, AnandGu::cap};
+  if (!(e.a > 0) || !admissible(p, out, x, true, S, scope)) return std::nullopt;
+  return out;
 }
 
 /// Solve one active set by Newton's method from the trial (start values mu_n, eta_n; elastic
-/// moduli `mod`, fixed through the step); the result if it is admissible in `scope`.
+/// moduli `mod`, fixed through the step); the result if it is admissible in `scope`. At most
+/// 3 + 3 + 2 unknowns: fixed-capacity storage, no allocation.
 std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                        double eta_n, const Candidate& cand, Scope scope) {
-  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});  // stress scale
-  const double ftol = 1e-9 * S;
-  using Return = AnandGu::Return;
-
-    const int k = static_cast<int>(cand.surfaces.size());
-    const int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
-    // Unknowns scaled: x = [s/S, dgamma, mu, ln eta].
-    Eigen::VectorXd x(n);
-    for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
-    for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
-    x[3 + k] = mu_n;
-    x[4 + k] = std::log(eta_n);
-    bool bad = false;
-    auto residual = [&](const Eigen::VectorXd& y) {
-      Eigen::VectorXd r(n);
-      const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
-      const double mu = y[3 + k], eta = std::exp(y[4 + k]);
-      Arr3 flow{0, 0, 0};
-      double dg1 = 0, trflow = 0;
-      for (int j = 0; j < k; ++j) {
-        const auto e = evaluate(p_, s, cand.surfaces[static_cast<std::size_t>(j)], mu, eta, true);
-        if (!std::isfinite(e.F)) bad = true;
-        r[3 + j] = std::isfinite(e.F) ? e.F / S : 1.0;
-        const double dg = y[3 + j];
-        for (int i = 0; i < 3; ++i) flow[static_cast<std::size_t>(i)] += dg * e.M[static_cast<std::size_t>(i)];
-        if (!cand.surfaces[static_cast<std::size_t>(j)].is_cap) dg1 += dg;
-        trflow += dg * (e.M[0] + e.M[1] + e.M[2]);
-      }
-      const double trf = flow[0] + flow[1] + flow[2];
-      for (int i = 0; i < 3; ++i)  // s = s_trial - C : (sum dgamma M)
-        r[i] = (s[static_cast<std::size_t>(i)] - trial[static_cast<std::size_t>(i)] +
-                mod.lambda * trf + 2.0 * mod.G * flow[static_cast<std::size_t>(i)]) / S;
-      r[3 + k] = mu - mu_n - dg1 * friction_hardening(p_, mu, eta);     // eqs. 9-10, implicit
-      r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                   // eq. 25, implicit
-      return r;
-    };
-    Eigen::VectorXd r = residual(x);
-    bool converged = false;
-    for (int it = 0; it < 60 && !bad; ++it) {
-      if (r.lpNorm<Eigen::Infinity>() < 1e-12) {
-        converged = true;
-        break;
-      }
-      Eigen::MatrixXd J(n, n);
-      for (int c = 0; c < n; ++c) {
-        Eigen::VectorXd y = x;
-        const double h = 1e-8 * std::max(std::abs(x[c]), c >= 3 && c < 3 + k ? 1e-3 : 1.0);
-        y[c] += h;
-        J.col(c) = (residual(y) - r) / h;
-      }
-      const Eigen::VectorXd dx = J.fullPivLu().solve(-r);
-      double step = 1.0;
-      Eigen::VectorXd xn = x + dx, rn = residual(xn);
-      for (int ls = 0; ls < 8 && rn.lpNorm<Eigen::Infinity>() > r.lpNorm<Eigen::Infinity>(); ++ls) {
-        step *= 0.5;
-        xn = x + step * dx;
-        rn = residual(xn);
-      }
-      x = xn;
-      r = rn;
-    }
-    if (!converged || bad) return std::nullopt;
-    // Admissibility: Koiter (multipliers >= 0), the ordering the set assumes, eta in (0, 1), and
-    // every surface of the model <= 0 at the final state.
-    Return out;
-    out.s = {x[0] * S, x[1] * S, x[2] * S};
-    out.mu = x[3 + k];
-    out.eta = std::exp(x[4 + k]);
-    out.dgamma1 = out.dgamma2 = 0;
-    bool ok = out.eta > 0 && out.eta < 1;
-    // An active cap must be on its defined branch, p-bar > p_c/2 (eq. 22).
-    for (const auto& sf : cand.surfaces)
-      if (sf.is_cap) ok = ok && -(out.s[0] + out.s[1] + out.s[2]) / 3.0 > 0.5 * cap_pressure(p_, out.eta);
+  if (cand.active == AnandGu::cap) return cap_return(p_, mod, trial, mu_n, eta_n, scope);
+  const double S = stress_scale(p_, trial);
+  constexpr int kMax = 8;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  const int k = static_cast<int>(cand.surfaces.size());
+  const int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
+  // Unknowns scaled: x = [s/S, dgamma, mu, ln eta].
+  Vector x(n);
+  for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
+  for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
+  x[3 + k] = mu_n;
+  x[4 + k] = std::log(eta_n);
+  bool bad = false;
+  auto residual = [&](const Vector& y) {
+    Vector r(n);
+    const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
+    const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    Arr3 flow{0, 0, 0};
+    double dg1 = 0, trflow = 0;
     for (int j = 0; j < k; ++j) {
-      ok = ok && x[3 + j] >= -1e-14;
-      (cand.surfaces[static_cast<std::size_t>(j)].is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
+      const auto e = evaluate(p_, s, cand.surfaces[static_cast<std::size_t>(j)], mu, eta, true);
+      if (!std::isfinite(e.F)) bad = true;
+      r[3 + j] = std::isfinite(e.F) ? e.F / S : 1.0;
+      const double dg = y[3 + j];
+      for (int i = 0; i < 3; ++i) flow[static_cast<std::size_t>(i)] += dg * e.M[static_cast<std::size_t>(i)];
+      if (!cand.surfaces[static_cast<std::size_t>(j)].is_cap) dg1 += dg;
+      trflow += dg * (e.M[0] + e.M[1] + e.M[2]);
     }
-    const double otol = 1e-9 * S;
-    ok = ok && out.s[0] >= out.s[1] - otol && out.s[1] >= out.s[2] - otol;
-    ok = ok && admissible_F(all_F(p_, out.s, out.mu, out.eta), scope, ftol);
-    if (!ok) return std::nullopt;
-    out.active = cand.active;
-    return out;
+    const double trf = flow[0] + flow[1] + flow[2];
+    for (int i = 0; i < 3; ++i)  // s = s_trial - C : (sum dgamma M)
+      r[i] = (s[static_cast<std::size_t>(i)] - trial[static_cast<std::size_t>(i)] + mod.lambda * trf +
+              2.0 * mod.G * flow[static_cast<std::size_t>(i)]) / S;
+    r[3 + k] = mu - mu_n - dg1 * friction_hardening(p_, mu, eta);  // eqs. 9-10, implicit
+    r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                // eq. 25, implicit
+    return r;
+  };
+  Vector r = residual(x);
+  bool converged = false;
+  Matrix J(n, n);
+  for (int it = 0; it < 60 && !bad; ++it) {
+    if (r.lpNorm<Eigen::Infinity>() < 1e-12) {
+      converged = true;
+      break;
+    }
+    for (int c = 0; c < n; ++c) {
+      Vector y = x;
+      const double h = 1e-8 * std::max(std::abs(x[c]), c >= 3 && c < 3 + k ? 1e-3 : 1.0);
+      y[c] += h;
+      J.col(c) = (residual(y) - r) / h;
+    }
+    const Vector dx = J.fullPivLu().solve(-r);
+    double step = 1.0;
+    Vector xn = x + dx, rn = residual(xn);
+    for (int ls = 0; ls < 8 && rn.lpNorm<Eigen::Infinity>() > r.lpNorm<Eigen::Infinity>(); ++ls) {
+      step *= 0.5;
+      xn = x + step * dx;
+      rn = residual(xn);
+    }
+    x = xn;
+    r = rn;
   }
+  if (!converged || bad) return std::nullopt;
+  AnandGu::Return out{{x[0] * S, x[1] * S, x[2] * S}, x[3 + k], std::exp(x[4 + k]), 0.0, 0.0, cand.active};
+  bool cap_active = false;
+  double dgamma_min = 0.0;
+  for (int j = 0; j < k; ++j) {
+    const bool is_cap = cand.surfaces[static_cast<std::size_t>(j)].is_cap;
+    cap_active = cap_active || is_cap;
+    dgamma_min = std::min(dgamma_min, x[3 + j]);
+    (is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
+  }
+  if (!admissible(p_, out, dgamma_min, cap_active, S, scope)) return std::nullopt;
+  return out;
+}
 
 /// The apex of the distortion cone (tension limit, eq. 26): s1 = s2 = s3 = -p0(mu, c(eta)), the
 /// plastic volume change taking up the rest of the trial's mean stress; mu unchanged (the
 /// multipliers of the planes meeting at the apex are not resolved individually).
 std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                            double eta_n, Scope scope) {
-  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});
-  const double ftol = 1e-9 * S;
+  const double ftol = 1e-9 * stress_scale(p_, trial);
   const double mean_trial = (trial[0] + trial[1] + trial[2]) / 3.0;
   double eta = eta_n, apex_mean = 0;
   for (int it = 0; it < 100; ++it) {
@@ -241,8 +307,7 @@ AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n
   // mechanisms: alternate the distortion return (planes, edges or apex) and the cap return,
   // each with non-negative multipliers, until the state satisfies both; reported as
   // `cap_cone_split` so it is never silent.
-  const double S = std::max({std::abs(trial[0]), std::abs(trial[2]), p_.s_star});
-  const double ftol = 1e-9 * S;
+  const double ftol = 1e-9 * stress_scale(p_, trial);
   Return cur{trial, mu_n, eta_n, 0.0, 0.0, cap_cone_split};
   for (int it = 0; it < 200; ++it) {
     const auto F = all_F(p_, cur.s, cur.mu, cur.eta);
@@ -282,7 +347,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   const Arr3 ts{es.eigenvalues()[2], es.eigenvalues()[1], es.eigenvalues()[0]};
   const Eigen::Matrix3d V = es.eigenvectors().rowwise().reverse();
   const auto c = cohesion(p_, s0.eta);
-  const double S = std::max({std::abs(ts[0]), std::abs(ts[2]), p_.s_star});
+  const double S = stress_scale(p_, ts);
   const double f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1;
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
   const bool trial_mean_ok = (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c);
@@ -295,7 +360,8 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
     // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
     // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.
     const double TR = p_.relaxation_time;
-    const double one_minus_e = TR > 0 ? -std::expm1(-dt / TR) : 1.0;
+    // For dt/T_R > 40, expm1 is -1 to the last bit: skip its slow large-argument path.
+    const double one_minus_e = TR > 0 && dt < 40.0 * TR ? -std::expm1(-dt / TR) : 1.0;
     const double e = 1.0 - one_minus_e;
     const double relax = TR > 0 ? one_minus_e * TR / dt : 0.0;
     s.stress = e * rotated + one_minus_e * Tbar + relax * (trial - rotated);

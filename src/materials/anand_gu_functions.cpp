@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "gransph/core/power.hpp"
+
 namespace gransph::materials::anand_gu {
 namespace {
 
@@ -56,17 +58,24 @@ Moduli elastic_moduli(const Params& p, double eta) {
 
 double cohesion(const Params& p, double eta) {  // eq. 8
   if (eta <= p.eta_m) return 0.0;
-  return p.cohesion_a * std::pow(eta, p.cohesion_m) * (eta - p.eta_m) / (1.0 - p.eta_m);
+  return p.cohesion_a * power(eta, p.cohesion_m) * (eta - p.eta_m) / (1.0 - p.eta_m);
 }
 
 double cap_pressure(const Params& p, double eta) {  // eq. 23, unbounded as eta -> 1
   if (eta <= p.eta_m) return 0.0;
   if (eta >= 1.0) return std::numeric_limits<double>::infinity();
-  return p.cap_b * std::pow(eta, p.cap_n) * (eta - p.eta_m) / (1.0 - eta);
+  return p.cap_b * power(eta, p.cap_n) * (eta - p.eta_m) / (1.0 - eta);
+}
+
+double cap_pressure_slope(const Params& p, double eta) {
+  if (eta <= p.eta_m) return 0.0;
+  if (eta >= 1.0) return std::numeric_limits<double>::infinity();
+  // d ln p_c / d eta = n/eta + 1/(eta - eta_m) + 1/(1 - eta)
+  return cap_pressure(p, eta) * (p.cap_n / eta + 1.0 / (eta - p.eta_m) + 1.0 / (1.0 - eta));
 }
 
 double saturation_friction(const Params& p, double eta) {  // eq. 11
-  return eta > p.eta_cr ? p.mu_cv + p.b * std::pow(eta - p.eta_cr, p.q) : p.mu_cv;
+  return eta > p.eta_cr ? p.mu_cv + p.b * power(eta - p.eta_cr, p.q) : p.mu_cv;
 }
 
 double friction_hardening(const Params& p, double mu, double eta) {  // eq. 10
@@ -90,20 +99,17 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
   // Solved by Newton on g(sigma) = sigma + mid + (d/2) sin(atan(mu~(sigma))), whose slope is
   // 1 - O(mu^2 d / s*): close to 1 for the stresses of interest (a unit slope is used if not).
-  auto mu_t = [&](double sg) {
-    const double ch = std::cosh(mu * sg / p.s_star);
-    return mu / (ch * ch);
-  };
+  // With t = tanh(x), x = mu sigma/s*: sech^2 = 1 - t^2 (one transcendental per iterate).
   double sigma = -mid;
   for (int it = 0; it < 60; ++it) {
-    // g = sigma + mid + (d/2) mt/sqrt(1 + mt^2), mt = mu sech^2(x), x = mu sigma/s*;
+    // g = sigma + mid + (d/2) mt/sqrt(1 + mt^2), mt = mu sech^2(x);
     // g' = 1 + (d/2) (1 + mt^2)^(-3/2) dmt/dsigma, dmt/dsigma = -2 (mu^2/s*) sech^2(x) tanh(x).
-    const double x = mu * sigma / p.s_star;
-    const double sech2 = 1.0 / (std::cosh(x) * std::cosh(x));
+    const double t = std::tanh(mu * sigma / p.s_star);
+    const double sech2 = 1.0 - t * t;
     const double mt = mu * sech2;
     const double root = std::sqrt(1.0 + mt * mt);
     const double gs = sigma + mid + 0.5 * d * mt / root;
-    const double dmt = -2.0 * mu * mu / p.s_star * sech2 * std::tanh(x);
+    const double dmt = -2.0 * mu * mu / p.s_star * sech2 * t;
     const double slope = 1.0 + 0.5 * d * dmt / (root * root * root);
     const double next = sigma - gs / (slope > 0.1 ? slope : 1.0);
     if (std::abs(next - sigma) <= 1e-14 * (std::abs(sigma) + p.s_star)) {
@@ -112,16 +118,17 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
     }
     sigma = next;
   }
-  const double mt = mu_t(sigma);
-  const double phi = std::atan(mt);
-  const double xi = 0.25 * std::numbers::pi + 0.5 * phi;  // eq. 7
+  const double t = std::tanh(mu * sigma / p.s_star);
+  const double mt = mu * (1.0 - t * t);
+  // The critical plane xi = pi/4 + phi/2, phi = atan(mu~) (eq. 7), enters only through
+  // sin(2 xi) = cos(phi), sin^2(xi) = (1 + sin(phi))/2 and cos^2(xi) = (1 - sin(phi))/2.
+  const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi;
   Distortion out;
   out.sigma = sigma;
   out.mu_tilde = mt;
-  out.xi = xi;
-  out.tau = 0.5 * std::sin(2 * xi) * d;  // eq. 5 = (1/2) cos(phi) (s1 - s3)
-  out.phi1 = out.tau - shear_strength(p, sigma, mu, c);
-  const double a = 0.5 * std::sin(2 * xi), sn2 = std::sin(xi) * std::sin(xi), cs2 = std::cos(xi) * std::cos(xi);
+  out.tau = 0.5 * cos_phi * d;                                 // eq. 5
+  out.phi1 = out.tau - (c + p.s_star * t);                     // eq. 4: s(sigma) = c + s* tanh(mu sigma/s*)
+  const double a = 0.5 * cos_phi, sn2 = 0.5 * (1.0 + sin_phi), cs2 = 0.5 * (1.0 - sin_phi);
   switch (corner) {
     case Corner::none:  // eqs. 16-17
       out.P = {a, 0.0, -a};
@@ -153,7 +160,7 @@ Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extend
   }
   const double M = p.cap_shape;
   const double a = std::max(out.p_bar - 0.5 * pc, 0.0), b = out.tau_bar / M;
-  const double R = std::max(std::hypot(a, b), 1e-300);
+  const double R = std::max(std::sqrt(a * a + b * b), 1e-300);
   out.phi2 = R - 0.5 * pc;  // eq. 22
   // d phi2/d sigma_i = [a d p_bar/d sigma_i + b/M d tau_bar/d sigma_i] / R, with
   // d p_bar/d sigma_i = -1/3 and d tau_bar/d sigma_i = dev_i / (2 tau_bar).

@@ -33,6 +33,11 @@ TEST_CASE("cap pressure eq. 23 (MODEL_NOTES table) and the other density functio
     CHECK(cap_pressure(p, r.eta) == doctest::Approx(r.pc).epsilon(0.01));
   }
   CHECK(cap_pressure(p, 0.25) == 0.0);
+  for (const double eta : {0.4, 0.6, 0.85, 0.95}) {  // the slope against a central difference
+    const double h = 1e-6;
+    CHECK(cap_pressure_slope(p, eta) ==
+          doctest::Approx((cap_pressure(p, eta + h) - cap_pressure(p, eta - h)) / (2 * h)).epsilon(1e-6));
+  }
   CHECK(std::isinf(cap_pressure(p, 1.0)));
   CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));       // c(1) = A (MODEL_NOTES)
   CHECK(cohesion(p, 0.3) == 0.0);
@@ -82,6 +87,24 @@ TEST_CASE("distortion gradient is P + mu~ N (envelope theorem), against finite d
     sm[static_cast<std::size_t>(i)] -= 1e3;
     const double fd = (distortion(p, sp, mu, c, Corner::none).phi1 - distortion(p, sm, mu, c, Corner::none).phi1) / 2e3;
     CHECK(fd == doctest::Approx(d.P[static_cast<std::size_t>(i)] + d.mu_tilde * d.N[static_cast<std::size_t>(i)]).epsilon(1e-6).scale(1e-3));
+  }
+}
+
+TEST_CASE("the main plane (1,3) bounds the others: phi1 on (1,2) and (2,3) never exceeds it (Mohr circles nest)") {
+  // The circles of (s1, s2) and (s2, s3) lie inside that of (s1, s3), and s(sigma) rises with
+  // sigma, so max(tau - s) over the big circle bounds the small ones: admissibility needs only (1,3).
+  const Params p;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3e9, 5e8);
+  for (int k = 0; k < 500; ++k) {
+    std::array<double, 3> s{u(rng), u(rng), u(rng)};
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double mu = 0.05 + 0.6 * (k % 7) / 6.0, c = 5e6;
+    const double f13 = distortion(p, s, mu, c, Corner::none).phi1;
+    const double f12 = distortion(p, {s[0], 0.5 * (s[0] + s[1]), s[1]}, mu, c, Corner::none).phi1;
+    const double f23 = distortion(p, {s[1], 0.5 * (s[1] + s[2]), s[2]}, mu, c, Corner::none).phi1;
+    CHECK(f12 <= f13 + 1e-6);
+    CHECK(f23 <= f13 + 1e-6);
   }
 }
 

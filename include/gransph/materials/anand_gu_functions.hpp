@@ -45,6 +45,7 @@ Moduli elastic_moduli(const Params& p, double eta);
 
 double cohesion(const Params& p, double eta);                  ///< c(eta), eq. 8, Pa
 double cap_pressure(const Params& p, double eta);              ///< p_c(eta), eq. 23, Pa
+double cap_pressure_slope(const Params& p, double eta);        ///< d p_c / d eta, eq. 23, Pa
 double saturation_friction(const Params& p, double eta);       ///< mu_s(eta), eq. 11
 double friction_hardening(const Params& p, double mu, double eta);  ///< h(mu), eq. 10
 double dilatancy(const Params& p, double mu);                  ///< beta = h_beta (mu - mu_cv), eq. 14
@@ -62,7 +63,7 @@ enum class Corner { none, lower_edge, upper_edge };  ///< (i) s1>s2>s3; (ii) s2 
 /// sigma = -(s1+s3)/2 - (1/2) sin(phi) (s1 - s3), phi = atan(mu~(sigma)), mu~ = mu / cosh^2(mu sigma/s*);
 /// tau = (1/2) cos(phi) (s1 - s3); phi1 = tau - s(sigma).
 struct Distortion {
-  double phi1, tau, sigma, xi, mu_tilde;
+  double phi1, tau, sigma, mu_tilde;  ///< sigma: the critical plane's normal stress, compression positive
   std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
 };
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gransph/core/power.hpp"
 #include "gransph/core/types.hpp"
 
 namespace gransph::sph {
@@ -50,16 +51,6 @@ inline Sym2 artificial_stress(const Sym2& s, double rho, double epsilon) {
   // R = r1 P1 + r2 (I - P1) with the projector P1 = (S - s2 I)/(s1 - s2) onto the s1 direction.
   const double a = (r1 - r2) / (2.0 * rad);
   return {r2 + a * (s.xx - s2), a * s.xy, r2 + a * (s.yy - s2)};
-}
-
-/// f^n for the artificial-stress factor, n in 0..15, by a fixed square-and-multiply.
-inline double pow_n(double f, int n) {
-  double out = 1.0;
-  for (int bit = 0; bit < 4; ++bit) {
-    if (n & (1 << bit)) out *= f;
-    f *= f;
-  }
-  return out;
 }
 
 }  // namespace gransph::sph
