@@ -181,6 +181,41 @@ TEST_CASE("Duvaut-Lions: T_R -> inf is elastic, T_R = 0 rate independent, held s
   CHECK(over / over0 == doctest::Approx(std::exp(-0.5)).epsilon(0.2));
 }
 
+TEST_CASE("Duvaut-Lions: a strain-rate jump raises the flow stress by the closed-form overstress T_R C:D") {
+  // Perfect plasticity: mu0 = mu_s = mu_cv (b = 0: no friction evolution, beta = 0: no dilatancy),
+  // eta = 0.9 and 200 MPa pre-pressure (cap inactive, p-bar < p_c/2). Under D = diag(d, -d, 0) the
+  // flow P of plane (x, y) is D's direction, so the rate-independent projection Tbar is
+  // stationary and the discrete blend (eqs. 27-29, MODEL_NOTES) has the steady state
+  // T - Tbar = T_R C:D = 2 G T_R D exactly, for any dt: s_xx - s_yy = (q_RI) + 4 G T_R d.
+  Params p = rate_independent();
+  p.b = 0.0;
+  p.relaxation_time = 1e-7;
+  const double eta = 0.9, p0 = 200e6;
+  const AnandGu law(p, eta);
+  const double G = elastic_moduli(p, eta).G;
+  auto steady_difference = [&](AnandGu::State st, double d, int steps) {
+    Mat3 D = Mat3::Zero();
+    D(0, 0) = d;
+    D(1, 1) = -d;
+    // 30 T_R per segment: the approach to the steady state goes as exp(-t/T_R).
+    const double dt = 30.0 * p.relaxation_time / steps;
+    for (int k = 0; k < steps; ++k) st = law.update(st, D, Mat3::Zero(), dt);
+    return std::pair{st, st.stress(0, 0) - st.stress(1, 1)};
+  };
+  AnandGu::State st0 = law.initial_state();
+  st0.stress = -p0 * Mat3::Identity();
+  // The rate-independent flow stress of this state: the return of a trial far outside.
+  const auto ri = law.return_map({-p0 + 5e8, -p0, -p0 - 5e8}, p.mu0, eta);
+  CHECK(ri.active == AnandGu::main_plane);
+  const double q_ri = ri.s[0] - ri.s[2];
+  const auto [st1, q1] = steady_difference(st0, 1e3, 400);
+  const auto [st2, q2] = steady_difference(st1, 1e4, 400);  // the jump: d x 10
+  CAPTURE(q_ri);
+  CHECK(q1 == doctest::Approx(q_ri + 4 * G * p.relaxation_time * 1e3).epsilon(1e-6));
+  CHECK(q2 - q1 == doctest::Approx(4 * G * p.relaxation_time * (1e4 - 1e3)).epsilon(1e-6));
+  CHECK(st2.eta == doctest::Approx(eta).epsilon(1e-12));  // no dilatancy: the volume is kept
+}
+
 TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: saturation, mu -> mu_s, dilatancy sign") {
   // Text reading (mu_cv = 0.5), rate independent. Compact in uniaxial strain to eta ~ 0.7, then
   // shear at sigma_yy = -40 MPa, below p_c/2 so that only the distortion mechanism acts.
