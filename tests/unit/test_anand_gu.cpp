@@ -217,8 +217,9 @@ TEST_CASE("Duvaut-Lions: a strain-rate jump raises the flow stress by the closed
 }
 
 TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: saturation, mu -> mu_s, dilatancy sign") {
-  // Text reading (mu_cv = 0.5), rate independent. Compact in uniaxial strain to eta ~ 0.7, then
-  // shear at sigma_yy = -40 MPa, below p_c/2 so that only the distortion mechanism acts.
+  // Text reading (mu_cv = 0.5), rate independent. Compact in uniaxial strain to eta ~ 0.69, unload
+  // the normal stress to -40 MPa in six 10 MPa segments (one jump of 65 MPa would cross the yield
+  // onset in a single step), then shear at sigma_yy = -40 MPa.
   Params p = rate_independent();
   p.mu_cv = 0.5;
   auto run = [&](double mu0) {
@@ -229,16 +230,24 @@ TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: sat
     compact.kind = PathKind::velocity_gradient;
     compact.duration = 6e-7;
     compact.L(1, 1) = -1e6;
+    std::vector<PathSegment> segments{compact};
     PathSegment shear;
     shear.kind = PathKind::simple_shear_constant_normal_stress;
+    for (const double target : {-90e6, -80e6, -70e6, -60e6, -50e6, -40e6}) {
+      PathSegment unload = shear;
+      unload.duration = 1e-8;
+      unload.normal_stress = target;
+      segments.push_back(unload);
+    }
     shear.duration = 2e-6;
     shear.rate = 1e6;  // gamma = 2
     shear.normal_stress = -40e6;
-    return drive(law, law.initial_state(), 3970 * 0.378, 0.0, {compact, shear}, {1e-9, 20, 1e-10});
+    segments.push_back(shear);
+    return drive(law, law.initial_state(), 3970 * 0.378, 0.0, segments, {1e-9, 1, 1e-10});
   };
-  // Only mu0 = mu_cv (beta >= 0) is tested: from mu0 < mu_cv the contractive flow (beta < 0) of
-  // this set drives the return past the apex under constant normal stress (open; see the note).
-  for (const double mu0 : {0.5}) {
+  // mu0 = mu_cv: beta >= 0 throughout. mu0 = 0.3 < mu_cv: beta < 0 until mu, rising by eq. 10,
+  // passes mu_cv on its way to mu_s(eta).
+  for (const double mu0 : {0.5, 0.3}) {
     CAPTURE(mu0);
     const auto rows = run(mu0);
     const auto& last = rows.back();
@@ -247,12 +256,22 @@ TEST_CASE("Anand-Gu simple shear at constant normal stress after compaction: sat
     // Saturation: phi1 = 0 and mu at mu_s(eta) (eq. 11) within 1%.
     CHECK(std::abs(last.state[6]) < 1e-6 * p.s_star);
     CHECK(mu == doctest::Approx(saturation_friction(p, eta)).epsilon(0.01));
-    const auto& prev = rows[rows.size() - 6];  // 100 steps earlier: the shear stress has levelled
+    const auto& prev = rows[rows.size() - 101];  // 100 steps earlier: the shear stress has levelled
     CHECK(std::abs(last.stress(0, 1) - prev.stress(0, 1)) < 1e-3 * std::abs(last.stress(0, 1)));
-    // Dilatancy, eq. 14: with mu0 = mu_cv, beta >= 0 throughout: the powder dilates (eta falls).
-    const std::size_t shear_start = 31;  // row of t = 6.2e-7 s (rows every 20 steps)
-    REQUIRE(rows[shear_start].time == doctest::Approx(6.2e-7));
-    CHECK(last.state[0] < rows[shear_start].state[0]);
+    // Dilatancy, eqs. 14 and 25: in every step of distortion flow alone, eta falls (dilation)
+    // when beta > 0 and rises (contraction) when beta < 0.
+    int dilating = 0, contracting = 0;
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+      const int a = static_cast<int>(rows[k].state[5]);
+      if (a != AnandGu::main_plane && a != AnandGu::upper_edge && a != AnandGu::lower_edge) continue;
+      const double beta = dilatancy(p, 0.5 * (rows[k].state[1] + rows[k - 1].state[1]));
+      const double deta = rows[k].state[0] - rows[k - 1].state[0];
+      if (std::abs(beta) < 1e-3) continue;  // mu crossing mu_cv within the step
+      CHECK(deta * beta < 0.0);
+      (beta > 0 ? dilating : contracting) += 1;
+    }
+    CHECK(dilating > 100);
+    if (mu0 < p.mu_cv) CHECK(contracting > 10);
   }
 }
 
