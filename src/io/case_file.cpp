@@ -202,6 +202,53 @@ boundary::Periodic read_periodic(TableReader t) {
   return p;
 }
 
+Vec unit_vec(TableReader& t, const std::string& key) {
+  const Vec v = t.vec(key);
+  if (!(v.norm() > 0)) t.fail(key, "must be a non-zero vector");
+  return v / v.norm();
+}
+
+boundary::ImpedanceFace read_impedance_face(TableReader t, const std::vector<BodySpec>& bodies) {
+  boundary::ImpedanceFace f;
+  f.name = t.string("name");
+  const std::string body = t.string("body");
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+    if (bodies[k].name == body) f.body = static_cast<int>(k);
+  if (f.body < 0) t.fail("body", "no body named \"" + body + "\" in [[bodies]]");
+  if (bodies[static_cast<std::size_t>(f.body)].motion == Motion::rigid)
+    t.fail("body", "the body \"" + body + "\" moves rigidly: an impedance face needs a free body");
+  f.normal = unit_vec(t, "normal");
+  f.tangent = unit_vec(t, "tangent");
+  if (std::abs(f.normal.dot(f.tangent)) > 1e-12) t.fail("tangent", "must be orthogonal to 'normal'");
+  f.longitudinal_impedance = t.positive("longitudinal_impedance");
+  f.shear_impedance = t.positive("shear_impedance");
+  f.probe_interval = t.non_negative("probe_interval", 0.0);
+  if (auto fl = t.optional_table("flyer")) {
+    if (t.has("incoming_normal_velocity") || t.has("incoming_shear_velocity"))
+      t.fail("flyer", "give either 'flyer' or the incoming velocities, not both");
+    boundary::Flyer flyer;
+    flyer.velocity = fl->number("velocity");
+    const double deg = fl->number("skew_angle_deg");
+    if (!(deg >= 0 && deg < 90)) fl->fail("skew_angle_deg", "must be in [0, 90)");
+    flyer.skew_angle = deg * std::numbers::pi / 180.0;
+    flyer.longitudinal_impedance = fl->positive("longitudinal_impedance");
+    flyer.shear_impedance = fl->positive("shear_impedance");
+    f.normal_arrival_time = fl->non_negative("normal_arrival_time", 0.0);
+    f.shear_arrival_time = fl->non_negative("shear_arrival_time", 0.0);
+    fl->finish();
+    const auto [un, ut] = boundary::flyer_particle_velocity(flyer, f.longitudinal_impedance, f.shear_impedance);
+    f.incoming_normal_velocity = -un;  // toward the body: against the outward normal
+    f.incoming_shear_velocity = ut;
+  } else {
+    f.incoming_normal_velocity = t.number("incoming_normal_velocity", 0.0);
+    f.incoming_shear_velocity = t.number("incoming_shear_velocity", 0.0);
+    f.normal_arrival_time = t.non_negative("normal_arrival_time", 0.0);
+    f.shear_arrival_time = t.non_negative("shear_arrival_time", 0.0);
+  }
+  t.finish();
+  return f;
+}
+
 OutputSettings read_outputs(TableReader t) {
   OutputSettings o;
   o.vtk_interval = t.non_negative("vtk_interval", 0.0);
@@ -296,6 +343,13 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   }
   if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
   for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
+  seen.clear();
+  for (auto& f : top.array_of_tables("impedance_faces")) {
+    const auto& raw = f.value();
+    c.impedance_faces.push_back(read_impedance_face(std::move(f), c.bodies));
+    if (seen[c.impedance_faces.back().name]++)
+      throw InputError(where(raw) + ": impedance face \"" + c.impedance_faces.back().name + "\" defined twice");
+  }
   if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);
   top.finish();
   return c;

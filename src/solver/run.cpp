@@ -88,15 +88,36 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const auto& out = c.outputs;
 
   std::ofstream hist(dir / "histories.csv");
-  hist << "time,step,dt,kinetic,strain,internal,total,momentum_x,momentum_y\n" << std::setprecision(12);
+  hist << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y\n" << std::setprecision(12);
   long history_step = -1;  // the step of the last row written
   auto write_history = [&](double dt) {
     if (sim.steps() == history_step) return;
     history_step = sim.steps();
     const auto E = sim.energies();
     hist << sim.time() << ',' << sim.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
-         << E.internal << ',' << E.total() << ',' << E.momentum[0] << ',' << E.momentum[1] << '\n';
+         << E.internal << ',' << E.total() << ',' << sim.boundary_work() << ',' << E.momentum[0] << ','
+         << E.momentum[1] << '\n';
     hist.flush();
+  };
+
+  // Probes: one CSV per impedance face, a row every probe_interval (0: every step).
+  const auto& faces = c.impedance_faces;
+  std::vector<std::ofstream> probes;
+  std::vector<double> next_probe(faces.size(), 0.0);
+  if (!faces.empty()) fs::create_directories(dir / "probes");
+  for (const auto& f : faces) {
+    probes.emplace_back(dir / "probes" / (f.name + ".csv"));
+    probes.back() << "time,normal_stress,shear_stress,normal_velocity,shear_velocity\n" << std::setprecision(10);
+  }
+  auto write_probes = [&](bool final) {
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      if (!final && sim.time() < next_probe[k] * (1.0 - 1e-12)) continue;
+      const auto r = sim.face_reading(k);
+      probes[k] << sim.time() << ',' << r.normal_stress << ',' << r.shear_stress << ',' << r.normal_velocity << ','
+                << r.shear_velocity << '\n';
+      next_probe[k] += faces[k].probe_interval;
+      while (faces[k].probe_interval > 0 && next_probe[k] <= sim.time()) next_probe[k] += faces[k].probe_interval;
+    }
   };
 
   io::PvdSeries pvd((dir / (c.name + ".pvd")).string());
@@ -111,6 +132,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   };
 
   write_history(0.0);
+  write_probes(false);
   write_frame();
   double next_frame = out.vtk_interval > 0 ? out.vtk_interval : c.simulation.end_time;
   double next_hist = out.history_interval;
@@ -123,6 +145,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
          (c.simulation.max_steps < 0 || sim.steps() < c.simulation.max_steps)) {
     dt = sim.step();
     last_frame_written = false;
+    write_probes(false);
     if (sim.time() >= next_hist * (1.0 - 1e-12)) {
       write_history(dt);
       next_hist += out.history_interval;
@@ -175,7 +198,8 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     << "  \"neighbor_rebuilds\": " << s.rebuilds << ",\n"
     << "  \"frames\": " << s.frames << ",\n"
     << "  \"final_energy_J\": {\"kinetic\": " << E.kinetic << ", \"strain\": " << E.strain
-    << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << "}\n"
+    << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << ", \"boundary_work\": " << sim.boundary_work()
+    << "}\n"
     << "}\n";
   io::write_atomically((dir / "summary.json").string(), j.str());
   return s;

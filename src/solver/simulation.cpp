@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/core/parallel.hpp"
@@ -48,7 +49,43 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   sph::force_pass(p_, nl_, case_.sph, pre_, force_);
   p_.a = force_.a;
   p_.a.resize(static_cast<std::size_t>(p_.size()), Vec::Zero());
+  build_faces();
   check_finite();
+}
+
+void Simulation::build_faces() {
+  face_of_.assign(static_cast<std::size_t>(p_.n_real), -1);
+  for (std::size_t k = 0; k < case_.impedance_faces.size(); ++k) {
+    const auto& f = case_.impedance_faces[k];
+    const auto& b = p_.bodies[static_cast<std::size_t>(f.body)];
+    FaceSet fs;
+    fs.ids = boundary::face_particles(p_, b, f.normal);
+    for (const Index i : fs.ids) {
+      if (face_of_[i] >= 0)
+        throw InputError(case_.path + ": impedance faces '" + case_.impedance_faces[static_cast<std::size_t>(face_of_[i])].name +
+                         "' and '" + f.name + "' share particle " + std::to_string(i) + " of body '" + b.name + "'");
+      face_of_[i] = static_cast<int>(k);
+      // The particle's share of the face: its volume over the spacing normal to the face.
+      fs.area.push_back(p_.m[i] / p_.rho[i] / b.dx);
+      fs.force.push_back(fs.area.back() * boundary::face_traction(f, p_.v[i], t_));
+      p_.a[i] += fs.force.back() / p_.m[i];
+    }
+    faces_.push_back(std::move(fs));
+  }
+}
+
+Simulation::FaceReading Simulation::face_reading(std::size_t k) const {
+  const auto& f = case_.impedance_faces[k];
+  const auto& fs = faces_[k];
+  Vec F = Vec::Zero(), mv = Vec::Zero();
+  double A = 0.0;
+  for (std::size_t j = 0; j < fs.ids.size(); ++j) {
+    F += fs.force[j];
+    mv += fs.area[j] * p_.v[fs.ids[j]];
+    A += fs.area[j];
+  }
+  const Vec t = F / A, v = mv / A;
+  return {-t.dot(f.normal), -t.dot(f.tangent), v.dot(f.normal), v.dot(f.tangent)};
 }
 
 void Simulation::build_particles() {
@@ -204,6 +241,12 @@ double Simulation::step() {
   x_old_.resize(static_cast<std::size_t>(n));
   A_old_.resize(static_cast<std::size_t>(n));
 
+  // The faces' work in the opening kick: its force times the kick's mean velocity v^n + dt/4 a^n.
+  for (const auto& fs : faces_)
+    for (std::size_t j = 0; j < fs.ids.size(); ++j) {
+      const Index i = fs.ids[j];
+      boundary_work_ += 0.5 * dt * fs.force[j].dot(p_.v[i] + 0.25 * dt * p_.a[i]);
+    }
   // Kick to the half step and drift to the mid-step configuration.
   parallel_for(n, [&](Index i) {
     x_old_[i] = p_.x[i];
@@ -234,8 +277,22 @@ double Simulation::step() {
   parallel_for(n, [&](Index i) {
     p_.e[i] += dt * ((A_old_[i] + pre_.A[i]) * 0.5).ddot(kin_.G[i]) + dt * force_.heat[i];
     p_.a[i] = force_.a[i];
-    if (!rigid[p_.body[i]]) p_.v[i] += 0.5 * dt * p_.a[i];
+    if (!rigid[p_.body[i]] && face_of_[i] < 0) p_.v[i] += 0.5 * dt * p_.a[i];
   });
+  // Face particles: the closing kick with the face force implicit in v^{n+1}.
+  for (std::size_t k = 0; k < faces_.size(); ++k) {
+    const auto& f = case_.impedance_faces[k];
+    auto& fs = faces_[k];
+    for (std::size_t j = 0; j < fs.ids.size(); ++j) {
+      const Index i = fs.ids[j];
+      const Vec vh = p_.v[i];
+      const Vec v = boundary::implicit_face_kick(f, vh, force_.a[i], fs.area[j], p_.m[i], dt, t_ + dt);
+      fs.force[j] = fs.area[j] * boundary::face_traction(f, v, t_ + dt);
+      p_.a[i] = force_.a[i] + fs.force[j] / p_.m[i];
+      boundary_work_ += 0.5 * dt * fs.force[j].dot(0.5 * (vh + v));
+      p_.v[i] = v;
+    }
+  }
   t_ += dt;
   ++step_;
   set_rigid(t_, false);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
 #include "gransph/materials/material.hpp"
 #include "gransph/materials/point_driver.hpp"
@@ -54,6 +55,7 @@ struct Case {
   std::vector<materials::Material> materials;
   std::vector<BodySpec> bodies;
   std::vector<boundary::Periodic> periodic;
+  std::vector<boundary::ImpedanceFace> impedance_faces;
   OutputSettings outputs;
 };
 

@@ -9,6 +9,9 @@
 //   force pass at (x^{n+1}, sigma^{n+1}, v^{n+1/2}): a^{n+1}, xsph^{n+1}, heat (viscosity, artificial stress)
 //   e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ],  A = sigma/rho^2
 //   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+// Impedance faces (boundary/impedance.hpp) add their force to a, taken implicitly in v^{n+1} in
+// the closing kick (a dashpot: no time-step limit); their work is summed kick by kick from the
+// force and the kick's mean velocity, which is exactly the kinetic energy the kicks give.
 // The energy equation pairs exactly with the momentum sum (same gradient, A_i : G_i), so the
 // total kinetic + internal energy is conserved up to the time-integration error.
 #include <vector>
@@ -42,6 +45,18 @@ class Simulation {
   const sph::KinematicRates& kinematics() const { return kin_; }
 
   analysis::Energies energies() const;
+  /// Work done on the bodies through the impedance faces since the start, J (per unit depth).
+  double boundary_work() const { return boundary_work_; }
+
+  /// The mean over a face's particles (area-weighted) of the traction on the body and the
+  /// velocity, at the current time; in the face frame: normal_stress = -t.n (compression
+  /// positive), shear_stress = -t.tangent (the body's traction on the half-space along tangent),
+  /// normal_velocity = v.n (outward), shear_velocity = v.tangent.
+  struct FaceReading {
+    double normal_stress, shear_stress, normal_velocity, shear_velocity;
+  };
+  FaceReading face_reading(std::size_t face) const;
+  std::size_t face_particle_count(std::size_t face) const { return faces_[face].ids.size(); }
   /// The time step the next call to step() will use.
   double next_dt() const;
 
@@ -53,6 +68,15 @@ class Simulation {
   void update_materials(double dt);
   void set_rigid(double t, bool positions);
   void check_finite() const;
+  void build_faces();
+
+  /// The particles of one impedance face, their face areas (per unit depth, m) and the face
+  /// force of the last closing kick, N.
+  struct FaceSet {
+    std::vector<Index> ids;
+    std::vector<double> area;
+    std::vector<Vec> force;
+  };
 
   io::Case case_;
   particles::ParticleSet p_;
@@ -71,6 +95,9 @@ class Simulation {
   long rebuilds_ = 0;
   double skin_ = 0.0;
   double material_seconds_ = 0.0;
+  std::vector<FaceSet> faces_;     ///< one per case impedance face
+  std::vector<int> face_of_;       ///< per real particle: its face, or -1
+  double boundary_work_ = 0.0;
 };
 
 }  // namespace gransph::solver
