@@ -202,6 +202,10 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
   x[3 + k] = mu_n;
   x[4 + k] = std::log(eta_n);
   bool bad = false;
+  // The flow tensors and h(mu) of the last residual evaluation: the residual is linear in the
+  // multipliers, so their Jacobian columns follow from these without evaluations.
+  std::array<Arr3, 3> flows{};
+  double hardening = 0.0;
   auto residual = [&](const Vector& y) {
     Vector r(n);
     const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
@@ -210,6 +214,7 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     double dg1 = 0, trflow = 0;
     for (int j = 0; j < k; ++j) {
       const auto e = evaluate(p_, s, cand.surfaces[static_cast<std::size_t>(j)], mu, eta, true);
+      flows[j] = e.M;
       if (!std::isfinite(e.F)) bad = true;
       r[3 + j] = std::isfinite(e.F) ? e.F / S : 1.0;
       const double dg = y[3 + j];
@@ -221,19 +226,33 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     for (int i = 0; i < 3; ++i)  // s = s_trial - C : (sum dgamma M)
       r[i] = (s[static_cast<std::size_t>(i)] - trial[static_cast<std::size_t>(i)] + mod.lambda * trf +
               2.0 * mod.G * flow[static_cast<std::size_t>(i)]) / S;
-    r[3 + k] = mu - mu_n - dg1 * friction_hardening(p_, mu, eta);  // eqs. 9-10, implicit
+    hardening = friction_hardening(p_, mu, eta);
+    r[3 + k] = mu - mu_n - dg1 * hardening;                         // eqs. 9-10, implicit
     r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                // eq. 25, implicit
     return r;
   };
   Vector r = residual(x);
   bool converged = false;
   Matrix J(n, n);
-  for (int it = 0; it < 60 && !bad; ++it) {
+  for (int it = 0; it < 30 && !bad; ++it) {
     if (r.lpNorm<Eigen::Infinity>() < 1e-12) {
       converged = true;
       break;
     }
+    // Newton from the trial converges in a few iterations when the set has a solution; a set
+    // still far from one after 12 has none near (measured: the failing tries of the plate
+    // impact spent ~200 residual evaluations each).
+    if (it == 12 && r.lpNorm<Eigen::Infinity>() > 1e-6) break;
+    for (int j = 0; j < k; ++j) {  // analytic: d r / d dgamma_j at x (flows of the evaluation of r)
+      const Arr3& M = flows[static_cast<std::size_t>(j)];
+      const double tr = M[0] + M[1] + M[2];
+      J.col(3 + j).setZero();
+      for (int i = 0; i < 3; ++i) J(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
+      J(3 + k, 3 + j) = cand.surfaces[static_cast<std::size_t>(j)].is_cap ? 0.0 : -hardening;
+      J(4 + k, 3 + j) = tr;
+    }
     for (int c = 0; c < n; ++c) {
+      if (c >= 3 && c < 3 + k) continue;
       Vector y = x;
       const double h = 1e-8 * std::max(std::abs(x[c]), c >= 3 && c < 3 + k ? 1e-3 : 1.0);
       y[c] += h;
@@ -247,6 +266,9 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
       xn = x + step * dx;
       rn = residual(xn);
     }
+    // No descent along Newton's direction even at 1/256 of the step: this set has no solution
+    // near here (another set will); stop rather than iterate on.
+    if (!(rn.lpNorm<Eigen::Infinity>() < r.lpNorm<Eigen::Infinity>())) break;
     x = xn;
     r = rn;
   }
@@ -287,28 +309,16 @@ std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, 
   return AnandGu::Return{s, mu_n, eta, 0.0, 0.0, AnandGu::apex};
 }
 
-}  // namespace
-
-AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
-  const auto mod = elastic_moduli(p_, eta_n);
-  // The last step's set first (loading paths keep their set for many steps): any admissible set
-  // is a solution, so the order only saves work; then the fixed order.
-  for (const auto& cand : candidates())
-    if (cand.active == hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
-  for (const auto& cand : candidates())
-    if (cand.active != hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
-  if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
-
-  // No single active set is admissible: at the cone-cap corner the non-associated, dilatant
-  // distortion flow can need a negative multiplier in the joint return (the consistency
-  // problem then has no admissible solution). Fall back to the operator split of the two
-  // mechanisms: alternate the distortion return (planes, edges or apex) and the cap return,
-  // each with non-negative multipliers, until the state satisfies both; reported as
-  // `cap_cone_split` so it is never silent.
+/// No single active set is admissible: at the cone-cap corner the non-associated, dilatant
+/// distortion flow can need a negative multiplier in the joint return (the consistency problem
+/// then has no admissible solution). The operator split of the two mechanisms: alternate the
+/// distortion return (planes, edges or apex) and the cap return, each with non-negative
+/// multipliers, until the state satisfies both; reported as `cap_cone_split`, never silent.
+std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+                                            double eta_n) {
+  using Return = AnandGu::Return;
   const double ftol = 1e-9 * stress_scale(p_, trial);
-  Return cur{trial, mu_n, eta_n, 0.0, 0.0, cap_cone_split};
+  Return cur{trial, mu_n, eta_n, 0.0, 0.0, AnandGu::cap_cone_split};
   for (int it = 0; it < 200; ++it) {
     const auto F = all_F(p_, cur.s, cur.mu, cur.eta);
     const double top = -tension_limit(p_, cur.mu, cohesion(p_, cur.eta));
@@ -318,24 +328,51 @@ AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n
     if (!cone_ok) {
       std::optional<Return> r;
       for (const auto& cand : candidates())
-        if (!r && (cand.active == main_plane || cand.active == upper_edge || cand.active == lower_edge))
+        if (!r && (cand.active == AnandGu::main_plane || cand.active == AnandGu::upper_edge || cand.active == AnandGu::lower_edge))
           r = try_set(p_, mod, cur.s, cur.mu, cur.eta, cand, Scope::cone);
       if (!r) r = apex_return(p_, mod, cur.s, cur.mu, cur.eta, Scope::cone);
       if (!r) break;
-      cur = {r->s, r->mu, r->eta, cur.dgamma1 + r->dgamma1, cur.dgamma2, cap_cone_split};
+      cur = {r->s, r->mu, r->eta, cur.dgamma1 + r->dgamma1, cur.dgamma2, AnandGu::cap_cone_split};
     }
     if (!admissible_F(all_F(p_, cur.s, cur.mu, cur.eta), Scope::cap, ftol)) {
       const auto r = try_set(p_, mod, cur.s, cur.mu, cur.eta, candidates()[1], Scope::cap);
       if (!r) break;
-      cur = {r->s, r->mu, r->eta, cur.dgamma1, cur.dgamma2 + r->dgamma2, cap_cone_split};
+      cur = {r->s, r->mu, r->eta, cur.dgamma1, cur.dgamma2 + r->dgamma2, AnandGu::cap_cone_split};
     }
   }
+  return std::nullopt;
+}
+
+
+}  // namespace
+
+AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
+  const auto mod = elastic_moduli(p_, eta_n);
+  // The last step's set first (loading paths keep their set for many steps): any admissible set
+  // is a solution, so the order only saves work; then the fixed order. A point that needed the
+  // split last step (below) tries the cap alone and then the split: at the cone-cap corner the
+  // joint sets keep failing there, and trying all seven each step cost most of the plate-impact run.
+  if (hint == apex)  // a point at the tension cut-off tends to stay there
+    if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
+  if (hint == cap_cone_split) {
+    if (auto r = try_set(p_, mod, trial, mu_n, eta_n, candidates()[1], Scope::all)) return *r;
+    if (auto r = split_return(p_, mod, trial, mu_n, eta_n)) return *r;
+  }
+  for (const auto& cand : candidates())
+    if (cand.active == hint)
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+  for (const auto& cand : candidates())
+    if (cand.active != hint)
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+  if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
+  if (auto r = split_return(p_, mod, trial, mu_n, eta_n)) return *r;
   std::ostringstream m;
   m.precision(17);
   m << "Anand-Gu return mapping found no admissible active set for trial principal stresses (" << trial[0] << ", "
     << trial[1] << ", " << trial[2] << ") Pa, mu = " << mu_n << ", eta = " << eta_n;
   throw NumericalError(m.str());
 }
+
 
 AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
   State s = s0;
@@ -348,10 +385,13 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   const Eigen::Matrix3d V = es.eigenvectors().rowwise().reverse();
   const auto c = cohesion(p_, s0.eta);
   const double S = stress_scale(p_, ts);
-  const double f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1;
+  // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
+  // cheap tests first: the distortion needs an inner Newton solve).
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
-  const bool trial_mean_ok = (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c);
-  if (f1 <= 1e-9 * S && (!std::isfinite(f2) || f2 <= 1e-9 * S) && trial_mean_ok) {
+  const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
+                             (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
+                             distortion(p_, ts, s0.mu, c, Corner::none).phi1 <= 1e-9 * S;
+  if (elastic_trial) {
     s.stress = trial;
     s.active = elastic;
   } else {

@@ -167,7 +167,7 @@ TEST_CASE("Duvaut-Lions: T_R -> inf is elastic, T_R = 0 rate independent, held s
   for (int k = 0; k < 500; ++k) {
     Eigen::SelfAdjointEigenSolver<Mat3> es(st.stress);
     const std::array<double, 3> ps{es.eigenvalues()[2], es.eigenvalues()[1], es.eigenvalues()[0]};
-    const auto ret = law.return_map(ps, st.mu, st.eta);
+    const auto ret = law.return_map(ps, st.mu, st.eta, static_cast<int>(st.active));  // as update() calls it
     const Mat3 V = es.eigenvectors().rowwise().reverse();
     const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
     const auto next = law.update(st, Mat3::Zero(), Mat3::Zero(), dt);
