@@ -1,8 +1,10 @@
-// gransph: the command-line program. Subcommands: run, check, point, render.
+// gransph: the command-line program. Subcommands: run, check, point, render, profile.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <cstdio>
+#include <cmath>
+#include <iomanip>
 #include <filesystem>
 #include <sstream>
 #include <iostream>
@@ -10,6 +12,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/io/render.hpp"
+#include "gransph/io/vtk_writer.hpp"
 #include "gransph/particles/geometry.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
@@ -37,6 +40,28 @@ struct RenderArgs {
   int component = -1, width = 1000;
   std::vector<double> range;
 };
+
+/// A field along one axis for every frame of a run: CSV rows time,position,value (particles
+/// without the field, NaN in the frame, are left out), e.g. eta through a layer against time.
+int profile(const std::string& run_dir, const std::string& field, int axis, const std::string& out_path) {
+  const auto series = io::read_series(run_dir);
+  if (series.empty()) throw InputError("profile: the series in " + run_dir + " lists no frame");
+  std::ostringstream csv;
+  csv << "time,position,value\n" << std::setprecision(10);
+  long rows = 0;
+  for (const auto& [t, path] : series) {
+    const auto pts = io::read_frame_field(path, field);
+    for (std::size_t i = 0; i < pts.x.size(); ++i) {
+      if (!std::isfinite(pts.value[i])) continue;
+      csv << t << ',' << pts.x[i][axis] << ',' << pts.value[i] << '\n';
+      ++rows;
+    }
+  }
+  const std::string out = out_path.empty() ? (std::filesystem::path(run_dir) / (field + "_profile.csv")).string() : out_path;
+  io::write_atomically(out, csv.str());
+  std::printf("%s: %ld rows from %zu frames\n", out.c_str(), rows, series.size());
+  return 0;
+}
 
 int render(const RenderArgs& a) {
   namespace fs = std::filesystem;
@@ -120,10 +145,19 @@ int main(int argc, char** argv) {
   ren->add_option("--width", ra.width, "Image width in pixels")->check(CLI::Range(200, 8000));
   ren->add_option("--range", ra.range, "Colour range MIN,MAX (default: the frame's)")->delimiter(',');
 
+  std::string prof_dir, prof_field = "eta", prof_out;
+  int prof_axis = 1;
+  auto* prof = app.add_subcommand("profile", "Write a field along one axis for every frame (CSV: time,position,value)");
+  prof->add_option("run_dir", prof_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  prof->add_option("--field", prof_field, "Scalar point array (default: eta)");
+  prof->add_option("--axis", prof_axis, "0 = x, 1 = y (default)")->check(CLI::Range(0, 1));
+  prof->add_option("--out", prof_out, "CSV file (default: RUN_DIR/<field>_profile.csv)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
+    if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
     if (pnt->parsed()) {
       const auto pc = io::read_point_case(case_path, sets);
       const std::string csv = point_out.empty() ? pc.name + ".csv" : point_out;

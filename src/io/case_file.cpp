@@ -36,6 +36,7 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   if (s.h_over_dx < 1.0 || s.h_over_dx > 3.0) t.fail("h_over_dx", "must be in [1, 3]");
   skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
   s.correct_gradient = t.boolean("correct_velocity_gradient", true);
+  s.corrected_continuity = t.choice("continuity", {"standard", "corrected"}, "standard") == "corrected";
   s.xsph_epsilon = t.non_negative("xsph", 0.0);
   if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
   if (auto v = t.optional_table("viscosity")) {
@@ -110,9 +111,16 @@ materials::Material read_material(TableReader t, const std::string& case_path) {
   const std::string name = t.string("name");
   if (t.has("file")) {
     const auto path = (std::filesystem::path(case_path).parent_path() / t.string("file")).string();
-    t.finish();
     if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
-    const toml::value root = parse_file(path);
+    toml::value root = parse_file(path);
+    // Keys given beside `file` replace the file's values (parameter studies, --set); each must
+    // be a key of the file.
+    for (const auto& [key, value] : t.value().as_table()) {
+      if (key == "name" || key == "file") continue;
+      if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
+      root.as_table()[key] = t.raw(key);
+    }
+    t.finish();
     TableReader m(root, "");
     const std::string model = m.choice("model", kModels);
     materials::Material mat{name, read_law(m, model)};
