@@ -29,12 +29,17 @@ Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_i
   return component(f.normal, f.longitudinal_impedance) * f.normal + component(f.tangent, f.shear_impedance) * f.tangent;
 }
 
-std::vector<Index> face_particles(const particles::ParticleSet& p, const particles::Body& body, const Vec& normal) {
+FaceRows face_particles(const particles::ParticleSet& p, const particles::Body& body, const Vec& normal) {
   double top = -std::numeric_limits<double>::infinity();
   for (Index i = body.begin; i < body.end; ++i) top = std::max(top, p.x[i].dot(normal));
-  std::vector<Index> out;
-  for (Index i = body.begin; i < body.end; ++i)
-    if (p.x[i].dot(normal) > top - 0.5 * body.dx) out.push_back(i);
+  FaceRows out;
+  double next = -std::numeric_limits<double>::infinity();  // the nearest row inward
+  for (Index i = body.begin; i < body.end; ++i) {
+    const double d = p.x[i].dot(normal);
+    if (d > top - 0.5 * body.dx) out.ids.push_back(i);
+    else next = std::max(next, d);
+  }
+  out.row_spacing = std::isfinite(next) ? top - next : body.dx;
   return out;
 }
 

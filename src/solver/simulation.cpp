@@ -59,14 +59,15 @@ void Simulation::build_faces() {
     const auto& f = case_.impedance_faces[k];
     const auto& b = p_.bodies[static_cast<std::size_t>(f.body)];
     FaceSet fs;
-    fs.ids = boundary::face_particles(p_, b, f.normal);
+    const auto rows = boundary::face_particles(p_, b, f.normal);
+    fs.ids = rows.ids;
     for (const Index i : fs.ids) {
       if (face_of_[i] >= 0)
         throw InputError(case_.path + ": impedance faces '" + case_.impedance_faces[static_cast<std::size_t>(face_of_[i])].name +
                          "' and '" + f.name + "' share particle " + std::to_string(i) + " of body '" + b.name + "'");
       face_of_[i] = static_cast<int>(k);
-      // The particle's share of the face: its volume over the spacing normal to the face.
-      fs.area.push_back(p_.m[i] / p_.rho[i] / b.dx);
+      // The particle's share of the face: its volume over the row spacing normal to the face.
+      fs.area.push_back(p_.m[i] / p_.rho[i] / rows.row_spacing);
       fs.force.push_back(fs.area.back() * boundary::face_traction(f, p_.v[i], t_));
       p_.a[i] += fs.force.back() / p_.m[i];
     }

@@ -55,7 +55,7 @@ TEST_CASE("plate_elastic_limit") {
 
 TEST_CASE("plate_granular_ss9402") {
   // SS-9402 with the Al2O3 powder at 30 particles through the layer (a quarter of the default's
-  // particles, for time): the normal stress rises slowly while the powder compacts (Fig. 3) and
+  // particles, for time; the anvil layers 3 rows of 4 um): the normal stress rises slowly while the powder compacts (Fig. 3) and
   // plateaus at the anvils' value (1/2)(rho c_l) V0 cos(22 deg) = 3.06 GPa within 3% (the
   // compacted thin layer transmits the full stress once its reverberations settle); the shear
   // stress, arriving at 0.7 us, levels off below the no-slip bound 0.675 GPa (the powder sets
@@ -63,8 +63,9 @@ TEST_CASE("plate_granular_ss9402") {
   const io::Case c = io::read_case(plate_case("ss9402.toml"),
                                    {"bodies.powder.dx=4e-6", "bodies.rear_anvil.dx=4e-6", "bodies.front_anvil.dx=4e-6",
                                     "bodies.powder.geometry.upper=[16e-6, 120e-6]",
+                                    "bodies.rear_anvil.geometry.lower=[0.0, -12e-6]",
                                     "bodies.rear_anvil.geometry.upper=[16e-6, 0.0]",
-                                    "bodies.front_anvil.geometry.upper=[16e-6, 130e-6]", "periodic.0.upper=16e-6"});
+                                    "bodies.front_anvil.geometry.upper=[16e-6, 132e-6]", "periodic.0.upper=16e-6"});
   solver::Simulation sim(c);
   const double E0 = sim.energies().total();
   double sn_early = 0, sn_late = 0, ss_min = 1e300, ss_max = 0, worst = 0;

@@ -46,8 +46,14 @@ Vec face_traction(const ImpedanceFace& f, const Vec& v, double t);
 Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_int, double area, double mass,
                        double dt, double t);
 
-/// The particles of `body` on the face: within half a spacing of its extreme along `normal`.
-std::vector<Index> face_particles(const particles::ParticleSet& p, const particles::Body& body, const Vec& normal);
+/// The particles of `body` on the face (within half a spacing of its extreme along `normal`) and
+/// the spacing of the rows along `normal` there (the distance to the next row inward; the body's
+/// dx for a one-row body). A face particle's share of the face is its volume over that spacing.
+struct FaceRows {
+  std::vector<Index> ids;
+  double row_spacing = 0;
+};
+FaceRows face_particles(const particles::ParticleSet& p, const particles::Body& body, const Vec& normal);
 
 /// eq. 32: the particle velocity a flyer (impedances Z_lf, Z_sf, speed V0 at skew angle g)
 /// gives the anvil (Z_la, Z_sa) it strikes: {u_n magnitude, u_t}; the wave carries them to the face.
