@@ -254,7 +254,7 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     for (int c = 0; c < n; ++c) {
       if (c >= 3 && c < 3 + k) continue;
       Vector y = x;
-      const double h = 1e-8 * std::max(std::abs(x[c]), c >= 3 && c < 3 + k ? 1e-3 : 1.0);
+      const double h = 1e-8 * std::max(std::abs(x[c]), 1.0);
       y[c] += h;
       J.col(c) = (residual(y) - r) / h;
     }
@@ -342,7 +342,6 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   }
   return std::nullopt;
 }
-
 
 }  // namespace
 

@@ -109,9 +109,9 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     probes.emplace_back(dir / "probes" / (f.name + ".csv"));
     probes.back() << "time,normal_stress,shear_stress,normal_velocity,shear_velocity\n" << std::setprecision(10);
   }
-  auto write_probes = [&](bool final) {
+  auto write_probes = [&]() {
     for (std::size_t k = 0; k < faces.size(); ++k) {
-      if (!final && sim.time() < next_probe[k] * (1.0 - 1e-12)) continue;
+      if (sim.time() < next_probe[k] * (1.0 - 1e-12)) continue;
       const auto r = sim.face_reading(k);
       probes[k] << sim.time() << ',' << r.normal_stress << ',' << r.shear_stress << ',' << r.normal_velocity << ','
                 << r.shear_velocity << '\n';
@@ -132,7 +132,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   };
 
   write_history(0.0);
-  write_probes(false);
+  write_probes();
   write_frame();
   double next_frame = out.vtk_interval > 0 ? out.vtk_interval : c.simulation.end_time;
   double next_hist = out.history_interval;
@@ -145,7 +145,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
          (c.simulation.max_steps < 0 || sim.steps() < c.simulation.max_steps)) {
     dt = sim.step();
     last_frame_written = false;
-    write_probes(false);
+    write_probes();
     if (sim.time() >= next_hist * (1.0 - 1e-12)) {
       write_history(dt);
       next_hist += out.history_interval;

@@ -59,8 +59,8 @@ void Simulation::build_faces() {
     const auto& f = case_.impedance_faces[k];
     const auto& b = p_.bodies[static_cast<std::size_t>(f.body)];
     FaceSet fs;
-    const auto rows = boundary::face_particles(p_, b, f.normal);
-    fs.ids = rows.ids;
+    auto rows = boundary::face_particles(p_, b, f.normal);
+    fs.ids = std::move(rows.ids);
     for (const Index i : fs.ids) {
       if (face_of_[i] >= 0)
         throw InputError(case_.path + ": impedance faces '" + case_.impedance_faces[static_cast<std::size_t>(face_of_[i])].name +
