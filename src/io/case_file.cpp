@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <initializer_list>
-#include <map>
 #include <cmath>
 #include <numbers>
 
@@ -36,7 +35,6 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   if (s.h_over_dx < 1.0 || s.h_over_dx > 3.0) t.fail("h_over_dx", "must be in [1, 3]");
   skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
   s.correct_gradient = t.boolean("correct_velocity_gradient", true);
-  s.corrected_continuity = t.choice("continuity", {"standard", "corrected"}, "standard") == "corrected";
   s.xsph_epsilon = t.non_negative("xsph", 0.0);
   if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
   if (auto v = t.optional_table("viscosity")) {
@@ -107,6 +105,28 @@ const std::vector<std::string> kModels = {"elastic", "zerilli_armstrong", "anand
 
 /// A [[materials]] entry: name, and either the model and its parameters inline or
 /// `file = "path"` (relative to the case file) holding them.
+/// The index of the entry named `name` in a list of named entries, or -1.
+template <class T>
+int index_by_name(const std::vector<T>& list, const std::string& name) {
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (list[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+/// Every table of the array `key`, read by `read`; two entries of one name are an error naming
+/// the second's line (`what` says what they are).
+template <class Read>
+auto read_named(TableReader& top, const std::string& key, const std::string& what, Read&& read) {
+  std::vector<std::decay_t<decltype(read(std::declval<TableReader>()))>> out;
+  for (auto& t : top.array_of_tables(key)) {
+    const auto& raw = t.value();
+    out.push_back(read(std::move(t)));
+    if (index_by_name(out, out.back().name) != static_cast<int>(out.size()) - 1)
+      throw InputError(where(raw) + ": " + what + " \"" + out.back().name + "\" defined twice");
+  }
+  return out;
+}
+
 materials::Material read_material(TableReader t, const std::string& case_path) {
   const std::string name = t.string("name");
   if (t.has("file")) {
@@ -174,8 +194,7 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) 
   BodySpec b;
   b.name = t.string("name");
   b.material = t.string("material");
-  for (std::size_t k = 0; k < mats.size(); ++k)
-    if (mats[k].name == b.material) b.material_index = static_cast<int>(k);
+  b.material_index = index_by_name(mats, b.material);
   if (b.material_index < 0) t.fail("material", "no material named \"" + b.material + "\" in [[materials]]");
   b.group = t.string("group", b.name);
   b.shape = read_shape(t.table("geometry"));
@@ -220,8 +239,7 @@ boundary::ImpedanceFace read_impedance_face(TableReader t, const std::vector<Bod
   boundary::ImpedanceFace f;
   f.name = t.string("name");
   const std::string body = t.string("body");
-  for (std::size_t k = 0; k < bodies.size(); ++k)
-    if (bodies[k].name == body) f.body = static_cast<int>(k);
+  f.body = index_by_name(bodies, body);
   if (f.body < 0) t.fail("body", "no body named \"" + body + "\" in [[bodies]]");
   if (bodies[static_cast<std::size_t>(f.body)].motion == Motion::rigid)
     t.fail("body", "the body \"" + body + "\" moves rigidly: an impedance face needs a free body");
@@ -334,30 +352,13 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   c.name = std::filesystem::path(path).stem().string();
   c.simulation = read_simulation(top.table("simulation"));
   c.sph = read_sph(top.table("sph"), c.skin_over_h);
-  std::map<std::string, int> seen;
-  for (auto& m : top.array_of_tables("materials")) {
-    const auto& raw = m.value();
-    c.materials.push_back(read_material(std::move(m), path));
-    if (seen[c.materials.back().name]++)
-      throw InputError(where(raw) + ": material \"" + c.materials.back().name + "\" defined twice");
-  }
+  c.materials = read_named(top, "materials", "material", [&](TableReader t) { return read_material(std::move(t), path); });
   if (c.materials.empty()) top.fail("", "no [[materials]] given");
-  seen.clear();
-  for (auto& b : top.array_of_tables("bodies")) {
-    const auto& raw = b.value();
-    c.bodies.push_back(read_body(std::move(b), c.materials));
-    if (seen[c.bodies.back().name]++)
-      throw InputError(where(raw) + ": body \"" + c.bodies.back().name + "\" defined twice");
-  }
+  c.bodies = read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials); });
   if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
   for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
-  seen.clear();
-  for (auto& f : top.array_of_tables("impedance_faces")) {
-    const auto& raw = f.value();
-    c.impedance_faces.push_back(read_impedance_face(std::move(f), c.bodies));
-    if (seen[c.impedance_faces.back().name]++)
-      throw InputError(where(raw) + ": impedance face \"" + c.impedance_faces.back().name + "\" defined twice");
-  }
+  c.impedance_faces = read_named(top, "impedance_faces", "impedance face",
+                                 [&](TableReader t) { return read_impedance_face(std::move(t), c.bodies); });
   if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);
   top.finish();
   return c;

@@ -123,7 +123,6 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
       if (std::abs(det) > 1e-3 * B.squaredNorm()) L = G * B.inverse();
     }
     out.L[i] = L;
-    if (s.corrected_continuity) out.drho[i] = -p.rho[i] * L.trace();
   });
 }
 

@@ -26,11 +26,6 @@ struct Settings {
   int art_stress_exponent = 4;
   double xsph_epsilon = 0.0;        ///< 0 switches XSPH off
   bool correct_gradient = true;
-  /// Continuity from the corrected gradient, drho/dt = -rho tr L, instead of the standard
-  /// sum -tr G. The same divergence the material laws see: a granular law's relative density
-  /// (eq. 25) and rho/rho_s then agree at free surfaces and faces too, where the standard sum,
-  /// missing neighbours, under-compresses the outer rows.
-  bool corrected_continuity = false;
 };
 
 /// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
