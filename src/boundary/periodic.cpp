@@ -1,6 +1,7 @@
 #include "gransph/boundary/periodic.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace gransph::boundary {
 
@@ -32,6 +33,70 @@ void make_ghosts(particles::ParticleSet& p, const std::vector<Periodic>& faces, 
         // Position now, so that later axes can test it for corner images.
         p.x.back() = t.Q * p.x[src] + t.shift;
       }
+    }
+  }
+  p.refresh_ghosts();
+}
+
+double Sector::angle() const { return 2.0 * std::numbers::pi / copies; }
+
+MatD Sector::rotation(int k) const {
+  const double a = k * angle();
+  MatD R;
+  R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  return R;
+}
+
+int Sector::turns(const Vec& y) const {
+  const Vec d = y - center;
+  double phi = std::atan2(d[1], d[0]) - start;
+  phi -= 2.0 * std::numbers::pi * std::floor(phi / (2.0 * std::numbers::pi));  // [0, 2 pi)
+  const int k = static_cast<int>(std::floor(phi / angle()));
+  return k < 0 ? 0 : (k >= copies ? copies - 1 : k);
+}
+
+double Sector::distance(const Vec& y) const {
+  const Vec d = y - center;
+  if (turns(y) == 0) return 0.0;
+  double best = d.norm();
+  for (const double a : {start, start + angle()}) {
+    const Vec e(std::cos(a), std::sin(a));
+    const double t = d.dot(e);
+    if (t > 0) best = std::min(best, std::abs(d[0] * e[1] - d[1] * e[0]));
+  }
+  return best;
+}
+
+void wrap_sector(particles::ParticleSet& p, const Sector& s, const std::vector<std::vector<Vec>*>& more) {
+  if (s.copies == 1) return;
+  for (Index i = 0; i < p.n_real; ++i) {
+    const int k = s.turns(p.x[i]);
+    if (k == 0) continue;
+    const MatD R = s.rotation(-k);
+    p.x[i] = s.center + R * (p.x[i] - s.center);
+    p.v[i] = R * p.v[i];
+    p.a[i] = R * p.a[i];
+    const Mat3 R3 = embed_rotation(R);
+    p.stress[i] = R3 * p.stress[i] * R3.transpose();
+    for (auto* arr : more) (*arr)[static_cast<std::size_t>(i)] = R * (*arr)[static_cast<std::size_t>(i)];
+  }
+}
+
+void make_sector_ghosts(particles::ParticleSet& p, const Sector& s, double band) {
+  p.clear_ghosts();
+  if (s.copies == 1) return;
+  std::vector<MatD> R(static_cast<std::size_t>(s.copies));
+  for (int k = 0; k < s.copies; ++k) R[static_cast<std::size_t>(k)] = s.rotation(k);
+  const Index n = p.n_real;
+  for (Index i = 0; i < n; ++i) {
+    const Vec d = p.x[i] - s.center;
+    for (int k = 1; k < s.copies; ++k) {
+      const MatD& Q = R[static_cast<std::size_t>(k)];
+      if (s.distance(s.center + Q * d) >= band) continue;
+      particles::GhostTransform t;
+      t.Q = Q;
+      t.shift = s.center - Q * s.center;
+      p.add_ghost(i, t);
     }
   }
   p.refresh_ghosts();

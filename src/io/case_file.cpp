@@ -170,7 +170,11 @@ particles::Shape read_shape(TableReader g) {
     if (shape == "annulus") {
       out = particles::Annulus{c, ri, ro};
     } else {
-      const double t0 = g.number("start_angle"), t1 = g.number("end_angle");
+      // Angles in rad (start_angle, end_angle) or in degrees (start_angle_deg, end_angle_deg).
+      const bool deg = g.has("start_angle_deg") || g.has("end_angle_deg");
+      const double f = deg ? std::numbers::pi / 180.0 : 1.0;
+      const double t0 = f * g.number(deg ? "start_angle_deg" : "start_angle");
+      const double t1 = f * g.number(deg ? "end_angle_deg" : "end_angle");
       if (!(t1 > t0) || t1 - t0 > 2 * std::numbers::pi + 1e-12)
         g.fail("end_angle", "must exceed start_angle by at most 2 pi (rad)");
       out = particles::AnnularSector{c, ri, ro, t0, t1};
@@ -227,6 +231,47 @@ boundary::Periodic read_periodic(TableReader t) {
   if (!(p.upper > p.lower)) t.fail("upper", "must exceed 'lower'");
   t.finish();
   return p;
+}
+
+boundary::Sector read_sector(TableReader t) {
+  boundary::Sector s;
+  s.center = t.vec("center", Vec::Zero());
+  s.start = t.number("start_angle_deg", 0.0) * std::numbers::pi / 180.0;
+  const double a = t.positive("angle_deg");
+  const double copies = 360.0 / a;
+  if (a > 180.0 || std::abs(copies - std::round(copies)) > 1e-9 * copies)
+    t.fail("angle_deg", "must divide 360 deg a whole number (>= 2) of times");
+  s.copies = static_cast<int>(std::round(copies));
+  t.finish();
+  return s;
+}
+
+contact::PressureLoad read_pressure_load(TableReader t, const std::vector<BodySpec>& bodies) {
+  contact::PressureLoad l;
+  l.name = t.string("name");
+  const std::string body = t.string("body");
+  l.body = index_by_name(bodies, body);
+  if (l.body < 0) t.fail("body", "no body named \"" + body + "\" in [[bodies]]");
+  if (bodies[static_cast<std::size_t>(l.body)].motion == Motion::rigid)
+    t.fail("body", "the body \"" + body + "\" moves rigidly: a pressure load needs a free body");
+  l.away_from = t.vec("normal_away_from");
+  l.time = t.numbers("time");
+  l.pressure = t.numbers("pressure");
+  if (l.time.empty()) t.fail("time", "needs at least one point");
+  if (l.time.size() != l.pressure.size())
+    t.fail("pressure", "needs as many values as 'time' (" + std::to_string(l.time.size()) + ")");
+  for (std::size_t k = 1; k < l.time.size(); ++k)
+    if (!(l.time[k] > l.time[k - 1])) t.fail("time", "must increase strictly (entry " + std::to_string(k) + ")");
+  t.finish();
+  return l;
+}
+
+contact::Settings read_contact(TableReader t) {
+  contact::Settings s;
+  s.enabled = true;
+  s.friction = t.non_negative("friction", 0.0);
+  t.finish();
+  return s;
 }
 
 Vec unit_vec(TableReader& t, const std::string& key) {
@@ -357,6 +402,15 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   c.bodies = read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials); });
   if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
   for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
+  if (auto s = top.optional_table("periodic_sector")) {
+    if (!c.periodic.empty()) top.fail("periodic_sector", "cannot be combined with [[periodic]]");
+    c.sector = read_sector(*s);
+    for (const auto& b : c.bodies)
+      if (b.motion == Motion::rigid) top.fail("periodic_sector", "body \"" + b.name + "\" moves rigidly: not in a sector");
+  }
+  c.pressure_loads = read_named(top, "pressure_loads", "pressure load",
+                                [&](TableReader t) { return read_pressure_load(std::move(t), c.bodies); });
+  if (auto k = top.optional_table("contact")) c.contact = read_contact(*k);
   c.impedance_faces = read_named(top, "impedance_faces", "impedance face",
                                  [&](TableReader t) { return read_impedance_face(std::move(t), c.bodies); });
   if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);

@@ -30,12 +30,18 @@ struct PairCollector {
   Index i;
   double worst_sq;
   std::vector<std::int32_t>& out;
+  std::vector<std::int32_t>& contact;
   void init() {}
   std::size_t size() const { return out.size(); }
   bool full() const { return true; }
   double worstDist() const { return worst_sq; }
   bool addPoint(double dist_sq, std::uint32_t j) {
-    if (static_cast<Index>(j) == i || p.group[j] != p.group[i]) return true;
+    if (static_cast<Index>(j) == i) return true;
+    if (p.group[j] != p.group[i]) {
+      const double cut = r.contact_radius + r.skin;
+      if (r.contact_radius > 0 && dist_sq < cut * cut) contact.push_back(static_cast<std::int32_t>(j));
+      return true;
+    }
     const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
     if (dist_sq < cut * cut) out.push_back(static_cast<std::int32_t>(j));
     return true;
@@ -72,33 +78,51 @@ void index_pairs(NeighborList& nl) {
   });
 }
 
+/// Compressed rows from per-thread buffers: thread t's buffer holds the rows of its block in
+/// order, and counts[i + 1] the length of row i.
+void compress(Index n, const std::vector<std::vector<std::int32_t>>& buffers, std::vector<Index>& offsets,
+              std::vector<std::int32_t>& index) {
+  for (Index i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  index.resize(static_cast<std::size_t>(offsets[n]));
+#pragma omp parallel num_threads(static_cast<int>(buffers.size()))
+  {
+    const auto [b, e] = thread_block(n);
+    (void)e;
+    const auto& src = buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    std::copy(src.begin(), src.end(), index.begin() + offsets[b]);
+  }
+}
+
+/// collect(i, row, contact_row) appends row i's neighbours and contact candidates.
 template <class Collect>
-void assemble(Index n, Collect&& collect, NeighborList& nl) {
-  nl.offsets.resize(static_cast<std::size_t>(n) + 1);
-  nl.offsets[0] = 0;
+void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
+  nl.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  if (with_contact) nl.contact_offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  else nl.contact_offsets.clear();
   const int nt = omp_get_max_threads();
   nl.build_buffers.resize(static_cast<std::size_t>(nt));
+  nl.contact_buffers.resize(static_cast<std::size_t>(nt));
 #pragma omp parallel num_threads(nt)
   {
     const auto [b, e] = thread_block(n);
     auto& out = nl.build_buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    auto& con = nl.contact_buffers[static_cast<std::size_t>(omp_get_thread_num())];
     out.clear();
+    con.clear();
     for (Index i = b; i < e; ++i) {
-      const std::size_t start = out.size();
-      collect(i, out);
+      const std::size_t start = out.size(), cstart = con.size();
+      collect(i, out, con);
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
       nl.offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(out.size() - start);
+      if (with_contact) {
+        std::sort(con.begin() + static_cast<std::ptrdiff_t>(cstart), con.end());
+        nl.contact_offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(con.size() - cstart);
+      }
     }
   }
-  for (Index i = 0; i < n; ++i) nl.offsets[i + 1] += nl.offsets[i];
-  nl.index.resize(static_cast<std::size_t>(nl.offsets[n]));
-#pragma omp parallel num_threads(nt)
-  {
-    const auto [b, e] = thread_block(n);
-    (void)e;
-    const auto& src = nl.build_buffers[static_cast<std::size_t>(omp_get_thread_num())];
-    std::copy(src.begin(), src.end(), nl.index.begin() + nl.offsets[b]);
-  }
+  compress(n, nl.build_buffers, nl.offsets, nl.index);
+  if (with_contact) compress(n, nl.contact_buffers, nl.contact_offsets, nl.contact_index);
+  else nl.contact_index.clear();
   index_pairs(nl);
 }
 
@@ -106,15 +130,16 @@ void assemble(Index n, Collect&& collect, NeighborList& nl) {
 
 void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, NeighborList& out) {
   const Index n = p.n_real;
-  if (p.size() == 0) return assemble(0, [](Index, auto&) {}, out);
+  const bool with_contact = r.contact_radius > 0;
+  if (p.size() == 0) return assemble(0, with_contact, [](Index, auto&, auto&) {}, out);
   PositionsAdaptor adaptor{p.x.data(), static_cast<std::size_t>(p.size())};
   Tree tree(dim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double h_max = *std::max_element(p.h.begin(), p.h.end());
   assemble(
-      n,
-      [&](Index i, std::vector<std::int32_t>& list) {
-        const double rad = r.support * 0.5 * (p.h[i] + h_max) + r.skin;
-        PairCollector c{p, r, i, rad * rad, list};
+      n, with_contact,
+      [&](Index i, std::vector<std::int32_t>& list, std::vector<std::int32_t>& contact) {
+        const double rad = std::max(r.support * 0.5 * (p.h[i] + h_max), r.contact_radius) + r.skin;
+        PairCollector c{p, r, i, rad * rad, list, contact};
         tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
       },
       out);
@@ -129,10 +154,16 @@ NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r
 NeighborList build_brute_force(const particles::ParticleSet& p, const SearchRadius& r) {
   NeighborList nl;
   assemble(
-      p.n_real,
-      [&](Index i, std::vector<std::int32_t>& out) {
+      p.n_real, r.contact_radius > 0,
+      [&](Index i, std::vector<std::int32_t>& out, std::vector<std::int32_t>& contact) {
         for (Index j = 0; j < p.size(); ++j) {
-          if (j == i || p.group[j] != p.group[i]) continue;
+          if (j == i) continue;
+          if (p.group[j] != p.group[i]) {
+            const double cut = r.contact_radius + r.skin;
+            if (r.contact_radius > 0 && (p.x[j] - p.x[i]).squaredNorm() < cut * cut)
+              contact.push_back(static_cast<std::int32_t>(j));
+            continue;
+          }
           const double cut = r.support * 0.5 * (p.h[i] + p.h[j]) + r.skin;
           if ((p.x[j] - p.x[i]).squaredNorm() < cut * cut) out.push_back(static_cast<std::int32_t>(j));
         }

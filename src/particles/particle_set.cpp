@@ -62,7 +62,7 @@ void ParticleSet::refresh_ghosts() {
     x[g] = t.Q * x[s] + t.shift;
     v[g] = t.Q * v[s];
     a[g] = t.Q * a[s];
-    const Mat3 Q3 = embed(t.Q) + (Mat3() << 0, 0, 0, 0, 0, 0, 0, 0, 1).finished();
+    const Mat3 Q3 = embed_rotation(t.Q);
     stress[g] = Q3 * stress[s] * Q3.transpose();
     m[g] = m[s];
     rho[g] = rho[s];

@@ -9,6 +9,7 @@
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
+#include "gransph/contact/contact.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/core/parallel.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -41,6 +42,7 @@ void parallel_by_law(const particles::ParticleSet& p, const std::vector<material
 }  // namespace
 
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
+  case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
   skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
   rebuild_neighbors();
@@ -50,7 +52,66 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   p_.a = force_.a;
   p_.a.resize(static_cast<std::size_t>(p_.size()), Vec::Zero());
   build_faces();
+  build_loads();
   check_finite();
+}
+
+void Simulation::build_loads() {
+  load_force_.assign(static_cast<std::size_t>(p_.n_real), Vec::Zero());
+  contact_force_.assign(static_cast<std::size_t>(p_.n_real), Vec::Zero());
+  if (!case_.sph.surface_normals) return;
+  sph::kinematics_pass(p_, nl_, case_.sph, kin_);
+  external_forces();  // fills normal_ (the pressure loads are still empty)
+  const auto surface = contact::find_surface(p_, nl_, normal_);
+  for (const auto& l : case_.pressure_loads) {
+    std::vector<Index> ids;
+    for (const Index i : surface)
+      if (p_.body[i] == l.body && normal_[i].dot(p_.x[i] - l.away_from) > 0) ids.push_back(i);
+    if (ids.empty())
+      throw InputError(case_.path + ": pressure load '" + l.name + "': body '" +
+                       p_.bodies[static_cast<std::size_t>(l.body)].name +
+                       "' has no surface particle whose normal points away from normal_away_from");
+    loads_.push_back(std::move(ids));
+  }
+  external_forces();
+  for (Index i = 0; i < p_.n_real; ++i) p_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i];
+}
+
+void Simulation::external_forces() {
+  const Index n = p_.n_real;
+  normal_.resize(static_cast<std::size_t>(p_.size()));
+  for (Index i = 0; i < n; ++i) normal_[i] = kin_.normal[i];
+  for (Index k = 0; k < p_.n_ghost(); ++k)
+    normal_[n + k] = p_.ghost_transform[k].Q * kin_.normal[p_.ghost_source[k]];
+  if (case_.contact.enabled)
+    closest_contact_ = std::min(closest_contact_,
+                                contact::contact_forces(p_, nl_, normal_, modulus_, case_.contact, contact_force_));
+  for (std::size_t k = 0; k < loads_.size(); ++k) {
+    const double pr = case_.pressure_loads[k].at(t_);
+    for (const Index i : loads_[k])
+      load_force_[i] = pr == 0.0 ? Vec::Zero() : Vec(-pr * contact::surface_area_vector(p_, nl_, i, normal_[i]));
+  }
+}
+
+void Simulation::kick_work(double dt, const std::vector<Vec>& v) {
+  // Serial sums: the same in any thread count.
+  const auto& a = p_.a;
+  for (const auto& ids : loads_)
+    for (const Index i : ids) boundary_work_ += 0.5 * dt * load_force_[i].dot(v[i] + 0.25 * dt * a[i]);
+  if (!case_.contact.enabled) return;
+  for (Index i = 0; i < p_.n_real; ++i)
+    if (contact_force_[i][0] != 0.0 || contact_force_[i][1] != 0.0)
+      contact_work_ += 0.5 * dt * contact_force_[i].dot(v[i] + 0.25 * dt * a[i]);
+}
+
+double Simulation::angular_momentum() const {
+  const Vec c = case_.sector.center;
+  double L = 0.0;
+  for (Index i = 0; i < p_.n_real; ++i) {
+    const Vec d = p_.x[i] - c;
+    L += p_.m[i] * (d[0] * p_.v[i][1] - d[1] * p_.v[i][0]);
+  }
+  return L;
 }
 
 void Simulation::build_faces() {
@@ -146,12 +207,24 @@ bool Simulation::needs_rebuild(double dt) const {
 }
 
 void Simulation::rebuild_neighbors() {
-  boundary::wrap(p_, case_.periodic);
   const double h_max = *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real);
   const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; },
                                     case_.sph.kernel);
-  boundary::make_ghosts(p_, case_.periodic, support * h_max + skin_);
-  neighbors::build_kdtree(p_, {support, skin_}, nl_);
+  // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
+  const double contact_radius = case_.contact.enabled ? 1.5 * h_max / case_.sph.h_over_dx : 0.0;
+  const double band = std::max(support * h_max, contact_radius) + skin_;
+  if (case_.sector.copies > 1) {
+    std::vector<std::vector<Vec>*> more;
+    if (force_.xsph.size() == static_cast<std::size_t>(p_.n_real)) more.push_back(&force_.xsph);
+    if (load_force_.size() == static_cast<std::size_t>(p_.n_real)) more.push_back(&load_force_);
+    if (contact_force_.size() == static_cast<std::size_t>(p_.n_real)) more.push_back(&contact_force_);
+    boundary::wrap_sector(p_, case_.sector, more);
+    boundary::make_sector_ghosts(p_, case_.sector, band);
+  } else {
+    boundary::wrap(p_, case_.periodic);
+    boundary::make_ghosts(p_, case_.periodic, band);
+  }
+  neighbors::build_kdtree(p_, {support, skin_, contact_radius}, nl_);
   x_ref_.assign(p_.x.begin(), p_.x.begin() + p_.n_real);
   ++rebuilds_;
   prepare();
@@ -169,10 +242,22 @@ void Simulation::prepare() {
     pre_.A[i] = s * inv_r2;
     pre_.R[i] = eps > 0.0 ? sph::artificial_stress(s, p_.rho[i], eps) : sph::Sym2{};
   });
+  const bool contact = case_.contact.enabled;
+  if (contact) modulus_.resize(static_cast<std::size_t>(n));
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
-    for (Index i = b; i < e; ++i) pre_.c[i] = law.bulk_sound_speed(materials::load_state(law, p_, i), p_.rho[i]);
+    for (Index i = b; i < e; ++i) {
+      const auto st = materials::load_state(law, p_, i);
+      pre_.c[i] = law.bulk_sound_speed(st, p_.rho[i]);
+      if (contact) {
+        const double cl = law.wave_speed(st, p_.rho[i]);
+        modulus_[i] = p_.rho[i] * cl * cl;
+      }
+    }
   });
-  for (Index k = 0; k < p_.n_ghost(); ++k) pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
+  for (Index k = 0; k < p_.n_ghost(); ++k) {
+    pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
+    if (contact) modulus_[p_.n_real + k] = modulus_[p_.ghost_source[k]];
+  }
 }
 
 double Simulation::next_dt() const {
@@ -248,6 +333,7 @@ double Simulation::step() {
       const Index i = fs.ids[j];
       boundary_work_ += 0.5 * dt * fs.force[j].dot(p_.v[i] + 0.25 * dt * p_.a[i]);
     }
+  kick_work(dt, p_.v);  // v^n, a^n
   // Kick to the half step and drift to the mid-step configuration.
   parallel_for(n, [&](Index i) {
     x_old_[i] = p_.x[i];
@@ -273,6 +359,16 @@ double Simulation::step() {
   prepare();
 
   sph::force_pass(p_, nl_, case_.sph, pre_, force_);
+  // Contact and pressure loads at the end-of-step configuration (the time t + dt), explicit in
+  // the closing kick; their work is counted over both half kicks like the faces'.
+  const bool external = case_.sph.surface_normals;
+  if (external) {
+    t_ += dt;
+    external_forces();
+    t_ -= dt;
+    parallel_for(n, [&](Index i) { force_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i]; });
+  }
+  if (external) v_half_.assign(p_.v.begin(), p_.v.begin() + n);  // for the closing kick's work
   // Energy: e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ], the heat of viscosity and
   // artificial stress from the force pass; then the closing kick.
   parallel_for(n, [&](Index i) {
@@ -293,6 +389,10 @@ double Simulation::step() {
       boundary_work_ += 0.5 * dt * fs.force[j].dot(0.5 * (vh + v));
       p_.v[i] = v;
     }
+  }
+  if (external) {
+    // Closing kick: v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}, so its mean velocity is v^{n+1/2} + dt/4 a.
+    kick_work(dt, v_half_);
   }
   t_ += dt;
   ++step_;

@@ -13,6 +13,7 @@ void KinematicRates::resize(Index n) {
   drho.resize(s);
   L.resize(s);
   G.resize(s);
+  normal.resize(s);
 }
 
 void ForceRates::resize(Index n) {
@@ -92,13 +93,15 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
   const double* m = p.m.data();
+  const double* rho = p.rho.data();
   const double* tf = f.data();
   const bool correct = s.correct_gradient;
+  const bool normals = s.surface_normals;
 
   parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
     // G = sum_j m_j (v_j - v_i) (x) g and Bm = sum_j m_j (x_j - x_i) (x) g (symmetric: g || r).
-    double g00 = 0, g01 = 0, g10 = 0, g11 = 0, b00 = 0, b01 = 0, b11 = 0;
+    double g00 = 0, g01 = 0, g10 = 0, g11 = 0, b00 = 0, b01 = 0, b11 = 0, nx = 0, ny = 0;
     for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
       const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
@@ -107,7 +110,13 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
       const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
       g00 -= vx * gx; g01 -= vx * gy; g10 -= vy * gx; g11 -= vy * gy;
       b00 -= rx * gx; b01 -= rx * gy; b11 -= ry * gy;
+      if (normals) {
+        const double inv_rho = 1.0 / rho[j];
+        nx -= gx * inv_rho;
+        ny -= gy * inv_rho;
+      }
     }
+    if (normals) out.normal[i] = Vec(nx, ny);
     MatD G, B;
     G << g00, g01, g10, g11;
     B << b00, b01, b01, b11;

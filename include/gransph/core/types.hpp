@@ -24,4 +24,11 @@ inline Mat3 embed(const MatD& a) {
   return m;
 }
 
+/// Embed an in-plane rotation in 3x3 (the out-of-plane axis is kept: R_zz = 1).
+inline Mat3 embed_rotation(const MatD& q) {
+  Mat3 m = embed(q);
+  m(2, 2) = 1.0;
+  return m;
+}
+
 }  // namespace gransph

@@ -6,6 +6,7 @@
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
+#include "gransph/contact/contact.hpp"
 #include "gransph/materials/material.hpp"
 #include "gransph/materials/point_driver.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -55,7 +56,10 @@ struct Case {
   std::vector<materials::Material> materials;
   std::vector<BodySpec> bodies;
   std::vector<boundary::Periodic> periodic;
+  boundary::Sector sector;        ///< [periodic_sector]; copies = 1: none
   std::vector<boundary::ImpedanceFace> impedance_faces;
+  std::vector<contact::PressureLoad> pressure_loads;
+  contact::Settings contact;      ///< [contact]: between bodies of different SPH groups
   OutputSettings outputs;
 };
 

@@ -3,6 +3,8 @@
 // positions in place, or by brute force (tests). Particle i's neighbours are
 // index[offsets[i] .. offsets[i+1]), sorted ascending, self excluded, same interaction group only.
 // A pair is listed when |x_i - x_j| < support * (h_i + h_j)/2 + skin, which is symmetric in i, j.
+// With a contact radius, pairs of different groups closer than contact_radius + skin go to a
+// second list (contact_offsets, contact_index; same layout, sorted): the contact candidates.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -22,10 +24,17 @@ struct NeighborList {
   std::vector<Index> upper;            ///< first entry of row i with index > i
   std::vector<Index> first_pair;       ///< pair id of entry upper[i]; size n_query + 1
   std::vector<std::int32_t> pair;      ///< pair id of every entry
+  std::vector<Index> contact_offsets;     ///< size n_query + 1 (empty without contact)
+  std::vector<std::int32_t> contact_index;
   /// Per-thread scratch of the builder, kept so that a rebuild reuses its memory.
-  std::vector<std::vector<std::int32_t>> build_buffers;
+  std::vector<std::vector<std::int32_t>> build_buffers, contact_buffers;
   std::span<const std::int32_t> of(Index i) const {
     return {index.data() + offsets[i], static_cast<std::size_t>(offsets[i + 1] - offsets[i])};
+  }
+  std::span<const std::int32_t> contacts_of(Index i) const {
+    if (contact_offsets.empty()) return {};
+    return {contact_index.data() + contact_offsets[i],
+            static_cast<std::size_t>(contact_offsets[i + 1] - contact_offsets[i])};
   }
   Index n_query() const { return offsets.empty() ? 0 : static_cast<Index>(offsets.size()) - 1; }
   Index n_pairs() const { return static_cast<Index>(index.size()); }  ///< entries (ordered pairs)
@@ -36,6 +45,7 @@ struct NeighborList {
 struct SearchRadius {
   double support = 2.0;
   double skin = 0.0;
+  double contact_radius = 0.0;  ///< m; 0: no contact list
 };
 
 /// Lists for the real particles [0, p.n_real) against all particles (reals and ghosts) with the

@@ -14,6 +14,7 @@
 // force and the kick's mean velocity, which is exactly the kinetic energy the kicks give.
 // The energy equation pairs exactly with the momentum sum (same gradient, A_i : G_i), so the
 // total kinetic + internal energy is conserved up to the time-integration error.
+#include <limits>
 #include <vector>
 
 #include "gransph/analysis/energy.hpp"
@@ -45,8 +46,19 @@ class Simulation {
   const sph::KinematicRates& kinematics() const { return kin_; }
 
   analysis::Energies energies() const;
-  /// Work done on the bodies through the impedance faces since the start, J (per unit depth).
+  /// Work done on the bodies through the impedance faces and pressure loads since the start, J
+  /// (per unit depth).
   double boundary_work() const { return boundary_work_; }
+  /// Net work of the contact forces on all bodies since the start, J (minus the energy the
+  /// contact springs hold and friction dissipated).
+  double contact_work() const { return contact_work_; }
+  /// Smallest distance between particles of different groups in contact over the run, in units
+  /// of their mean spacing (infinity if none came within a spacing).
+  double closest_contact() const { return closest_contact_; }
+  /// The particles a pressure load acts on.
+  const std::vector<Index>& load_particles(std::size_t k) const { return loads_[k]; }
+  /// Angular momentum about the sector's axis (the origin without a sector), kg m^2/s per m.
+  double angular_momentum() const;
 
   /// The mean over a face's particles (area-weighted) of the traction on the body and the
   /// velocity, at the current time; in the face frame: normal_stress = -t.n (compression
@@ -69,6 +81,12 @@ class Simulation {
   void set_rigid(double t, bool positions);
   void check_finite() const;
   void build_faces();
+  void build_loads();
+  /// Contact and pressure-load forces at the current configuration into ext_force_.
+  void external_forces();
+  /// Work of the load and contact forces over a half kick that starts at velocity v with the
+  /// acceleration p_.a (mean velocity v + dt/4 a).
+  void kick_work(double dt, const std::vector<Vec>& v);
 
   /// The particles of one impedance face, their face areas (per unit depth, m) and the face
   /// force of the last closing kick, N.
@@ -98,6 +116,14 @@ class Simulation {
   std::vector<FaceSet> faces_;     ///< one per case impedance face
   std::vector<int> face_of_;       ///< per real particle: its face, or -1
   double boundary_work_ = 0.0;
+  std::vector<std::vector<Index>> loads_;  ///< per pressure load: its particles
+  std::vector<Vec> load_force_;     ///< per real particle: pressure-load force, N/m
+  std::vector<Vec> contact_force_;  ///< per real particle: contact force, N/m
+  std::vector<Vec> normal_;         ///< all particles: colour-gradient normal (ghosts rotated)
+  std::vector<double> modulus_;     ///< all particles: rho c_l^2 (contact stiffness)
+  std::vector<Vec> v_half_;         ///< scratch: v^{n+1/2} of the reals
+  double contact_work_ = 0.0;
+  double closest_contact_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace gransph::solver

@@ -26,6 +26,9 @@ struct Settings {
   int art_stress_exponent = 4;
   double xsph_epsilon = 0.0;        ///< 0 switches XSPH off
   bool correct_gradient = true;
+  /// Also compute the colour-gradient surface normals (set by the solver when contact or a
+  /// pressure load needs them; not a case-file key).
+  bool surface_normals = false;
 };
 
 /// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
@@ -39,6 +42,10 @@ struct KinematicRates {
   std::vector<double> drho;   ///< density rate, kg/m^3/s
   std::vector<MatD> L;        ///< velocity gradient dv_a/dx_b, 1/s (corrected)
   std::vector<MatD> G;        ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
+  /// -sum_j (m_j/rho_j) grad_i W over the particle's own group, 1/m: the outward normal of a
+  /// free surface or contact face (its length is about 1/(2h) there and near 0 inside).
+  /// Filled only with Settings::surface_normals.
+  std::vector<Vec> normal;
   std::vector<double> pair_f; ///< scratch: grad_i W = f (x_i - x_j) per unordered pair
   void resize(Index n);
 };

@@ -1,0 +1,75 @@
+#pragma once
+// Contact between SPH groups (bodies that do not share SPH sums), and the pressure load on a
+// free surface. Both act on the particles of a surface whose outward normal is the colour
+// gradient n_i = -sum_j V_j grad_i W of the particle's own group (sph::KinematicRates::normal).
+//
+// Contact (README "Contact"): a pair (a, b) of particles of different groups interacts when b lies
+// within one spacing of a along the contact normal n = (n_a - n_b)/|n_a - n_b| (a's outward
+// normal against b's; the line of centres if both vanish). With the normal gap g = (x_b - x_a).n,
+// the tangential offset s = |(x_b - x_a) - g n| and the mean spacing l = (l_a + l_b)/2,
+//   F_n = k w (l - g),  w = max(0, 1 - s/l),  k = 2 M_a M_b / (M_a + M_b),
+// on b along +n and on a along -n (exactly opposite). M = rho c_l^2 is each material's current
+// P-wave modulus: k is the stiffness per unit depth of the cell of length l between the two
+// rows, half of each material in series, so the contact is as stiff as the material across it
+// and needs no time step of its own. The hat weights w sum to one over a row of spacing l, so a
+// flat face carries the uniform traction k (l - g)/l whatever the rows' offset, and no lateral
+// force from the offset (no numerical friction). Coulomb friction mu F_n opposes the relative
+// tangential velocity (regularised below 1e-3 m/s of sliding); mu = 0 by default. Only pushing
+// forces: bodies separate freely.
+#include <vector>
+
+#include "gransph/core/types.hpp"
+
+namespace gransph::neighbors { struct NeighborList; }
+namespace gransph::particles { struct ParticleSet; }
+
+namespace gransph::contact {
+
+struct Settings {
+  bool enabled = false;
+  double friction = 0.0;  ///< Coulomb coefficient
+};
+
+/// What the contact law needs of one particle.
+struct Side {
+  Vec x, v, n;       ///< position, velocity, outward normal (any length)
+  double spacing;    ///< particle spacing sqrt(m / rho), m
+  double modulus;    ///< P-wave modulus rho c_l^2, Pa
+};
+
+/// Force per unit depth (N/m) on a from b; the force on b is exactly its negative.
+Vec pair_force(const Side& a, const Side& b, double friction);
+
+/// Contact force on every real particle (gather over the contact list; pairs of two reals are
+/// evaluated in index order, so the two forces are exact negatives). `normal` and `modulus` are
+/// sized for all particles, ghosts included. Returns the smallest |x_a - x_b| / l over the pairs
+/// (infinity if there is none).
+double contact_forces(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
+                      const std::vector<Vec>& normal, const std::vector<double>& modulus,
+                      const Settings& s, std::vector<Vec>& force);
+
+/// A pressure history on a body's surface: the surface particles of `body` whose outward normal
+/// points away from `away_from`, loaded by p(t) (Pa, compression positive; linear between the
+/// table's points, its first value before them and its last after them).
+struct PressureLoad {
+  std::string name;
+  int body = -1;
+  Vec away_from = Vec::Zero();
+  std::vector<double> time, pressure;
+  double at(double t) const;
+};
+
+/// Mark the outermost particles of each body as free-surface particles (particles::kSurface): a
+/// particle whose colour-gradient normal n satisfies |n| h > 0.2 and that has no neighbour of its
+/// own group more than half a spacing beyond it along n. Returns the marked real particles.
+std::vector<Index> find_surface(particles::ParticleSet& p, const neighbors::NeighborList& nl,
+                                const std::vector<Vec>& normal);
+
+/// The area vector (m per unit depth, outward) of surface particle i: half the perpendicular of
+/// the chord between its nearest surface neighbours of the same body on either side along the
+/// surface (ghosts included), i.e. the vertex share of the surface polygon through the particles.
+/// A missing side (the end of an open face) uses the particle itself.
+Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i,
+                        const Vec& normal);
+
+}  // namespace gransph::contact
