@@ -1,4 +1,4 @@
-// gransph: the command-line program. Subcommands: run, check, point, render, profile.
+// gransph: the command-line program. Subcommands: run, check, point, render, profile, bands.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
@@ -9,6 +9,7 @@
 #include <sstream>
 #include <iostream>
 
+#include "gransph/analysis/bands.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/io/render.hpp"
@@ -106,6 +107,34 @@ int render(const RenderArgs& a) {
   return 0;
 }
 
+struct BandArgs {
+  std::string run_dir, body, reference, out;
+  int circles = 8;
+  double min_prominence = 0.02;
+};
+
+int bands(const BandArgs& a) {
+  namespace fs = std::filesystem;
+  analysis::BandSettings s;
+  s.circles = a.circles;
+  s.min_prominence = a.min_prominence;
+  const auto rep = analysis::analyse_run(a.run_dir, a.body, s);
+  std::string ref = a.reference;
+  if (ref.empty()) ref = (fs::path(rep.case_file).parent_path() / "tables_6_7.csv").string();
+  if (!fs::exists(ref)) throw InputError("bands: no reference table " + ref + "; give one with --reference");
+  const std::string out = a.out.empty() ? a.run_dir : a.out;
+  analysis::write_band_report(rep, out, ref);
+  std::printf("%s: %zu frames, layer '%s'\n", a.run_dir.c_str(), rep.times.size(), rep.body.c_str());
+  std::printf("  bands (full circle) %.1f, spacing %.3f mm, FWHM %.0f um, 95%% width %.0f um, peak gamma1 %.3f\n",
+              rep.band_count_full_circle, rep.band_spacing_m * 1e3, rep.band_fwhm_m * 1e6, rep.band_width95_m * 1e6,
+              rep.peak_gamma1);
+  std::printf("  global tangential strain %.4f (localized %.4f, homogeneous %.4f)\n", rep.global_tangential_strain,
+              rep.localized_strain, rep.homogeneous_strain);
+  std::printf("  written: bands.json, bands_circles.csv, band_angles.csv, band_history.csv, bands_comparison.{csv,md} in %s\n",
+              out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -153,8 +182,19 @@ int main(int argc, char** argv) {
   prof->add_option("--axis", prof_axis, "0 = x, 1 = y (default)")->check(CLI::Range(0, 1));
   prof->add_option("--out", prof_out, "CSV file (default: RUN_DIR/<field>_profile.csv)");
 
+  BandArgs ba;
+  auto* bnd = app.add_subcommand("bands", "Shear-band statistics of a cylinder-collapse run (bands.json, CSV, comparison table)");
+  bnd->add_option("run_dir", ba.run_dir, "Run directory (setup.toml and the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  bnd->add_option("--body", ba.body, "The granular layer's body (default: the only anand_gu body)");
+  bnd->add_option("--reference", ba.reference, "Tables 6-7 CSV (default: tables_6_7.csv beside the case file)");
+  bnd->add_option("--circles", ba.circles, "Circles through the layer (default 8)")->check(CLI::Range(2, 100));
+  bnd->add_option("--min-prominence", ba.min_prominence, "Smallest band prominence in gamma1 (default 0.02)")
+      ->check(CLI::NonNegativeNumber);
+  bnd->add_option("--out", ba.out, "Output directory (default: the run directory)");
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);

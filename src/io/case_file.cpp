@@ -101,7 +101,7 @@ materials::Law read_law(TableReader& t, const std::string& model) {
   t.fail("model", "unknown model \"" + model + "\"");
 }
 
-const std::vector<std::string> kModels = {"elastic", "zerilli_armstrong", "anand_gu"};
+const std::vector<std::string> kModels(materials::kModelNames.begin(), materials::kModelNames.end());
 
 /// A [[materials]] entry: name, and either the model and its parameters inline or
 /// `file = "path"` (relative to the case file) holding them.
@@ -194,7 +194,7 @@ Mat3 read_stress(TableReader s) {
   return m;
 }
 
-BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) {
+BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, double spacing) {
   BodySpec b;
   b.name = t.string("name");
   b.material = t.string("material");
@@ -204,7 +204,8 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats) 
   b.shape = read_shape(t.table("geometry"));
   b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
                                                                           : particles::Lattice::square;
-  b.dx = t.positive("dx");
+  if (spacing > 0 && !t.has("dx")) b.dx = spacing;
+  else b.dx = t.positive("dx");  // names the key when neither is given
   const auto& mat = mats[static_cast<std::size_t>(b.material_index)];
   b.density = t.positive("density", mat.density());
   // The granular law carries the relative density itself (eq. 25): the body must start at it.
@@ -399,7 +400,9 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   c.sph = read_sph(top.table("sph"), c.skin_over_h);
   c.materials = read_named(top, "materials", "material", [&](TableReader t) { return read_material(std::move(t), path); });
   if (c.materials.empty()) top.fail("", "no [[materials]] given");
-  c.bodies = read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials); });
+  // `spacing` (m): the particle spacing of every body that gives no dx of its own.
+  const double spacing = top.has("spacing") ? top.positive("spacing") : 0.0;
+  c.bodies = read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials, spacing); });
   if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
   for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
   if (auto s = top.optional_table("periodic_sector")) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,25 @@ class Progress {
   clock::time_point start_, last_;
 };
 
+/// setup.toml: what a post-processor (gransph bands) needs to know of the run beyond the frames:
+/// the bodies' names, ids, materials and spacings, and the axis of a rotational periodicity.
+void write_setup(const fs::path& dir, const io::Case& c, const Simulation& sim) {
+  std::ostringstream s;
+  s << std::setprecision(17) << "# written by gransph run: the run's bodies and symmetry (SI units)\n"
+    << "case = \"" << json_escape(c.name) << "\"\n"
+    << "case_file = \"" << json_escape(fs::absolute(c.path).string()) << "\"\n"
+    << "sector_copies = " << c.sector.copies << "   # 1: no rotational periodicity\n"
+    << "axis = [" << c.sector.center[0] << ", " << c.sector.center[1] << "]\n";
+  for (std::size_t k = 0; k < c.bodies.size(); ++k) {
+    const auto& b = c.bodies[k];
+    const auto& pb = sim.particles().bodies[k];
+    s << "\n[[bodies]]\nname = \"" << json_escape(b.name) << "\"\nid = " << k << "\nmaterial = \""
+      << json_escape(b.material) << "\"\nmodel = \"" << c.materials[static_cast<std::size_t>(b.material_index)].model_name()
+      << "\"\ndx = " << b.dx << "\nfirst_particle = " << pb.begin << "\nparticles = " << pb.size() << "\n";
+  }
+  io::write_atomically((dir / "setup.toml").string(), s.str());
+}
+
 }  // namespace
 
 RunSummary run_case(const io::Case& c, const RunOptions& o) {
@@ -86,9 +106,11 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   Simulation sim(c);
   const auto& out = c.outputs;
+  write_setup(dir, c, sim);
 
   std::ofstream hist(dir / "histories.csv");
-  hist << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y\n" << std::setprecision(12);
+  hist << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+          "angular_momentum,closest_contact\n" << std::setprecision(12);
   long history_step = -1;  // the step of the last row written
   auto write_history = [&](double dt) {
     if (sim.steps() == history_step) return;
@@ -96,7 +118,8 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     const auto E = sim.energies();
     hist << sim.time() << ',' << sim.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
          << E.internal << ',' << E.total() << ',' << sim.boundary_work() << ',' << E.momentum[0] << ','
-         << E.momentum[1] << '\n';
+         << E.momentum[1] << ',' << sim.contact_work() << ',' << sim.angular_momentum() << ','
+         << (std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0) << '\n';
     hist.flush();
   };
 
@@ -199,7 +222,9 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     << "  \"frames\": " << s.frames << ",\n"
     << "  \"final_energy_J\": {\"kinetic\": " << E.kinetic << ", \"strain\": " << E.strain
     << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << ", \"boundary_work\": " << sim.boundary_work()
-    << "}\n"
+    << ", \"contact_work\": " << sim.contact_work() << "},\n"
+    << "  \"closest_contact_over_spacing\": " << (std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0)
+    << "\n"
     << "}\n";
   io::write_atomically((dir / "summary.json").string(), j.str());
   return s;

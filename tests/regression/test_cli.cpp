@@ -52,7 +52,8 @@ TEST_CASE("cli_run") {
   std::ifstream hist(out / "histories.csv");
   std::string header;
   std::getline(hist, header);
-  CHECK(header == "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y");
+  CHECK(header == "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+                  "angular_momentum,closest_contact");
   std::ifstream js(out / "summary.json");
   std::stringstream ss;
   ss << js.rdbuf();

@@ -12,6 +12,8 @@
 namespace gransph::materials {
 
 using Law = std::variant<Elastic, ZerilliArmstrong, AnandGu>;
+/// The case-file names of the laws, in the order of Law's alternatives.
+inline constexpr std::array<const char*, 3> kModelNames = {"elastic", "zerilli_armstrong", "anand_gu"};
 
 struct Material {
   std::string name;
@@ -23,6 +25,8 @@ struct Material {
       else return l.params().density;
     }, law);
   }
+  /// The case-file name of the law ("elastic", "zerilli_armstrong", "anand_gu").
+  const char* model_name() const { return kModelNames[law.index()]; }
 };
 
 }  // namespace gransph::materials

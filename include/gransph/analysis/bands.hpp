@@ -1,0 +1,100 @@
+#pragma once
+// Shear-band statistics of a cylinder-collapse run (README "Band analysis"), from the field
+// gamma1 (the distortion mechanism's accumulated plastic shear strain) of the granular layer.
+//
+// In every frame, gamma1 is sampled on circles about the axis through the layer (radial
+// fractions (k + 1/2)/n of its current thickness): a Gaussian average over the particles within
+// one spacing l of the circle, width l/2 in arc length, every l/4. On each circle (periodic over
+// the sector's arc or the full circle) a band is a peak of prominence above
+// max(0.2 (max - min), min_prominence). Per band: its centre, peak, background (the higher of
+// the flanking minima), the FWHM (width at background + (peak - background)/2), the paper's 95%
+// width (between the points where gamma1 = 0.95 peak) and the integral D = int (gamma1 - bg)+ ds
+// along the arc between its flanking minima. Bands on neighbouring circles are matched
+// (nearest centre within half a spacing); their angle to the radial direction is
+// psi = atan(r dtheta/dr), positive for the counter-clockwise set.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gransph/core/types.hpp"
+
+namespace gransph::analysis {
+
+/// One band's crossing of one circle.
+struct BandCrossing {
+  double theta;       ///< polar angle of the centre, rad
+  double peak;        ///< gamma1 at the centre
+  double background;  ///< higher flanking minimum
+  double fwhm;        ///< full width at half maximum above background, m (arc length)
+  double width95;     ///< width between the points at 0.95 peak, m
+  double integral;    ///< int (gamma1 - background)+ ds across the band, m
+  double psi = 0.0;   ///< angle to the radial direction, rad (0 if unmatched)
+  bool matched = false;
+};
+
+struct Circle {
+  double radius;      ///< m (current)
+  double fraction;    ///< radial position in the layer, 0 = inner boundary
+  double g_min, g_max, g_median;
+  std::vector<BandCrossing> bands;
+};
+
+/// The particles of the granular layer in one frame.
+struct LayerFrame {
+  double time;
+  std::vector<Vec> x;
+  std::vector<double> gamma1;
+  std::vector<double> spacing;  ///< sqrt(m / rho), m
+};
+
+struct BandSettings {
+  Vec axis = Vec::Zero();
+  int copies = 1;               ///< rotational copies (1: the full ring is simulated)
+  double sector_start = 0.0;    ///< rad
+  int circles = 8;
+  double min_prominence = 0.02; ///< absolute floor of a band's prominence (gamma1)
+};
+
+/// Sample and detect the bands of one frame.
+std::vector<Circle> analyse_frame(const LayerFrame& f, const BandSettings& s, double r_in, double r_out);
+
+/// Bands on a periodic profile g sampled every ds (arc length) starting at s0 on a circle of
+/// radius r (the pure core of analyse_frame, tested on synthetic profiles).
+std::vector<BandCrossing> find_bands(const std::vector<double>& g, double ds, double s0, double r,
+                                     double min_prominence);
+
+/// Match bands of neighbouring circles and set their angles psi.
+void band_angles(std::vector<Circle>& circles, double period_angle);
+
+/// The whole-run statistics written to bands.json.
+struct BandReport {
+  std::string body;       ///< the layer body's name
+  std::string material;   ///< its material's name (matched against the reference table)
+  std::string case_file;  ///< the case the run came from (setup.toml)
+  int copies = 1;
+  std::vector<double> times;
+  std::vector<std::vector<Circle>> frames;   ///< per frame, per circle
+  std::vector<double> r_in, r_out;           ///< per frame: mean radius of the initial inner/outer rows, m
+  // Final frame, over all circles:
+  double band_count_full_circle = 0;     ///< mean over circles of bands x copies
+  double band_spacing_m = 0;             ///< mean arc spacing between adjacent band centres
+  double band_spacing_std_m = 0;
+  double band_fwhm_m = 0, band_width95_m = 0;
+  double peak_gamma1 = 0;
+  std::optional<double> initiation_time_s, initiation_fraction;  ///< first frame with a band
+  std::optional<double> band_speed_m_per_s;  ///< slope of the outermost band radius - r_in
+  double global_tangential_strain = 0;       ///< r_in(t)/r_in(0) - 1, final
+  double localized_strain = 0;               ///< e_s (README formula), final, inner circle
+  double homogeneous_strain = 0;             ///< e_h = e_t - e_s
+  double total_band_displacement_m = 0;      ///< copies x sum cos(psi) D on the inner circle
+};
+
+/// Read a run directory (setup.toml, the .pvd series and its frames) and analyse every frame.
+/// `body`: the granular body's name (default: the only anand_gu body).
+BandReport analyse_run(const std::string& run_dir, const std::string& body, const BandSettings& s);
+
+/// Write bands.json, bands_circles.csv, band_angles.csv, band_history.csv and the comparison
+/// with the paper's Tables 6-7 (bands_comparison.csv and .md) into `out_dir`.
+void write_band_report(const BandReport& r, const std::string& out_dir, const std::string& reference_csv);
+
+}  // namespace gransph::analysis
