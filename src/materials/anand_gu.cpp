@@ -202,24 +202,40 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
   x[3 + k] = mu_n;
   x[4 + k] = std::log(eta_n);
   bool bad = false;
-  // The flow tensors and h(mu) of the last residual evaluation: the residual is linear in the
-  // multipliers, so their Jacobian columns follow from these without evaluations.
+  // Sets of distortion planes only (the hot path of shear) get the analytic Jacobian from the
+  // planes' derivatives (plane_flow); sets with the cap difference the columns of the stresses,
+  // mu and ln eta. The multipliers' columns are analytic in both: the residual is linear in them.
+  bool planes_only = true;
+  for (const auto& sf : cand.surfaces) planes_only = planes_only && !sf.is_cap;
+  // Of the last residual evaluation: the flow tensors, h(mu), and (planes only) the derivatives.
   std::array<Arr3, 3> flows{};
+  std::array<PlaneFlow, 3> planes{};
   double hardening = 0.0;
   auto residual = [&](const Vector& y) {
     Vector r(n);
     const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
     const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    const double c = cohesion(p_, eta);
     Arr3 flow{0, 0, 0};
     double dg1 = 0, trflow = 0;
     for (int j = 0; j < k; ++j) {
-      const auto e = evaluate(p_, s, cand.surfaces[static_cast<std::size_t>(j)], mu, eta, true);
+      const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
+      SurfaceEval e;
+      if (planes_only) {
+        const PlaneFlow& f = planes[static_cast<std::size_t>(j)] = plane_flow(p_, s[sf.a], s[sf.b], mu, c);
+        e.F = f.phi1;
+        e.M = {0, 0, 0};
+        e.M[sf.a] = f.M_a;
+        e.M[sf.b] = f.M_b;
+      } else {
+        e = evaluate(p_, s, sf, mu, eta, true);
+      }
       flows[j] = e.M;
       if (!std::isfinite(e.F)) bad = true;
       r[3 + j] = std::isfinite(e.F) ? e.F / S : 1.0;
       const double dg = y[3 + j];
       for (int i = 0; i < 3; ++i) flow[static_cast<std::size_t>(i)] += dg * e.M[static_cast<std::size_t>(i)];
-      if (!cand.surfaces[static_cast<std::size_t>(j)].is_cap) dg1 += dg;
+      if (!sf.is_cap) dg1 += dg;
       trflow += dg * (e.M[0] + e.M[1] + e.M[2]);
     }
     const double trf = flow[0] + flow[1] + flow[2];
@@ -230,6 +246,49 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     r[3 + k] = mu - mu_n - dg1 * hardening;                         // eqs. 9-10, implicit
     r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                // eq. 25, implicit
     return r;
+  };
+  // The analytic Jacobian of a planes-only residual at y (its last evaluation).
+  auto plane_jacobian = [&](const Vector& y, Matrix& Jm) {
+    const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    const double dc_dlneta = eta * cohesion_slope(p_, eta);
+    const auto [dh_dmu, dh_deta] = friction_hardening_slopes(p_, mu, eta);
+    Jm.setZero();
+    double dg1 = 0;
+    // dflow/ds_c (3x3) and dflow/dmu, summed over the planes with their multipliers.
+    Eigen::Matrix3d dF = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d dFmu = Eigen::Vector3d::Zero();
+    for (int j = 0; j < k; ++j) {
+      const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
+      const PlaneFlow& f = planes[static_cast<std::size_t>(j)];
+      const double dg = y[3 + j];
+      dg1 += dg;
+      dF(sf.a, sf.a) += dg * f.dMa_da; dF(sf.a, sf.b) += dg * f.dMa_db;
+      dF(sf.b, sf.a) += dg * f.dMb_da; dF(sf.b, sf.b) += dg * f.dMb_db;
+      dFmu[sf.a] += dg * f.dMa_dmu;
+      dFmu[sf.b] += dg * f.dMb_dmu;
+      // yield rows: r = phi1/S
+      Jm(3 + j, sf.a) = f.dphi_da;
+      Jm(3 + j, sf.b) = f.dphi_db;
+      Jm(3 + j, 3 + k) = f.dphi_dmu / S;
+      Jm(3 + j, 4 + k) = -dc_dlneta / S;
+      // multiplier columns
+      const Arr3& M = flows[static_cast<std::size_t>(j)];
+      const double tr = M[0] + M[1] + M[2];
+      for (int i = 0; i < 3; ++i) Jm(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
+      Jm(3 + k, 3 + j) = -hardening;
+      Jm(4 + k, 3 + j) = tr;
+    }
+    const Eigen::RowVector3d trace_ds = dF.colwise().sum();  // d tr(flow)/d s_c
+    for (int i = 0; i < 3; ++i) {
+      for (int c2 = 0; c2 < 3; ++c2)
+        Jm(i, c2) = (i == c2 ? 1.0 : 0.0) + mod.lambda * trace_ds[c2] + 2.0 * mod.G * dF(i, c2);
+      Jm(i, 3 + k) = (mod.lambda * dFmu.sum() + 2.0 * mod.G * dFmu[i]) / S;
+    }
+    Jm(3 + k, 3 + k) = 1.0 - dg1 * dh_dmu;
+    Jm(3 + k, 4 + k) = -dg1 * dh_deta * eta;
+    for (int c2 = 0; c2 < 3; ++c2) Jm(4 + k, c2) = S * trace_ds[c2];
+    Jm(4 + k, 3 + k) = dFmu.sum();
+    Jm(4 + k, 4 + k) = 1.0;
   };
   Vector r = residual(x);
   bool converged = false;
@@ -243,20 +302,24 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     // still far from one after 12 has none near (measured: the failing tries of the plate
     // impact spent ~200 residual evaluations each).
     if (it == 12 && r.lpNorm<Eigen::Infinity>() > 1e-6) break;
-    for (int j = 0; j < k; ++j) {  // analytic: d r / d dgamma_j at x (flows of the evaluation of r)
-      const Arr3& M = flows[static_cast<std::size_t>(j)];
-      const double tr = M[0] + M[1] + M[2];
-      J.col(3 + j).setZero();
-      for (int i = 0; i < 3; ++i) J(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
-      J(3 + k, 3 + j) = cand.surfaces[static_cast<std::size_t>(j)].is_cap ? 0.0 : -hardening;
-      J(4 + k, 3 + j) = tr;
-    }
-    for (int c = 0; c < n; ++c) {
-      if (c >= 3 && c < 3 + k) continue;
-      Vector y = x;
-      const double h = 1e-8 * std::max(std::abs(x[c]), 1.0);
-      y[c] += h;
-      J.col(c) = (residual(y) - r) / h;
+    if (planes_only) {
+      plane_jacobian(x, J);
+    } else {
+      for (int j = 0; j < k; ++j) {  // analytic: d r / d dgamma_j at x (flows of the evaluation of r)
+        const Arr3& M = flows[static_cast<std::size_t>(j)];
+        const double tr = M[0] + M[1] + M[2];
+        J.col(3 + j).setZero();
+        for (int i = 0; i < 3; ++i) J(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
+        J(3 + k, 3 + j) = cand.surfaces[static_cast<std::size_t>(j)].is_cap ? 0.0 : -hardening;
+        J(4 + k, 3 + j) = tr;
+      }
+      for (int c = 0; c < n; ++c) {
+        if (c >= 3 && c < 3 + k) continue;
+        Vector y = x;
+        const double h = 1e-8 * std::max(std::abs(x[c]), 1.0);
+        y[c] += h;
+        J.col(c) = (residual(y) - r) / h;
+      }
     }
     const Vector dx = J.fullPivLu().solve(-r);
     double step = 1.0;

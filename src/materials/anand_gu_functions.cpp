@@ -85,6 +85,21 @@ double friction_hardening(const Params& p, double mu, double eta) {  // eq. 10
 
 double dilatancy(const Params& p, double mu) { return p.h_beta * (mu - p.mu_cv); }  // eq. 14
 
+double cohesion_slope(const Params& p, double eta) {  // d/deta of eq. 8
+  if (eta <= p.eta_m) return 0.0;
+  return p.cohesion_a * (p.cohesion_m * power(eta, p.cohesion_m - 1.0) * (eta - p.eta_m) + power(eta, p.cohesion_m)) /
+         (1.0 - p.eta_m);
+}
+
+std::array<double, 2> friction_hardening_slopes(const Params& p, double mu, double eta) {  // eqs. 10-11
+  const double ms = saturation_friction(p, eta);
+  const double x = 1.0 - mu / ms;
+  // d/dx [|x|^p sgn x] = p |x|^(p-1)
+  const double g = p.h_mu * p.p_exp * std::pow(std::abs(x), p.p_exp - 1.0);
+  const double dms = eta > p.eta_cr ? p.b * p.q * power(eta - p.eta_cr, p.q - 1.0) : 0.0;
+  return {-g / ms, g * mu / (ms * ms) * dms};
+}
+
 double shear_strength(const Params& p, double sigma, double mu, double c) {  // eq. 4
   return c + p.s_star * std::tanh(mu * sigma / p.s_star);
 }
@@ -144,6 +159,44 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
       break;
   }
   return out;
+}
+
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c) {
+  const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none);
+  const double sigma = d.sigma, mt = d.mu_tilde, dd = s_a - s_b;
+  const double t = std::tanh(mu * sigma / p.s_star), sech2 = 1.0 - t * t, x = mu * sigma / p.s_star;
+  const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi, cos3 = cos_phi * cos_phi * cos_phi;
+  // sigma's equation g = sigma + (s_a + s_b)/2 + (d/2) sin(phi(mu~(sigma, mu))) = 0.
+  const double m_s = -2.0 * mu * mu / p.s_star * sech2 * t;  // d mu~/d sigma at fixed mu
+  const double m_mu = sech2 * (1.0 - 2.0 * x * t);            // d mu~/d mu at fixed sigma
+  const double g_s = 1.0 + 0.5 * dd * cos3 * m_s;
+  const double ds_da = -(0.5 + 0.5 * sin_phi) / g_s, ds_db = -(0.5 - 0.5 * sin_phi) / g_s;
+  const double ds_dmu = -0.5 * dd * cos3 * m_mu / g_s;
+  const double dmt_da = m_s * ds_da, dmt_db = m_s * ds_db, dmt_dmu = m_s * ds_dmu + m_mu;
+  PlaneFlow f;
+  f.phi1 = d.phi1;
+  const double a = 0.5 * cos_phi, sn2 = 0.5 * (1.0 + sin_phi), cs2 = 0.5 * (1.0 - sin_phi);
+  f.dphi_da = a + mt * sn2;
+  f.dphi_db = -a + mt * cs2;
+  f.dphi_dmu = -sigma * sech2;
+  // V = P + beta N on (a, b): (a + beta sn2, -a + beta cs2); d/d mu~ of a, sn2, cs2:
+  const double beta = dilatancy(p, mu);
+  const double da = -0.5 * sin_phi * cos_phi * cos_phi, dsn = 0.5 * cos3, dcs = -0.5 * cos3;
+  const double Va = a + beta * sn2, Vb = -a + beta * cs2;
+  const double nrm = std::sqrt(Va * Va + Vb * Vb);
+  f.M_a = Va / nrm;
+  f.M_b = Vb / nrm;
+  const double dVa_dmt = da + beta * dsn, dVb_dmt = -da + beta * dcs;
+  // dM = (dV - M (M . dV)) / |V|
+  auto dM = [&](double dVa, double dVb, double& oa, double& ob) {
+    const double proj = f.M_a * dVa + f.M_b * dVb;
+    oa = (dVa - f.M_a * proj) / nrm;
+    ob = (dVb - f.M_b * proj) / nrm;
+  };
+  dM(dVa_dmt * dmt_da, dVb_dmt * dmt_da, f.dMa_da, f.dMb_da);
+  dM(dVa_dmt * dmt_db, dVb_dmt * dmt_db, f.dMa_db, f.dMb_db);
+  dM(dVa_dmt * dmt_dmu + p.h_beta * sn2, dVb_dmt * dmt_dmu + p.h_beta * cs2, f.dMa_dmu, f.dMb_dmu);
+  return f;
 }
 
 Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended) {

@@ -143,3 +143,49 @@ TEST_CASE("Anand-Gu parameter validation names the parameter") {
   CHECK_THROWS_WITH_AS(validate(p), doctest::Contains("eta_m"), std::invalid_argument);
   CHECK_NOTHROW(validate(Params{}));
 }
+
+TEST_CASE("plane flow derivatives (the return map's analytic Jacobian) against central differences") {
+  // Random planes over compression and tension, mu on both sides of mu_cv (beta of both signs):
+  // every derivative of phi1 and of the flow M = (P + beta N)/|P + beta N| within 1e-6 of its
+  // difference quotient (relative to the quantity's scale).
+  Params p;
+  p.mu_cv = 0.5;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double c = 8e6;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double sb = -3e9 * (0.5 + 0.5 * u(rng)), sa = sb + 1.5e9 * (0.5 + 0.5 * u(rng)) + 1e6;
+    const double mu = 0.5 + 0.3 * u(rng);
+    CAPTURE(sa); CAPTURE(sb); CAPTURE(mu);
+    const auto f = plane_flow(p, sa, sb, mu, c);
+    auto diff = [&](auto&& get, int which) {
+      const double h = which == 2 ? 1e-6 : 1e-6 * std::max(std::abs(sa), std::abs(sb));
+      auto at = [&](double d) {
+        return get(plane_flow(p, sa + (which == 0 ? d : 0), sb + (which == 1 ? d : 0), mu + (which == 2 ? d : 0), c));
+      };
+      return (at(h) - at(-h)) / (2 * h);
+    };
+    auto phi = [](const PlaneFlow& g) { return g.phi1; };
+    auto Ma = [](const PlaneFlow& g) { return g.M_a; };
+    auto Mb = [](const PlaneFlow& g) { return g.M_b; };
+    const double S = std::max(std::abs(sa), std::abs(sb));
+    CHECK(f.dphi_da == doctest::Approx(diff(phi, 0)).epsilon(1e-6));
+    CHECK(f.dphi_db == doctest::Approx(diff(phi, 1)).epsilon(1e-6));
+    CHECK(std::abs(f.dphi_dmu - diff(phi, 2)) < 1e-6 * S);
+    CHECK(std::abs(f.dMa_da - diff(Ma, 0)) * S < 1e-6);
+    CHECK(std::abs(f.dMa_db - diff(Ma, 1)) * S < 1e-6);
+    CHECK(std::abs(f.dMb_da - diff(Mb, 0)) * S < 1e-6);
+    CHECK(std::abs(f.dMb_db - diff(Mb, 1)) * S < 1e-6);
+    CHECK(std::abs(f.dMa_dmu - diff(Ma, 2)) < 1e-6);
+    CHECK(std::abs(f.dMb_dmu - diff(Mb, 2)) < 1e-6);
+  }
+  // The hardening and cohesion slopes.
+  for (const double eta : {0.5, 0.85, 0.97})
+    for (const double mu : {0.3, 0.52, 0.6}) {
+      const double h = 1e-7;
+      const auto sl = friction_hardening_slopes(p, mu, eta);
+      CHECK(sl[0] == doctest::Approx((friction_hardening(p, mu + h, eta) - friction_hardening(p, mu - h, eta)) / (2 * h)).epsilon(1e-5));
+      CHECK(sl[1] == doctest::Approx((friction_hardening(p, mu, eta + h) - friction_hardening(p, mu, eta - h)) / (2 * h)).epsilon(1e-5));
+      CHECK(cohesion_slope(p, eta) == doctest::Approx((cohesion(p, eta + h) - cohesion(p, eta - h)) / (2 * h)).epsilon(1e-6));
+    }
+}

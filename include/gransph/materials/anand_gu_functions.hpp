@@ -49,6 +49,9 @@ double cap_pressure_slope(const Params& p, double eta);        ///< d p_c / d et
 double saturation_friction(const Params& p, double eta);       ///< mu_s(eta), eq. 11
 double friction_hardening(const Params& p, double mu, double eta);  ///< h(mu), eq. 10
 double dilatancy(const Params& p, double mu);                  ///< beta = h_beta (mu - mu_cv), eq. 14
+double cohesion_slope(const Params& p, double eta);            ///< dc/deta, eq. 8, Pa
+/// dh/dmu and dh/deta of eq. 10 (with mu_s(eta) of eq. 11).
+std::array<double, 2> friction_hardening_slopes(const Params& p, double mu, double eta);
 /// s(sigma) = c + s* tanh(mu sigma / s*), eq. 4; sigma the plane's normal stress, compression positive.
 double shear_strength(const Params& p, double sigma, double mu, double c);
 /// p0 = -(s*/mu) atanh(c/s*), eq. 26 as read in MODEL_NOTES (the root of s(sigma) = 0): the mean
@@ -68,6 +71,20 @@ struct Distortion {
 };
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);
 
+/// One distortion plane (a, b), s_a >= s_b, with the non-associated flow of eqs. 12-17 and the
+/// derivatives a return map's Jacobian needs (case (i) forms; the planes of the edge sets use
+/// the same forms on their own pair). With the envelope theorem on eqs. 4-7,
+///   d phi1/d s_a = P_a + mu~ N_a,  d phi1/d s_b = P_b + mu~ N_b,  d phi1/d mu = -sigma sech^2(x),
+///   d phi1/d c = -1 (x = mu sigma/s*),
+/// and the flow M = V/|V|, V = P + beta N, through mu~(sigma(s_a, s_b, mu), mu), with d sigma
+/// from implicit differentiation of sigma's equation (see distortion()).
+struct PlaneFlow {
+  double phi1;
+  double M_a, M_b;            ///< flow components on a and b
+  double dphi_da, dphi_db, dphi_dmu;
+  double dMa_da, dMa_db, dMa_dmu, dMb_da, dMb_db, dMb_dmu;
+};
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c);
 /// The consolidation cap (eq. 22) with p-bar = -tr/3, tau-bar = sqrt(S:S/2): phi2 and its gradient
 /// M2 = d phi2 / d sigma_i in the principal frame (associated flow, eq. 24). The mechanism exists
 /// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0, unless `extended`: then
