@@ -321,7 +321,7 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
         J.col(c) = (residual(y) - r) / h;
       }
     }
-    const Vector dx = J.fullPivLu().solve(-r);
+    const Vector dx = J.partialPivLu().solve(-r);
     double step = 1.0;
     Vector xn = x + dx, rn = residual(xn);
     for (int ls = 0; ls < 8 && rn.lpNorm<Eigen::Infinity>() > r.lpNorm<Eigen::Infinity>(); ++ls) {

@@ -39,6 +39,19 @@ void parallel_by_law(const particles::ParticleSet& p, const std::vector<material
   });
 }
 
+/// The same with a dynamic schedule over chunks of 64 particles (parallel_chunks): for the laws'
+/// updates, whose cost varies from particle to particle.
+template <class F>
+void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  parallel_chunks(p.n_real, 64, [&](Index b, Index e) {
+    for (const auto& body : p.bodies) {
+      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
+      if (lo >= hi) continue;
+      std::visit([&](const auto& law) { f(law, lo, hi); }, mats[static_cast<std::size_t>(body.material)].law);
+    }
+  });
+}
+
 }  // namespace
 
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
@@ -302,7 +315,7 @@ void Simulation::set_rigid(double t, bool positions) {
 
 void Simulation::update_materials(double dt) {
   const auto t0 = std::chrono::steady_clock::now();
-  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+  dynamic_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
       const Mat3 L3 = embed(kin_.L[i]);
       const Mat3 D = 0.5 * (L3 + L3.transpose());

@@ -39,6 +39,17 @@ void parallel_blocks(Index n, F&& f) {
   }
 }
 
+/// f(begin, end) over chunks of [0, n) handed out to the threads as they finish (dynamic
+/// schedule): for work whose cost per item varies a lot, like the material laws (a plastic
+/// granular return costs ten elastic steps). Each item is still processed exactly once, alone,
+/// so the results do not depend on the schedule.
+template <class F>
+void parallel_chunks(Index n, Index chunk, F&& f) {
+  const Index nc = (n + chunk - 1) / chunk;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (Index c = 0; c < nc; ++c) f(c * chunk, std::min(n, (c + 1) * chunk));
+}
+
 /// The largest value of g(i) over [0, n) (-inf when n = 0), in parallel.
 template <class G>
 double parallel_max(Index n, G&& g) {
