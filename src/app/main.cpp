@@ -17,6 +17,7 @@
 #include "gransph/particles/geometry.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
+#include "gransph/solver/simulation.hpp"
 
 using namespace gransph;
 
@@ -26,7 +27,7 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
   const io::Case c = io::read_case(path, sets);
   long n = 0;
   for (const auto& b : c.bodies) {
-    const auto pts = particles::fill(b.shape, b.dx, b.lattice);
+    const auto pts = solver::body_points(c, b);
     std::printf("body %-16s material %-12s dx %.3e m  %zu particles\n", b.name.c_str(), b.material.c_str(), b.dx,
                 pts.size());
     n += static_cast<long>(pts.size());

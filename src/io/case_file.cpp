@@ -240,8 +240,8 @@ boundary::Sector read_sector(TableReader t) {
   s.start = t.number("start_angle_deg", 0.0) * std::numbers::pi / 180.0;
   const double a = t.positive("angle_deg");
   const double copies = 360.0 / a;
-  if (a > 180.0 || std::abs(copies - std::round(copies)) > 1e-9 * copies)
-    t.fail("angle_deg", "must divide 360 deg a whole number (>= 2) of times");
+  if (a > 360.0 || std::abs(copies - std::round(copies)) > 1e-9 * copies)
+    t.fail("angle_deg", "must divide 360 deg a whole number of times (360: the full ring, no periodicity)");
   s.copies = static_cast<int>(std::round(copies));
   t.finish();
   return s;

@@ -1,6 +1,7 @@
 #include "gransph/solver/run.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -39,6 +40,13 @@ void prepare_dir(const fs::path& dir, bool force) {
   if (!f) throw InputError("output directory " + dir.string() + " is not writable");
   f.close();
   fs::remove(probe, ec);
+}
+
+/// The process's peak resident set size (getrusage), bytes.
+long peak_memory_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss * 1024L;  // Linux reports kilobytes
 }
 
 std::string json_escape(const std::string& s) {
@@ -219,6 +227,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     << "  \"material_update_wall_time_s\": " << sim.material_seconds() << ",\n"
     << "  \"particle_steps_per_second\": " << s.particle_steps_per_second << ",\n"
     << "  \"neighbor_rebuilds\": " << s.rebuilds << ",\n"
+    << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n"
     << "  \"frames\": " << s.frames << ",\n"
     << "  \"final_energy_J\": {\"kinetic\": " << E.kinetic << ", \"strain\": " << E.strain
     << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << ", \"boundary_work\": " << sim.boundary_work()

@@ -54,6 +54,21 @@ void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials
 
 }  // namespace
 
+std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::BodySpec& spec) {
+  // In a sector, a body fills only the wedge: an annulus becomes the annular sector (its polar
+  // lattice then conforms to the radial faces); any other shape keeps its points in the wedge.
+  const auto& sector = c.sector;
+  auto shape = spec.shape;
+  if (sector.copies > 1)
+    if (const auto* a = std::get_if<particles::Annulus>(&shape))
+      shape = particles::AnnularSector{a->center, a->inner_radius, a->outer_radius, sector.start,
+                                       sector.start + sector.angle()};
+  auto pts = particles::fill(shape, spec.dx, spec.lattice);
+  if (sector.copies > 1)
+    std::erase_if(pts, [&](const particles::LatticePoint& q) { return sector.turns(q.x) != 0; });
+  return pts;
+}
+
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
@@ -168,7 +183,7 @@ void Simulation::build_particles() {
   int body_id = 0;
   std::vector<std::string> groups;
   for (const auto& spec : case_.bodies) {
-    const auto pts = particles::fill(spec.shape, spec.dx, spec.lattice);
+    const auto pts = body_points(case_, spec);
     if (pts.empty())
       throw InputError(case_.path + ": body '" + spec.name + "': the geometry holds no particle at dx = " +
                        std::to_string(spec.dx) + " m");

@@ -20,10 +20,15 @@
 #include "gransph/analysis/energy.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/neighbors/neighbor_list.hpp"
+#include "gransph/particles/geometry.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/sph/passes.hpp"
 
 namespace gransph::solver {
+
+/// The lattice points of a body of a case: its shape filled at its spacing, within the sector's
+/// wedge when the case has rotational periodicity (an annulus becomes the annular sector).
+std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::BodySpec& spec);
 
 class Simulation {
  public:
