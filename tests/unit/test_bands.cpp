@@ -1,0 +1,61 @@
+// The band detector on synthetic gamma1 profiles with known bands.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gransph/analysis/bands.hpp"
+
+using namespace gransph;
+
+TEST_CASE("find_bands: Gaussian bands on a background, widths and integrals against closed forms") {
+  // Arc of 2 mm (periodic) on a circle of radius 8 mm, sampled every 2 um; three Gaussian bands
+  // of amplitude A and standard deviation w on a background 0.1 (one across the periodic seam).
+  const double r = 8e-3, arc = 2e-3, ds = 2e-6, w = 20e-6, A = 0.3, bg = 0.1;
+  const int n = static_cast<int>(arc / ds);
+  const double centres[3] = {0.3e-3, 1.1e-3, 1.98e-3};
+  std::vector<double> g(static_cast<std::size_t>(n));
+  for (int m = 0; m < n; ++m) {
+    const double s = (m + 0.5) * ds;
+    double v = bg;
+    for (const double c : centres)
+      for (const double shift : {-arc, 0.0, arc}) v += A * std::exp(-std::pow(s - c - shift, 2) / (2 * w * w));
+    g[static_cast<std::size_t>(m)] = v;
+  }
+  const auto bands = analysis::find_bands(g, ds, 0.0, r, 0.02);
+  REQUIRE(bands.size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    CAPTURE(k);
+    const auto& b = bands[k];
+    const double c = std::fmod(b.theta * r, arc);
+    CHECK(std::abs(c - centres[k]) < 0.1 * ds);
+    CHECK(b.peak == doctest::Approx(A + bg).epsilon(1e-3));
+    CHECK(b.background == doctest::Approx(bg).epsilon(1e-3));
+    CHECK(b.fwhm == doctest::Approx(2 * std::sqrt(2 * std::log(2.0)) * w).epsilon(0.01));
+    // The paper's 95% width: where A exp(-x^2/2w^2) + bg = 0.95 (A + bg).
+    const double x95 = w * std::sqrt(2 * std::log(A / (0.95 * (A + bg) - bg)));
+    CHECK(b.width95 == doctest::Approx(2 * x95).epsilon(0.03));
+    CHECK(b.integral == doctest::Approx(A * w * std::sqrt(2 * std::numbers::pi)).epsilon(0.01));
+  }
+  // A flat profile with noise below the prominence floor: no band.
+  std::vector<double> flat(200, 0.2);
+  for (std::size_t m = 0; m < flat.size(); ++m) flat[m] += 0.005 * std::sin(0.37 * static_cast<double>(m));
+  CHECK(analysis::find_bands(flat, ds, 0.0, r, 0.02).empty());
+}
+
+TEST_CASE("band angles: bands shifted by a fixed angle per circle give psi = atan(r dtheta/dr)") {
+  std::vector<analysis::Circle> circles(3);
+  const double dth = 0.002, dr = 0.4e-3;
+  for (int k = 0; k < 3; ++k) {
+    circles[static_cast<std::size_t>(k)].radius = 8e-3 + k * dr;
+    analysis::BandCrossing ccw{}, cw{};
+    ccw.theta = 0.05 + k * dth;   // leaning counter-clockwise outward
+    cw.theta = 0.15 - k * dth;    // the conjugate set
+    circles[static_cast<std::size_t>(k)].bands = {ccw, cw};
+  }
+  analysis::band_angles(circles, 0.2617993877991494);
+  const double rm = 8e-3 + 0.5 * dr;
+  CHECK(circles[0].bands[0].psi == doctest::Approx(std::atan(rm * dth / dr)));
+  CHECK(circles[0].bands[1].psi == doctest::Approx(-std::atan(rm * dth / dr)));
+  CHECK(circles[2].bands[0].matched);
+}
