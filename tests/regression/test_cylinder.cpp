@@ -1,0 +1,170 @@
+// Sector periodicity, pressure loads and contact (cases/verification/pressurised_ring.toml,
+// contact_bars.toml) and a short cylinder collapse (cases/cylinder_collapse/sic.toml), run
+// through the library, against closed forms and conservation laws.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gransph/core/tensor.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/solver/simulation.hpp"
+
+using namespace gransph;
+
+namespace {
+
+std::string source(const std::string& rel) { return std::string(GRANSPH_SOURCE_DIR) + "/" + rel; }
+
+void run_to_end(solver::Simulation& sim) {
+  while (sim.time() < sim.config().simulation.end_time * (1 - 1e-12)) sim.step();
+}
+
+/// Hoop stress of the particles with radius in [lo, hi): mean, mean radius, and the largest
+/// deviation from the mean.
+struct Hoop { double mean, radius, spread; };
+Hoop hoop_stats(const solver::Simulation& sim, double lo, double hi) {
+  const auto& p = sim.particles();
+  std::vector<double> st;
+  double rr = 0;
+  for (Index i = 0; i < p.n_real; ++i) {
+    const double r = p.x[i].norm();
+    if (r < lo || r >= hi) continue;
+    const Vec3 t3(-p.x[i][1] / r, p.x[i][0] / r, 0.0);
+    st.push_back(t3.dot(p.stress[i] * t3));
+    rr += r;
+  }
+  REQUIRE(!st.empty());
+  double m = 0;
+  for (double x : st) m += x;
+  m /= static_cast<double>(st.size());
+  double spread = 0;
+  for (double x : st) spread = std::max(spread, std::abs(x - m));
+  return {m, rr / static_cast<double>(st.size()), spread};
+}
+
+std::pair<double, double> hoop(const solver::Simulation& sim, double lo, double hi) {
+  const auto h = hoop_stats(sim, lo, hi);
+  return {h.mean, h.radius};
+}
+
+double lame_hoop(double p, double ri, double ro, double r) {
+  return -p * ro * ro / (ro * ro - ri * ri) * (1 + ri * ri / (r * r));
+}
+
+}  // namespace
+
+TEST_CASE("sector_pressurised_ring") {
+  // 30 deg sector against the full ring, both at 0.1 mm, at 20 us (the pressure held at 100 MPa
+  // for 10 us after its ramp): the mean hoop stress at the inner row and at mid-wall agree
+  // within 1% and lie within 3% of Lame's; the applied pressure's work equals kinetic + strain
+  // + internal energy within 0.5%.
+  const auto path = source("cases/verification/pressurised_ring.toml");
+  io::Case sector = io::read_case(path, {"spacing=0.1e-3"});
+  io::Case ring = io::read_case(path, {"spacing=0.1e-3", "periodic_sector.angle_deg=360"});
+  solver::Simulation a(sector), b(ring);
+  run_to_end(a);
+  run_to_end(b);
+  for (const auto& [lo, hi] : {std::pair{1.0e-3, 1.1e-3}, std::pair{1.45e-3, 1.55e-3}}) {
+    const auto [sa, ra] = hoop(a, lo, hi);
+    const auto [sb, rb] = hoop(b, lo, hi);
+    const double lame = lame_hoop(1e8, 1e-3, 2e-3, ra);
+    MESSAGE("r = ", ra, " m: hoop stress sector ", sa, " ring ", sb, " Lame ", lame, " Pa");
+    CHECK(sa == doctest::Approx(sb).epsilon(0.01));
+    CHECK(sa == doctest::Approx(lame).epsilon(0.03));
+  }
+  for (const auto* s : {&a, &b}) {
+    const double W = s->boundary_work(), E = s->energies().total();
+    MESSAGE("pressure work ", W, " J/m, energy ", E, " J/m");
+    CHECK(W > 0);
+    CHECK(E == doctest::Approx(W).epsilon(0.005));
+  }
+  CHECK(a.particles().n_real * 12 == doctest::Approx(b.particles().n_real).epsilon(0.05));
+}
+
+TEST_CASE("sector_spinning_ring") {
+  // The ring spinning freely at 1e5 rad/s (200 m/s at the rim) for 10.5 us: it turns 60 deg, so
+  // every particle of the 30 deg sector crosses the radial faces twice. A rigid spin strains
+  // nothing; the only stress is the centrifugal one (rho w^2 ro^2 = 312 MPa is its scale),
+  // suddenly applied, so the ring breathes about its static state. The sector's faces must add
+  // nothing: at mid-wall its hoop stress is nearly as uniform round the circle as the full
+  // ring's (largest deviation from the mean at most 1.5 times the ring's, which is the polar
+  // lattice's own noise, under 5% of the mean), its mean is the ring's
+  // within 6% (the two polar lattices differ, and with them the breathing's phase at 10.5 us),
+  // and the sector keeps its angular momentum within 1e-6 (a spin has no torque).
+  const auto path = source("cases/verification/pressurised_ring.toml");
+  const std::vector<std::string> spin = {"spacing=0.1e-3", "simulation.end_time=1.05e-5",
+                                         "pressure_loads.outside.pressure=[0.0, 0.0]",
+                                         "bodies.ring.angular_velocity=1e5", "bodies.ring.rotation_center=[0.0, 0.0]"};
+  auto ring_set = spin;
+  ring_set.push_back("periodic_sector.angle_deg=360");
+  solver::Simulation a(io::read_case(path, spin)), b(io::read_case(path, ring_set));
+  const double L0 = a.angular_momentum();
+  run_to_end(a);
+  run_to_end(b);
+  const auto ha = hoop_stats(a, 1.45e-3, 1.55e-3), hb = hoop_stats(b, 1.45e-3, 1.55e-3);
+  MESSAGE("mid-wall hoop stress sector ", ha.mean, " (spread ", ha.spread, ") ring ", hb.mean, " (spread ", hb.spread,
+          "); angular momentum drift ", (a.angular_momentum() - L0) / L0);
+  CHECK(hb.spread < 0.05 * std::abs(hb.mean));
+  CHECK(ha.spread < 1.5 * hb.spread);
+  CHECK(ha.mean == doctest::Approx(hb.mean).epsilon(0.06));
+  CHECK(std::abs(ha.mean) < 7800.0 * 1e10 * 4e-6);
+  CHECK(std::abs(a.angular_momentum() - L0) < 1e-6 * std::abs(L0));
+}
+
+TEST_CASE("contact_bars") {
+  // Two steel bars, separate SPH groups, meet at 20 m/s: the stress behind the contact is
+  // rho c_l V/2 (equal impedances) within 5%; momentum is exchanged exactly (the total stays
+  // zero to round-off); no particle comes within half a spacing of the other bar; after 1.2 us
+  // the bars have parted with their velocities reversed (mean within 10%).
+  io::Case c = io::read_case(source("cases/verification/contact_bars.toml"));
+  solver::Simulation sim(c);
+  const auto& p = sim.particles();
+  const double cl = std::sqrt(269.23e9 / 7800.0), expected = -7800.0 * cl * 10.0;
+  double scale = 0;
+  for (Index i = 0; i < p.n_real; ++i) scale += p.m[i] * p.v[i].norm();
+  double worst_momentum = 0, sxx = 0;
+  while (sim.time() < c.simulation.end_time) {
+    sim.step();
+    worst_momentum = std::max(worst_momentum, sim.energies().momentum.norm() / scale);
+    if (sim.time() > 0.25e-6 && sxx == 0) {  // both waves 1.5 mm from the interface
+      int n = 0;
+      for (Index i = 0; i < p.n_real; ++i)
+        if (std::abs(p.x[i][0] - 2e-3) < 0.8e-3 && std::abs(p.x[i][0] - 2e-3) > 0.1e-3) { sxx += p.stress[i](0, 0); ++n; }
+      sxx /= n;
+    }
+  }
+  double v_left = 0, m_left = 0;
+  for (Index i = p.bodies[0].begin; i < p.bodies[0].end; ++i) { v_left += p.m[i] * p.v[i][0]; m_left += p.m[i]; }
+  v_left /= m_left;
+  MESSAGE("stress behind the contact ", sxx, " Pa (rho c V/2 = ", expected, "); worst momentum ", worst_momentum,
+          "; closest approach ", sim.closest_contact(), " spacings; left bar's final velocity ", v_left, " m/s");
+  CHECK(sxx == doctest::Approx(expected).epsilon(0.05));
+  CHECK(worst_momentum < 1e-12);
+  CHECK(sim.closest_contact() > 0.5);
+  CHECK(v_left == doctest::Approx(-10.0).epsilon(0.1));
+}
+
+TEST_CASE("cylinder_short") {
+  // The SiC cylinder collapse, 15 deg sector at 100 um, through the pressure ramp (6 us): the
+  // layer's inner boundary moves in, no particle of one body comes within half a spacing of
+  // another's, and the applied pressure's work = kinetic + strain + internal energy - contact
+  // work within 2% (the contact work itself under 1% of it).
+  io::Case c = io::read_case(source("cases/cylinder_collapse/sic.toml"), {"spacing=100e-6", "simulation.end_time=6e-6"});
+  solver::Simulation sim(c);
+  const auto& layer = sim.particles().bodies[1];
+  auto inner_radius = [&]() {
+    double r = 1e9;
+    for (Index i = layer.begin; i < layer.end; ++i) r = std::min(r, sim.particles().x[i].norm());
+    return r;
+  };
+  const double r0 = inner_radius();
+  run_to_end(sim);
+  const double W = sim.boundary_work(), E = sim.energies().total(), Wc = sim.contact_work();
+  MESSAGE("pressure work ", W, " J/m; energy ", E, "; contact work ", Wc, "; closest ", sim.closest_contact(),
+          "; layer inner radius ", r0, " -> ", inner_radius(), " m");
+  CHECK(inner_radius() < r0 - 50e-6);
+  CHECK(sim.closest_contact() > 0.5);
+  CHECK(E == doctest::Approx(W + Wc).epsilon(0.02));
+  CHECK(std::abs(Wc) < 0.01 * W);
+}
