@@ -9,7 +9,7 @@ writes into RUN_DIR/png/:
   band_strain.png   gamma1 at the strongest band of each circle through the layer against time,
                     with the circle's median (the homogeneous part) dashed (Fig. 9)
   band_count.png    band count scaled to the full circle and mean spacing against time, per circle
-  radii.png         the layer's inner and outer radius against time (the collapse)
+  radii.png         the bore and the layer's inner and outer radius against time (the collapse)
 The gamma1 field itself (the Fig. 7 view) comes from `gransph render RUN_DIR --field gamma1`.
 """
 import json
@@ -85,18 +85,11 @@ def main(run):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "band_count.png"), dpi=120)
 
+    k = load(run, "collapse.csv")
     fig, ax = plt.subplots(figsize=(6.5, 4))
-    t = np.unique(c["time_s"])
-    rin, rout = [], []
-    for tt in t:
-        m = c["time_s"] == tt
-        rr, ff = c["radius_m"][m], c["radial_fraction"][m]
-        # circle k sits at r_in + f (r_out - r_in): recover the two radii from the first two circles
-        slope = (rr[1] - rr[0]) / (ff[1] - ff[0])
-        rin.append(rr[0] - ff[0] * slope)
-        rout.append(rin[-1] + slope)
-    ax.plot(t * 1e6, np.array(rin) * 1e3, label="layer inner radius")
-    ax.plot(t * 1e6, np.array(rout) * 1e3, label="layer outer radius")
+    ax.plot(k["time_s"] * 1e6, k["bore_radius_m"] * 1e3, label="bore (closest particle to the axis)")
+    ax.plot(k["time_s"] * 1e6, k["layer_inner_radius_m"] * 1e3, label="layer inner radius")
+    ax.plot(k["time_s"] * 1e6, k["layer_outer_radius_m"] * 1e3, label="layer outer radius")
     ax.set_xlabel("time (us)")
     ax.set_ylabel("radius (mm)")
     ax.set_title(f"collapse: {title}; e_t = {rep['global_tangential_strain']:.3f}")

@@ -6,11 +6,14 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -146,40 +149,74 @@ std::vector<Circle> analyse_frame(const LayerFrame& f, const BandSettings& s, do
     c.bands = find_bands(g, ds, s.sector_start * c.radius, c.radius, s.min_prominence);
     out.push_back(std::move(c));
   }
-  band_angles(out, period);
+  // Band angles per circle's radial bin (see the header).
+  const auto orient = band_orientation(f.x, f.gamma1, s.axis, l);
+  const double half = 0.5 * (r_out - r_in) / s.circles, deg = std::numbers::pi / 180.0;
+  for (auto& c : out) {
+    double sc = 0, wc = 0, sw = 0, ww = 0;
+    for (std::size_t i = 0; i < f.x.size(); ++i) {
+      if (std::abs(rad[i] - c.radius) > half || !(f.gamma1[i] > c.g_median)) continue;
+      const auto [alpha, w] = orient[i];
+      const double a = std::abs(alpha);
+      if (a < 10 * deg || a > 80 * deg) continue;
+      if (alpha > 0) { sc += w * alpha; wc += w; } else { sw += w * alpha; ww += w; }
+    }
+    c.weight_ccw = wc;
+    c.weight_cw = ww;
+    c.psi_ccw = wc > 0 ? sc / wc : 0.0;
+    c.psi_cw = ww > 0 ? sw / ww : 0.0;
+  }
   return out;
 }
 
-void band_angles(std::vector<Circle>& circles, double period_angle) {
-  for (std::size_t k = 0; k + 1 < circles.size(); ++k) {
-    auto& lo = circles[k];
-    auto& hi = circles[k + 1];
-    if (lo.bands.empty() || hi.bands.empty()) continue;
-    const double max_jump = 0.5 * period_angle / static_cast<double>(std::max(lo.bands.size(), hi.bands.size()));
-    const double dr = hi.radius - lo.radius, rm = 0.5 * (hi.radius + lo.radius);
-    for (auto& b : lo.bands) {
-      double best = max_jump;
-      const BandCrossing* match = nullptr;
-      for (auto& c : hi.bands) {
-        const double dth = wrap_centered(c.theta - b.theta, period_angle);
-        if (std::abs(dth) < std::abs(best)) { best = dth; match = &c; }
+std::vector<std::pair<double, double>> band_orientation(const std::vector<Vec>& x, const std::vector<double>& g,
+                                                        const Vec& axis, double l) {
+  // Neighbours through a uniform grid of cell 2 l.
+  const double cell = 2.0 * l;
+  Vec lo = x.front();
+  for (const auto& p : x) lo = lo.cwiseMin(p);
+  auto key = [&](const Vec& p) {
+    return std::pair<long, long>{static_cast<long>(std::floor((p[0] - lo[0]) / cell)),
+                                 static_cast<long>(std::floor((p[1] - lo[1]) / cell))};
+  };
+  std::map<std::pair<long, long>, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i < x.size(); ++i) grid[key(x[i])].push_back(i);
+  std::vector<std::pair<double, double>> out(x.size(), {0.0, 0.0});
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(g[i])) continue;
+    const auto [cx, cy] = key(x[i]);
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (long ix = cx - 1; ix <= cx + 1; ++ix)
+      for (long iy = cy - 1; iy <= cy + 1; ++iy) {
+        const auto it = grid.find({ix, iy});
+        if (it == grid.end()) continue;
+        for (const std::size_t j : it->second) {
+          const Vec d = x[j] - x[i];
+          const double r2 = d.squaredNorm();
+          if (j == i || r2 > cell * cell || !std::isfinite(g[j])) continue;
+          const double w = std::exp(-r2 / (l * l));
+          A += w * d * d.transpose();
+          b += w * d * (g[j] - g[i]);
+        }
       }
-      if (!match) continue;
-      b.psi = std::atan(rm * best / dr);
-      b.matched = true;
-      if (k + 2 == circles.size()) {  // the outermost circle takes its angle from below
-        auto* m = const_cast<BandCrossing*>(match);
-        m->psi = b.psi;
-        m->matched = true;
-      }
-    }
+    if (std::abs(A.determinant()) < 1e-12 * A.squaredNorm()) continue;
+    const Eigen::Vector2d grad = A.ldlt().solve(b);
+    const Vec er = (x[i] - axis).normalized(), et(-er[1], er[0]);
+    const Vec t(-grad[1], grad[0]);  // along the band
+    double alpha = std::atan2(t.dot(et), t.dot(er));
+    if (alpha > 0.5 * std::numbers::pi) alpha -= std::numbers::pi;
+    if (alpha <= -0.5 * std::numbers::pi) alpha += std::numbers::pi;
+    out[i] = {alpha, grad.squaredNorm()};
   }
+  return out;
 }
 
 namespace {
 
 struct SetupBody {
   std::string name, model, material;
+  double dx = 0;
   Index first = 0, count = 0;
 };
 
@@ -208,7 +245,7 @@ Setup read_setup(const std::string& run_dir) {
     sb.count = b.integer("particles");
     b.integer("id");
     sb.material = b.string("material");
-    b.number("dx");
+    sb.dx = b.number("dx");
     b.finish();
     s.bodies.push_back(sb);
   }
@@ -216,7 +253,7 @@ Setup read_setup(const std::string& run_dir) {
   return s;
 }
 
-LayerFrame read_layer(const std::string& vtp, double time, Index first, Index count) {
+LayerFrame read_layer(const std::string& vtp, double time, Index first, Index count, const Vec& axis) {
   if (!fs::exists(vtp)) throw InputError("bands: no frame " + vtp);
   vtkNew<vtkXMLPolyDataReader> r;
   r->SetFileName(vtp.c_str());
@@ -231,6 +268,12 @@ LayerFrame read_layer(const std::string& vtp, double time, Index first, Index co
     throw InputError("bands: " + vtp + " holds fewer particles than setup.toml lists");
   LayerFrame f;
   f.time = time;
+  f.bore_radius = std::numeric_limits<double>::infinity();
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    double p[3];
+    poly->GetPoint(i, p);
+    f.bore_radius = std::min(f.bore_radius, (Vec(p[0], p[1]) - axis).norm());
+  }
   for (Index i = first; i < first + count; ++i) {
     double p[3];
     poly->GetPoint(i, p);
@@ -264,11 +307,13 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
   BandReport rep;
   rep.body = layer->name;
   rep.material = layer->material;
+  rep.spacing = layer->dx;
   rep.case_file = setup.case_file;
   rep.copies = s.copies;
   std::vector<std::size_t> inner_row, outer_row;
   for (std::size_t fi = 0; fi < series.size(); ++fi) {
-    const LayerFrame f = read_layer(series[fi].second, series[fi].first, layer->first, layer->count);
+    const LayerFrame f = read_layer(series[fi].second, series[fi].first, layer->first, layer->count, s.axis);
+    rep.bore.push_back(f.bore_radius);
     std::vector<double> rad(f.x.size());
     for (std::size_t i = 0; i < f.x.size(); ++i) rad[i] = (f.x[i] - s.axis).norm();
     if (fi == 0) {  // the initial rows: particle order is kept from frame to frame
@@ -356,9 +401,12 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
   if (!last.empty()) {
     const auto& c = last.front();
     double es = 0, disp = 0;
+    // The circle's band angle: the weighted mean of the two sets' magnitudes.
+    const double wsum = c.weight_ccw + c.weight_cw;
+    const double psi = wsum > 0 ? (c.weight_ccw * c.psi_ccw - c.weight_cw * c.psi_cw) / wsum : 0.0;
     for (const auto& b : c.bands) {
-      es += 0.5 * std::sin(2.0 * std::abs(b.psi)) * b.integral;
-      disp += std::cos(b.psi) * b.integral;
+      es += 0.5 * std::sin(2.0 * psi) * b.integral;
+      disp += std::cos(psi) * b.integral;
     }
     rep.localized_strain = -s.copies * es / (kTwoPi * c.radius);
     rep.total_band_displacement_m = s.copies * disp;
@@ -400,6 +448,7 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
     << "  \"layer_body\": \"" << r.body << "\",\n"
     << "  \"layer_material\": \"" << r.material << "\",\n"
     << "  \"sector_copies\": " << r.copies << ",\n"
+    << "  \"particle_spacing_m\": " << r.spacing << ",\n"
     << "  \"final_time_s\": " << r.times.back() << ",\n"
     << "  \"band_count_full_circle\": " << r.band_count_full_circle << ",\n"
     << "  \"band_spacing_m\": " << r.band_spacing_m << ",\n"
@@ -413,6 +462,9 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
     << "  \"layer_inner_radius_initial_m\": " << r.r_in.front() << ",\n"
     << "  \"layer_inner_radius_final_m\": " << r.r_in.back() << ",\n"
     << "  \"layer_outer_radius_final_m\": " << r.r_out.back() << ",\n"
+    << "  \"bore_radius_initial_m\": " << r.bore.front() << ",\n"
+    << "  \"bore_radius_final_m\": " << r.bore.back() << ",\n"
+    << "  \"bore_radius_min_m\": " << *std::min_element(r.bore.begin(), r.bore.end()) << ",\n"
     << "  \"global_tangential_strain\": " << r.global_tangential_strain << ",\n"
     << "  \"localized_tangential_strain\": " << r.localized_strain << ",\n"
     << "  \"homogeneous_tangential_strain\": " << r.homogeneous_strain << ",\n"
@@ -436,22 +488,25 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
       history << r.times[fi] << ',' << c.fraction << ',' << c.radius << ',' << strongest << ',' << c.g_median << '\n';
     }
   // Fig. 8: band angle to the radial direction against radius, final frame; the two sets.
-  angles << "radius_m,radial_fraction,ccw_angle_deg,cw_angle_deg,angle_between_sets_deg,ccw_bands,cw_bands\n"
+  angles << "radius_m,radial_fraction,ccw_angle_deg,cw_angle_deg,angle_between_sets_deg,ccw_weight,cw_weight\n"
          << std::setprecision(6);
   for (const auto& c : r.frames.back()) {
-    std::vector<double> ccw, cw;
-    for (const auto& b : c.bands) {
-      if (!b.matched) continue;
-      (b.psi >= 0 ? ccw : cw).push_back(std::abs(b.psi) * 180 / std::numbers::pi);
-    }
-    const bool both = !ccw.empty() && !cw.empty();
-    angles << c.radius << ',' << c.fraction << ',' << (ccw.empty() ? std::string("") : num(mean(ccw))) << ','
-           << (cw.empty() ? std::string("") : num(mean(cw))) << ',' << (both ? num(mean(ccw) + mean(cw)) : std::string(""))
-           << ',' << ccw.size() << ',' << cw.size() << '\n';
+    const double k = 180.0 / std::numbers::pi;
+    const bool a = c.weight_ccw > 0, b = c.weight_cw > 0;
+    angles << c.radius << ',' << c.fraction << ',' << (a ? num(c.psi_ccw * k) : std::string("")) << ','
+           << (b ? num(-c.psi_cw * k) : std::string("")) << ',' << (a && b ? num((c.psi_ccw - c.psi_cw) * k) : std::string(""))
+           << ',' << c.weight_ccw << ',' << c.weight_cw << '\n';
   }
   io::write_atomically((d / "bands_circles.csv").string(), circles.str());
   io::write_atomically((d / "band_history.csv").string(), history.str());
   io::write_atomically((d / "band_angles.csv").string(), angles.str());
+  std::ostringstream collapse;
+  collapse << "time_s,bore_radius_m,layer_inner_radius_m,layer_outer_radius_m,global_tangential_strain\n"
+           << std::setprecision(8);
+  for (std::size_t fi = 0; fi < r.times.size(); ++fi)
+    collapse << r.times[fi] << ',' << r.bore[fi] << ',' << r.r_in[fi] << ',' << r.r_out[fi] << ','
+             << r.r_in[fi] / r.r_in.front() - 1.0 << '\n';
+  io::write_atomically((d / "collapse.csv").string(), collapse.str());
 
   // Comparison with Tables 6-7: the reference rows of the layer's material beside this run.
   std::ifstream ref(reference_csv);
@@ -473,7 +528,10 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   std::ostringstream ours;
   ours << std::setprecision(4);
   const std::string material = rows.empty() ? r.material : rows.front()[0];
-  std::vector<std::string> mine = {material, "gransph_sph",
+  std::ostringstream label;
+  label << "gransph_sph_" << std::lround(r.spacing * 1e6) << "um_"
+        << (r.copies > 1 ? std::to_string(std::lround(360.0 / r.copies)) + "deg" : std::string("ring"));
+  std::vector<std::string> mine = {material, label.str(),
                                    num(r.band_fwhm_m * 1e6), num(r.band_spacing_m * 1e3), num(r.band_count_full_circle),
                                    num(r.total_band_displacement_m * 1e6), num(r.global_tangential_strain),
                                    num(r.localized_strain), num(r.band_speed_m_per_s)};

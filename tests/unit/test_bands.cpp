@@ -43,19 +43,29 @@ TEST_CASE("find_bands: Gaussian bands on a background, widths and integrals agai
   CHECK(analysis::find_bands(flat, ds, 0.0, r, 0.02).empty());
 }
 
-TEST_CASE("band angles: bands shifted by a fixed angle per circle give psi = atan(r dtheta/dr)") {
-  std::vector<analysis::Circle> circles(3);
-  const double dth = 0.002, dr = 0.4e-3;
-  for (int k = 0; k < 3; ++k) {
-    circles[static_cast<std::size_t>(k)].radius = 8e-3 + k * dr;
-    analysis::BandCrossing ccw{}, cw{};
-    ccw.theta = 0.05 + k * dth;   // leaning counter-clockwise outward
-    cw.theta = 0.15 - k * dth;    // the conjugate set
-    circles[static_cast<std::size_t>(k)].bands = {ccw, cw};
+TEST_CASE("band orientation: a straight band at psi to the radial direction reads psi") {
+  // A lattice patch at 10 mm from the axis (the radial direction is nearly +x across it) with
+  // a Gaussian band through it running at +-35 deg to the radial direction.
+  const double l = 20e-6, w = 40e-6;
+  for (const double psi_deg : {35.0, -35.0}) {
+    const double psi = psi_deg * std::numbers::pi / 180.0;
+    const Vec t(std::cos(psi), std::sin(psi)), nrm(-t[1], t[0]), c(10e-3, 0.0);
+    std::vector<Vec> x;
+    std::vector<double> g;
+    for (int i = -25; i <= 25; ++i)
+      for (int j = -25; j <= 25; ++j) {
+        const Vec p = c + Vec(i * l, j * l);
+        x.push_back(p);
+        g.push_back(0.1 + 0.3 * std::exp(-std::pow((p - c).dot(nrm), 2) / (2 * w * w)));
+      }
+    const auto o = analysis::band_orientation(x, g, Vec::Zero(), l);
+    double sa = 0, sw = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if ((x[i] - c).norm() > 0.3e-3) continue;  // away from the patch's edges
+      sa += o[i].second * o[i].first;
+      sw += o[i].second;
+    }
+    CAPTURE(psi_deg);
+    CHECK(sa / sw * 180.0 / std::numbers::pi == doctest::Approx(psi_deg).epsilon(0.02));
   }
-  analysis::band_angles(circles, 0.2617993877991494);
-  const double rm = 8e-3 + 0.5 * dr;
-  CHECK(circles[0].bands[0].psi == doctest::Approx(std::atan(rm * dth / dr)));
-  CHECK(circles[0].bands[1].psi == doctest::Approx(-std::atan(rm * dth / dr)));
-  CHECK(circles[2].bands[0].matched);
 }

@@ -9,9 +9,14 @@
 // max(0.2 (max - min), min_prominence). Per band: its centre, peak, background (the higher of
 // the flanking minima), the FWHM (width at background + (peak - background)/2), the paper's 95%
 // width (between the points where gamma1 = 0.95 peak) and the integral D = int (gamma1 - bg)+ ds
-// along the arc between its flanking minima. Bands on neighbouring circles are matched
-// (nearest centre within half a spacing); their angle to the radial direction is
-// psi = atan(r dtheta/dr), positive for the counter-clockwise set.
+// along the arc between its flanking minima.
+// Band angles (Fig. 8) come from the orientation of the field, not from matching peaks between
+// circles (ambiguous where the two sets cross): at every layer particle the gradient of gamma1
+// by weighted least squares over its neighbours within 2 l; the band runs across the gradient,
+// at alpha in (-90, 90] deg to the radial direction. Per circle's radial bin, with weights
+// |grad gamma1|^2 over the particles above the circle's median gamma1, psi_ccw is the mean
+// alpha over alpha in [10, 80] deg and psi_cw over [-80, -10] deg (radial and tangential
+// directions are left out: the background's own radial gradient points there).
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,8 +33,6 @@ struct BandCrossing {
   double fwhm;        ///< full width at half maximum above background, m (arc length)
   double width95;     ///< width between the points at 0.95 peak, m
   double integral;    ///< int (gamma1 - background)+ ds across the band, m
-  double psi = 0.0;   ///< angle to the radial direction, rad (0 if unmatched)
-  bool matched = false;
 };
 
 struct Circle {
@@ -37,6 +40,8 @@ struct Circle {
   double fraction;    ///< radial position in the layer, 0 = inner boundary
   double g_min, g_max, g_median;
   std::vector<BandCrossing> bands;
+  double psi_ccw = 0, psi_cw = 0;  ///< mean band angles to the radial direction, rad (0: no data)
+  double weight_ccw = 0, weight_cw = 0;
 };
 
 /// The particles of the granular layer in one frame.
@@ -45,6 +50,7 @@ struct LayerFrame {
   std::vector<Vec> x;
   std::vector<double> gamma1;
   std::vector<double> spacing;  ///< sqrt(m / rho), m
+  double bore_radius = 0;       ///< smallest distance of any particle (all bodies) from the axis, m
 };
 
 struct BandSettings {
@@ -63,8 +69,11 @@ std::vector<Circle> analyse_frame(const LayerFrame& f, const BandSettings& s, do
 std::vector<BandCrossing> find_bands(const std::vector<double>& g, double ds, double s0, double r,
                                      double min_prominence);
 
-/// Match bands of neighbouring circles and set their angles psi.
-void band_angles(std::vector<Circle>& circles, double period_angle);
+/// The band orientation alpha (rad, (-pi/2, pi/2], to the radial direction about `axis`) and
+/// weight |grad g|^2 at every particle, from the least-squares gradient of g over neighbours
+/// within 2 l.
+std::vector<std::pair<double, double>> band_orientation(const std::vector<Vec>& x, const std::vector<double>& g,
+                                                        const Vec& axis, double l);
 
 /// The whole-run statistics written to bands.json.
 struct BandReport {
@@ -72,9 +81,11 @@ struct BandReport {
   std::string material;   ///< its material's name (matched against the reference table)
   std::string case_file;  ///< the case the run came from (setup.toml)
   int copies = 1;
+  double spacing = 0;     ///< the layer's particle spacing, m
   std::vector<double> times;
   std::vector<std::vector<Circle>> frames;   ///< per frame, per circle
   std::vector<double> r_in, r_out;           ///< per frame: mean radius of the initial inner/outer rows, m
+  std::vector<double> bore;                  ///< per frame: the bore's radius (closest particle to the axis), m
   // Final frame, over all circles:
   double band_count_full_circle = 0;     ///< mean over circles of bands x copies
   double band_spacing_m = 0;             ///< mean arc spacing between adjacent band centres
@@ -93,7 +104,7 @@ struct BandReport {
 /// `body`: the granular body's name (default: the only anand_gu body).
 BandReport analyse_run(const std::string& run_dir, const std::string& body, const BandSettings& s);
 
-/// Write bands.json, bands_circles.csv, band_angles.csv, band_history.csv and the comparison
+/// Write bands.json, bands_circles.csv, band_angles.csv, band_history.csv, collapse.csv and the comparison
 /// with the paper's Tables 6-7 (bands_comparison.csv and .md) into `out_dir`.
 void write_band_report(const BandReport& r, const std::string& out_dir, const std::string& reference_csv);
 
