@@ -78,10 +78,17 @@ int render(const RenderArgs& a) {
     std::stringstream ss(a.frames);
     for (std::string tok; std::getline(ss, tok, ',');) {
       std::size_t k;
+      if (tok == "last") {
+        pick.push_back(series.size() - 1);
+        continue;
+      }
       try {
-        k = std::stoul(tok);
+        std::size_t used = 0;
+        k = std::stoul(tok, &used);
+        if (used != tok.size()) throw std::invalid_argument(tok);
       } catch (const std::exception&) {
-        throw InputError("render: --frames expects last, all or frame numbers like 0,10,50; got '" + a.frames + "'");
+        throw InputError("render: --frames expects last, all or frame numbers like 0,10,50 (last may be one of them); got '" +
+                         a.frames + "'");
       }
       if (k >= series.size())
         throw InputError("render: frame " + tok + " does not exist (" + std::to_string(series.size()) + " frames)");
@@ -171,7 +178,7 @@ int main(int argc, char** argv) {
   ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
   ren->add_option("--field", ra.field, "Point array to colour by (default: pressure; vectors: magnitude)");
   ren->add_option("--component", ra.component, "Component of a vector or tensor field (0-based)");
-  ren->add_option("--frames", ra.frames, "last (default), all, or frame numbers: 0,10,50");
+  ren->add_option("--frames", ra.frames, "last (default), all, or frame numbers: 0,10,50,last");
   ren->add_option("--width", ra.width, "Image width in pixels")->check(CLI::Range(200, 8000));
   ren->add_option("--range", ra.range, "Colour range MIN,MAX (default: the frame's)")->delimiter(',');
 
