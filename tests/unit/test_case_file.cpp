@@ -127,6 +127,21 @@ TEST_CASE("bad case files are rejected with file, line and key") {
       {"inverted.toml", replace(kValid, "upper = [0.01, 0.005]", "upper = [0.01, -0.005]"),
        "key 'bodies[0].geometry.upper': must exceed 'lower'"},
       {"nan.toml", replace(kValid, "end_time = 1e-6", "end_time = nan"), "key 'simulation.end_time': must be finite"},
+      {"sector_angle.toml", kValid + "\n[periodic_sector]\nangle_deg = 7.0\n",
+       "sector_angle.toml:23: key 'periodic_sector.angle_deg': must divide 360 deg a whole number of times"},
+      {"sector_key.toml", kValid + "\n[periodic_sector]\nangle_deg = 15.0\naxis = [0.0, 0.0]\n",
+       "key 'periodic_sector.axis': unknown key"},
+      {"load_times.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
+                                   "time = [0.0, 2e-6, 1e-6]\npressure = [0.0, 1e9, 0.0]\n",
+       "key 'pressure_loads[0].time': must increase strictly (entry 2)"},
+      {"load_lengths.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
+                                     "time = [0.0, 2e-6]\npressure = [0.0, 1e9, 0.0]\n",
+       "key 'pressure_loads[0].pressure': needs as many values as 'time' (2)"},
+      {"load_body.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"slab\"\nnormal_away_from = [0.0, 0.0]\n"
+                                  "time = [0.0]\npressure = [1e9]\n",
+       "key 'pressure_loads[0].body': no body named \"slab\""},
+      {"contact_key.toml", kValid + "\n[contact]\nstiffness = 1e12\n", "key 'contact.stiffness': unknown key"},
+      {"contact_friction.toml", kValid + "\n[contact]\nfriction = -0.1\n", "key 'contact.friction': must be >= 0"},
   };
   for (const auto& b : bad) {
     CAPTURE(b.name);
