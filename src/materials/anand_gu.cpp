@@ -202,14 +202,12 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
   x[3 + k] = mu_n;
   x[4 + k] = std::log(eta_n);
   bool bad = false;
-  // Sets of distortion planes only (the hot path of shear) get the analytic Jacobian from the
-  // planes' derivatives (plane_flow); sets with the cap difference the columns of the stresses,
-  // mu and ln eta. The multipliers' columns are analytic in both: the residual is linear in them.
-  bool planes_only = true;
-  for (const auto& sf : cand.surfaces) planes_only = planes_only && !sf.is_cap;
-  // Of the last residual evaluation: the flow tensors, h(mu), and (planes only) the derivatives.
+  // Newton with the analytic Jacobian, from the derivatives of the planes (plane_flow) and of the
+  // cap (cap(), extended across p-bar = p_c/2); the residual is linear in the multipliers.
+  // Of the last residual evaluation: the flow tensors, h(mu), and the surfaces' derivatives.
   std::array<Arr3, 3> flows{};
   std::array<PlaneFlow, 3> planes{};
+  Cap capv{};
   double hardening = 0.0;
   auto residual = [&](const Vector& y) {
     Vector r(n);
@@ -221,14 +219,15 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     for (int j = 0; j < k; ++j) {
       const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
       SurfaceEval e;
-      if (planes_only) {
+      if (!sf.is_cap) {
         const PlaneFlow& f = planes[static_cast<std::size_t>(j)] = plane_flow(p_, s[sf.a], s[sf.b], mu, c);
         e.F = f.phi1;
         e.M = {0, 0, 0};
         e.M[sf.a] = f.M_a;
         e.M[sf.b] = f.M_b;
       } else {
-        e = evaluate(p_, s, sf, mu, eta, true);
+        capv = cap(p_, s, eta, true, true);
+        e = {capv.phi2, capv.M2};
       }
       flows[j] = e.M;
       if (!std::isfinite(e.F)) bad = true;
@@ -247,20 +246,35 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                // eq. 25, implicit
     return r;
   };
-  // The analytic Jacobian of a planes-only residual at y (its last evaluation).
-  auto plane_jacobian = [&](const Vector& y, Matrix& Jm) {
+  // The analytic Jacobian of the residual at y (its last evaluation).
+  auto jacobian = [&](const Vector& y, Matrix& Jm) {
     const double mu = y[3 + k], eta = std::exp(y[4 + k]);
     const double dc_dlneta = eta * cohesion_slope(p_, eta);
     const auto [dh_dmu, dh_deta] = friction_hardening_slopes(p_, mu, eta);
     Jm.setZero();
     double dg1 = 0;
     // dflow/ds_c (3x3) and dflow/dmu, summed over the planes with their multipliers.
+    // dflow/d ln eta (the cap's flow depends on eta through p_c).
     Eigen::Matrix3d dF = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d dFmu = Eigen::Vector3d::Zero();
+    Eigen::Vector3d dFmu = Eigen::Vector3d::Zero(), dFeta = Eigen::Vector3d::Zero();
     for (int j = 0; j < k; ++j) {
       const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
-      const PlaneFlow& f = planes[static_cast<std::size_t>(j)];
       const double dg = y[3 + j];
+      const Arr3& M = flows[static_cast<std::size_t>(j)];
+      const double tr = M[0] + M[1] + M[2];
+      for (int i = 0; i < 3; ++i) Jm(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
+      Jm(4 + k, 3 + j) = tr;
+      if (sf.is_cap) {  // yield row phi2/S; no friction flow
+        for (int i = 0; i < 3; ++i) {
+          Jm(3 + j, i) = capv.M2[static_cast<std::size_t>(i)];
+          for (int c2 = 0; c2 < 3; ++c2)
+            dF(i, c2) += dg * capv.dM2_ds[static_cast<std::size_t>(i)][static_cast<std::size_t>(c2)];
+          dFeta[i] += dg * capv.dM2_deta[static_cast<std::size_t>(i)] * eta;
+        }
+        Jm(3 + j, 4 + k) = capv.dphi2_deta * eta / S;
+        continue;
+      }
+      const PlaneFlow& f = planes[static_cast<std::size_t>(j)];
       dg1 += dg;
       dF(sf.a, sf.a) += dg * f.dMa_da; dF(sf.a, sf.b) += dg * f.dMa_db;
       dF(sf.b, sf.a) += dg * f.dMb_da; dF(sf.b, sf.b) += dg * f.dMb_db;
@@ -271,24 +285,20 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
       Jm(3 + j, sf.b) = f.dphi_db;
       Jm(3 + j, 3 + k) = f.dphi_dmu / S;
       Jm(3 + j, 4 + k) = -dc_dlneta / S;
-      // multiplier columns
-      const Arr3& M = flows[static_cast<std::size_t>(j)];
-      const double tr = M[0] + M[1] + M[2];
-      for (int i = 0; i < 3; ++i) Jm(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
       Jm(3 + k, 3 + j) = -hardening;
-      Jm(4 + k, 3 + j) = tr;
     }
     const Eigen::RowVector3d trace_ds = dF.colwise().sum();  // d tr(flow)/d s_c
     for (int i = 0; i < 3; ++i) {
       for (int c2 = 0; c2 < 3; ++c2)
         Jm(i, c2) = (i == c2 ? 1.0 : 0.0) + mod.lambda * trace_ds[c2] + 2.0 * mod.G * dF(i, c2);
       Jm(i, 3 + k) = (mod.lambda * dFmu.sum() + 2.0 * mod.G * dFmu[i]) / S;
+      Jm(i, 4 + k) = (mod.lambda * dFeta.sum() + 2.0 * mod.G * dFeta[i]) / S;
     }
     Jm(3 + k, 3 + k) = 1.0 - dg1 * dh_dmu;
     Jm(3 + k, 4 + k) = -dg1 * dh_deta * eta;
     for (int c2 = 0; c2 < 3; ++c2) Jm(4 + k, c2) = S * trace_ds[c2];
     Jm(4 + k, 3 + k) = dFmu.sum();
-    Jm(4 + k, 4 + k) = 1.0;
+    Jm(4 + k, 4 + k) = 1.0 + dFeta.sum();
   };
   Vector r = residual(x);
   bool converged = false;
@@ -302,25 +312,7 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     // still far from one after 12 has none near (measured: the failing tries of the plate
     // impact spent ~200 residual evaluations each).
     if (it == 12 && r.lpNorm<Eigen::Infinity>() > 1e-6) break;
-    if (planes_only) {
-      plane_jacobian(x, J);
-    } else {
-      for (int j = 0; j < k; ++j) {  // analytic: d r / d dgamma_j at x (flows of the evaluation of r)
-        const Arr3& M = flows[static_cast<std::size_t>(j)];
-        const double tr = M[0] + M[1] + M[2];
-        J.col(3 + j).setZero();
-        for (int i = 0; i < 3; ++i) J(i, 3 + j) = (mod.lambda * tr + 2.0 * mod.G * M[static_cast<std::size_t>(i)]) / S;
-        J(3 + k, 3 + j) = cand.surfaces[static_cast<std::size_t>(j)].is_cap ? 0.0 : -hardening;
-        J(4 + k, 3 + j) = tr;
-      }
-      for (int c = 0; c < n; ++c) {
-        if (c >= 3 && c < 3 + k) continue;
-        Vector y = x;
-        const double h = 1e-8 * std::max(std::abs(x[c]), 1.0);
-        y[c] += h;
-        J.col(c) = (residual(y) - r) / h;
-      }
-    }
+    jacobian(x, J);
     const Vector dx = J.partialPivLu().solve(-r);
     double step = 1.0;
     Vector xn = x + dx, rn = residual(xn);

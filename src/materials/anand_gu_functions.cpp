@@ -199,7 +199,7 @@ PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double 
   return f;
 }
 
-Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended) {
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended, bool derivatives) {
   Cap out;
   const double mean = (s[0] + s[1] + s[2]) / 3.0;
   out.p_bar = -mean;
@@ -212,15 +212,31 @@ Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extend
     return out;
   }
   const double M = p.cap_shape;
-  const double a = std::max(out.p_bar - 0.5 * pc, 0.0), b = out.tau_bar / M;
+  const bool clipped = !(out.p_bar - 0.5 * pc > 0.0);
+  const double a = clipped ? 0.0 : out.p_bar - 0.5 * pc, b = out.tau_bar / M;
   const double R = std::max(std::sqrt(a * a + b * b), 1e-300);
   out.phi2 = R - 0.5 * pc;  // eq. 22
   // d phi2/d sigma_i = [a d p_bar/d sigma_i + b/M d tau_bar/d sigma_i] / R, with
   // d p_bar/d sigma_i = -1/3 and d tau_bar/d sigma_i = dev_i / (2 tau_bar).
-  for (int i = 0; i < 3; ++i) {
-    const double dtau = out.tau_bar > 0 ? dev[static_cast<std::size_t>(i)] / (2.0 * out.tau_bar) : 0.0;
-    out.M2[static_cast<std::size_t>(i)] = (a * (-1.0 / 3.0) + (b / M) * dtau) / R;
+  const double A = clipped ? 0.0 : -1.0 / 3.0;
+  std::array<double, 3> B{0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (out.tau_bar > 0) B[i] = dev[i] / (2.0 * out.tau_bar * M);
+    out.M2[i] = (a * A + b * B[i]) / R;
   }
+  if (!derivatives) return out;
+  // The derivatives (struct comment): d tau-bar_i/d s_j = (delta_ij - 1/3)/(2 tau-bar) - t_i t_j/tau-bar,
+  // t_i = dev_i/(2 tau-bar), so dB_i/ds_j = [(delta_ij - 1/3)/(2 tau-bar) - M^2 B_i B_j/tau-bar]/M.
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double dB = out.tau_bar > 0
+          ? (((i == j ? 1.0 : 0.0) - 1.0 / 3.0) / (2.0 * out.tau_bar) - M * M * B[i] * B[j] / out.tau_bar) / M
+          : 0.0;
+      out.dM2_ds[i][j] = (A * A + B[i] * B[j] + b * dB - out.M2[i] * out.M2[j]) / R;
+    }
+  const double dpc = cap_pressure_slope(p, eta), da = clipped ? 0.0 : -0.5 * dpc;
+  for (std::size_t i = 0; i < 3; ++i) out.dM2_deta[i] = da * (A - out.M2[i] * a / R) / R;
+  out.dphi2_deta = a * da / R - 0.5 * dpc;
   return out;
 }
 

@@ -189,3 +189,38 @@ TEST_CASE("plane flow derivatives (the return map's analytic Jacobian) against c
       CHECK(cohesion_slope(p, eta) == doctest::Approx((cohesion(p, eta + h) - cohesion(p, eta - h)) / (2 * h)).epsilon(1e-6));
     }
 }
+
+TEST_CASE("cap flow derivatives (the mixed sets' analytic Jacobian) against central differences") {
+  // Random principal stresses on both sides of p-bar = p_c/2 (the extended branch clips the
+  // pressure term there) and densities over the cap's range: d phi2/d s = M2 (eq. 24, associated),
+  // d M2/d s, d M2/d eta and d phi2/d eta within 1e-6 of their difference quotients.
+  Params p;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const double eta = 0.4 + 0.55 * u(rng);
+    const double pc = cap_pressure(p, eta);
+    const double pbar = pc * (0.2 + 1.0 * u(rng)), tau = pc * (0.05 + 0.5 * u(rng));
+    const std::array<double, 3> s{-pbar + tau * (0.2 + u(rng)), -pbar - tau * 0.3 * u(rng), -pbar - tau * (0.5 + u(rng))};
+    CAPTURE(eta); CAPTURE(pbar / pc); CAPTURE(tau / pc);
+    if (std::abs(pbar - 0.5 * pc) < 1e-3 * pc) continue;  // the kink of the extension
+    const auto c = cap(p, s, eta, true, true);
+    const double hs = 1e-6 * pc, he = 1e-7;
+    for (int j = 0; j < 3; ++j) {
+      auto at = [&](double d) {
+        auto t = s;
+        t[static_cast<std::size_t>(j)] += d;
+        return cap(p, t, eta, true);
+      };
+      const auto up = at(hs), dn = at(-hs);
+      CHECK(std::abs(c.M2[static_cast<std::size_t>(j)] - (up.phi2 - dn.phi2) / (2 * hs)) < 1e-6);
+      for (int i = 0; i < 3; ++i)
+        CHECK(std::abs(c.dM2_ds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] -
+                       (up.M2[static_cast<std::size_t>(i)] - dn.M2[static_cast<std::size_t>(i)]) / (2 * hs)) * pc < 1e-5);
+    }
+    const auto up = cap(p, s, eta + he, true, true), dn = cap(p, s, eta - he, true, true);
+    CHECK(c.dphi2_deta == doctest::Approx((up.phi2 - dn.phi2) / (2 * he)).epsilon(1e-5));
+    for (std::size_t i = 0; i < 3; ++i)
+      CHECK(std::abs(c.dM2_deta[i] - (up.M2[i] - dn.M2[i]) / (2 * he)) < 1e-5 * (1 + std::abs(c.dM2_deta[i])));
+  }
+}

@@ -90,10 +90,19 @@ PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double 
 /// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0, unless `extended`: then
 /// the pressure term is clipped at p_c/2 (phi2 = tau-bar/M - p_c/2), a continuous extension that
 /// lets Newton iterates of the return cross p_c/2 (an accepted cap return has p-bar > p_c/2).
+/// With the derivatives a return map's Jacobian needs (a = p-bar - p_c/2, b = tau-bar/M, R = |(a, b)|):
+///   M2_i = (a A_i + b B_i)/R,  A_i = -1/3,  B_i = dev_i/(2 M tau-bar),
+///   d M2_i/d s_j = (A_i A_j + B_i B_j + b dB_i/ds_j - M2_i M2_j)/R,
+///   d M2_i/d eta = a'(A_i - M2_i a/R)/R,  d phi2/d eta = a a'/R - p_c'/2,  a' = -p_c'/2
+/// (where a is clipped at 0 its derivatives are dropped; at tau-bar = 0 the B terms are).
 struct Cap {
   double phi2, p_bar, tau_bar;
   std::array<double, 3> M2;
+  // Filled only when cap() is asked for them (`derivatives`):
+  std::array<std::array<double, 3>, 3> dM2_ds{};  ///< d M2_i / d s_j, 1/Pa
+  std::array<double, 3> dM2_deta{};
+  double dphi2_deta = 0.0;                         ///< Pa
 };
-Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended = false);
+Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended = false, bool derivatives = false);
 
 }  // namespace gransph::materials::anand_gu
