@@ -19,6 +19,8 @@ find_package(nanoflann REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
+# NLopt's C library (Debian libnlopt-dev); nlopt.hpp is its header-only C++ wrapper.
+find_package(NLopt REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -37,7 +39,7 @@ list(FILTER GRANSPH_SOURCES EXCLUDE REGEX "/src/app/")
 add_library(gransph_lib ${GRANSPH_SOURCES})
 target_include_directories(gransph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gransph_lib PUBLIC Eigen3::Eigen nanoflann::nanoflann OpenMP::OpenMP_CXX toml11::toml11
+target_link_libraries(gransph_lib PUBLIC Eigen3::Eigen nanoflann::nanoflann OpenMP::OpenMP_CXX toml11::toml11 NLopt::nlopt
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 
 add_executable(gransph src/app/main.cpp)

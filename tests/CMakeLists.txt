@@ -26,3 +26,5 @@ endforeach()
 # Benchmarks: built, never run by ctest (tools/bench runs them and prints their figures).
 add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
 target_link_libraries(bench_laws PRIVATE gransph_lib)
+add_executable(discovery_study ${CMAKE_CURRENT_SOURCE_DIR}/bench/discovery_study.cpp)
+target_link_libraries(discovery_study PRIVATE gransph_lib)

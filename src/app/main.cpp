@@ -15,6 +15,7 @@
 #include "gransph/io/render.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/particles/geometry.hpp"
+#include "gransph/discovery/workflow.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
 #include "gransph/solver/simulation.hpp"
@@ -200,12 +201,62 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   bnd->add_option("--out", ba.out, "Output directory (default: the run directory)");
 
+  std::string exp_path, disc_out, candidates_list;
+  auto* dis = app.add_subcommand("discover",
+                                 "Find where simulation and measurement disagree, name the missing effect, add it");
+  dis->add_option("--experiment", exp_path, "Experiment TOML (case, data, channels, windows)")->required()->check(CLI::ExistingFile);
+  dis->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
+  dis->add_option("--out", disc_out, "Report directory (default: output/discover/<experiment name>)");
+
+  std::string syn_out;
+  std::vector<std::string> truth;
+  unsigned long seed = 1;
+  auto* syn = app.add_subcommand("synthesize",
+                                 "Synthetic measurements: the experiment's model with parameters set, plus Gaussian noise of its data's sigma");
+  syn->add_option("--experiment", exp_path, "Experiment TOML (its data file gives the times and sigma)")->required()->check(CLI::ExistingFile);
+  syn->add_option("--truth", truth, "A law parameter of the hidden model: name=value (repeatable)");
+  syn->add_option("--seed", seed, "Noise seed (default 1)");
+  syn->add_option("--out", syn_out, "CSV file to write")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
+    if (dis->parsed() || syn->parsed()) {
+      const auto ex = discovery::read_experiment(exp_path);
+      std::vector<std::string> channels;
+      for (const auto& c : ex.channels) channels.push_back(c.name);
+      const discovery::Problem prob(ex, discovery::read_measurements(ex.data_path, channels));
+      if (syn->parsed()) {
+        discovery::Values v;
+        for (const auto& t : truth) {
+          const auto eq = t.find('=');
+          if (eq == std::string::npos) throw InputError("--truth " + t + ": expected name=value");
+          std::size_t used = 0;
+          const double x = std::stod(t.substr(eq + 1), &used);
+          if (used != t.size() - eq - 1 || !std::isfinite(x)) throw InputError("--truth " + t + ": not a finite number");
+          v[t.substr(0, eq)] = x;
+        }
+        discovery::write_measurements(syn_out, discovery::synthesize(prob, v, seed));
+        std::printf("%s: %zu points\n", syn_out.c_str(), prob.points());
+        return 0;
+      }
+      std::vector<std::string> cands;
+      std::stringstream ss(candidates_list);
+      for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) cands.push_back(item);
+      const auto r = discovery::discover(prob, cands);
+      const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
+      discovery::write_report(prob, r, dir);
+      std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
+      for (const auto& a : r.added) std::printf(", added %s", a.c_str());
+      if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());
+      std::printf("; chi2/dof %.3f -> %.3f; %ld model evaluations in %.1f s\n",
+                  r.iterations.front().detection.chi2_per_dof(), r.final_detection.chi2_per_dof(), r.evaluations, r.wall_time);
+      return 0;
+    }
     if (pnt->parsed()) {
       const auto pc = io::read_point_case(case_path, sets);
       const std::string csv = point_out.empty() ? pc.name + ".csv" : point_out;

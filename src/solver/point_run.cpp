@@ -2,20 +2,30 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
+#include "gransph/core/error.hpp"
 #include "gransph/core/tensor.hpp"
 #include "gransph/io/vtk_writer.hpp"
 
 namespace gransph::solver {
 
-long run_point(const io::PointCase& c, const std::string& csv_path) {
+std::size_t PointTable::column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it != columns.end()) return static_cast<std::size_t>(it - columns.begin());
+  std::string known;
+  for (const auto& n : columns) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("no point-driver column '" + name + "' (columns: " + known + ")");
+}
+
+PointTable point_table(const io::PointCase& c) {
   static constexpr std::array<std::string_view, 7> granular{"eta", "mu", "gamma1", "gamma2", "phi1", "phi2", "active_set"};
   return std::visit(
-      [&](const auto& law) -> long {
+      [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         typename Law::State s0;
         if constexpr (requires { law.initial_state(); }) s0 = law.initial_state();
@@ -26,35 +36,51 @@ long run_point(const io::PointCase& c, const std::string& csv_path) {
         const double e0 = law.stored_energy(s0) / c.density;
         const auto rows = materials::drive(law, s0, c.density, e0, c.segments, c.settings);
 
-        std::ostringstream out;
-        out << "time,sxx,syy,szz,sxy,pressure,tau_bar";
-        for (const auto g : granular) out << ',' << g;
-        out << ",density,energy";
+        PointTable t;
+        t.columns = {"time", "sxx", "syy", "szz", "sxy", "pressure", "tau_bar"};
+        for (const auto g : granular) t.columns.emplace_back(g);
+        t.columns.emplace_back("density");
+        t.columns.emplace_back("energy");
         std::vector<std::size_t> extra;
         for (std::size_t k = 0; k < names.size(); ++k)
           if (std::find(granular.begin(), granular.end(), names[k]) == granular.end()) {
-            out << ',' << names[k];
+            t.columns.push_back(names[k]);
             extra.push_back(k);
           }
-        out << '\n' << std::setprecision(12);
+        const double nan = std::numeric_limits<double>::quiet_NaN();
         for (const auto& r : rows) {
           const Mat3 S = deviator(r.stress);
-          out << r.time << ',' << r.stress(0, 0) << ',' << r.stress(1, 1) << ',' << r.stress(2, 2) << ','
-              << r.stress(0, 1) << ',' << pressure(r.stress) << ',' << std::sqrt(0.5 * ddot(S, S));
+          std::vector<double> row{r.time, r.stress(0, 0), r.stress(1, 1), r.stress(2, 2), r.stress(0, 1),
+                                  pressure(r.stress), std::sqrt(0.5 * ddot(S, S))};
           for (const auto g : granular) {
             const auto it = std::find(names.begin(), names.end(), std::string(g));
-            out << ',';
-            if (it == names.end()) out << "nan";
-            else out << r.state[static_cast<std::size_t>(it - names.begin())];
+            row.push_back(it == names.end() ? nan : r.state[static_cast<std::size_t>(it - names.begin())]);
           }
-          out << ',' << r.density << ',' << r.energy;
-          for (const auto k : extra) out << ',' << r.state[k];
-          out << '\n';
+          row.push_back(r.density);
+          row.push_back(r.energy);
+          for (const auto k : extra) row.push_back(r.state[k]);
+          t.rows.push_back(std::move(row));
         }
-        io::write_atomically(csv_path, out.str());
-        return static_cast<long>(rows.size());
+        return t;
       },
       c.material.law);
+}
+
+long run_point(const io::PointCase& c, const std::string& csv_path) {
+  const PointTable t = point_table(c);
+  std::ostringstream out;
+  for (std::size_t k = 0; k < t.columns.size(); ++k) out << (k ? "," : "") << t.columns[k];
+  out << '\n' << std::setprecision(12);
+  for (const auto& row : t.rows) {
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      out << (k ? "," : "");
+      if (std::isnan(row[k])) out << "nan";
+      else out << row[k];
+    }
+    out << '\n';
+  }
+  io::write_atomically(csv_path, out.str());
+  return static_cast<long>(t.rows.size());
 }
 
 }  // namespace gransph::solver

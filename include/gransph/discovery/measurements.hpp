@@ -1,0 +1,76 @@
+#pragma once
+// Measured data and the experiment that produced it (issue 6): a CSV of channel,t,y,sigma
+// (optionally a per-channel fully correlated fraction of sigma) and a TOML naming the case file
+// that simulates the experiment, the model quantity each channel compares with, the time windows
+// (phases) the misfit is tested in, the parameters always fitted and the candidate effects.
+// Everything is validated here; messages name the file, line and column or key.
+#include <string>
+#include <vector>
+
+namespace gransph::discovery {
+
+/// One measured channel: strictly increasing times, values and their standard deviations.
+struct Series {
+  std::string channel;
+  std::vector<double> t, y, sigma;  ///< s, the quantity's SI unit, same unit (> 0)
+  /// Fraction of sigma fully correlated over the channel (a calibration error): the channel's
+  /// covariance is (1 - f^2) diag(sigma^2) + f^2 sigma sigma^T. 0: independent points.
+  double correlated = 0.0;
+  std::vector<int> lines;  ///< the CSV line of each point (messages)
+};
+
+struct Dataset {
+  std::string path;
+  std::vector<Series> channels;  ///< in the experiment's channel order
+  std::size_t points() const;
+};
+
+/// Read a measurement CSV. Header: channel,t,y,sigma[,correlated]. Every channel of `channels`
+/// must appear, no other; rows of a channel in increasing time; sigma > 0; values finite;
+/// correlated in [0, 1) and the same on every row of its channel. Throws InputError
+/// "file:line: column 'c': what".
+Dataset read_measurements(const std::string& path, const std::vector<std::string>& channels);
+/// Write a dataset in the same format (atomically).
+void write_measurements(const std::string& path, const Dataset& d);
+
+enum class Scale { linear, log };
+
+/// A parameter of the law the analysis may fit: its name in the material's table, its bounds,
+/// and whether it is searched on a linear or a logarithmic scale.
+struct FitParameter {
+  std::string name;
+  double lower = 0.0, upper = 0.0;
+  Scale scale = Scale::linear;
+};
+
+struct ChannelSpec {
+  std::string name;      ///< the CSV's channel
+  std::string quantity;  ///< point tier: a column of the point driver ("sxy", "pressure", ...)
+};
+
+struct Window {
+  std::string name, phase;  ///< e.g. "shear", phase "shear"
+  std::string channel;      ///< "" : every channel
+  double start = 0.0, end = 0.0;  ///< s, [start, end]
+};
+
+struct Experiment {
+  std::string path;       ///< the experiment TOML
+  std::string case_path;  ///< the case it simulates (relative paths resolved against `path`)
+  std::string data_path;  ///< the measurement CSV
+  std::string tier = "point";      ///< "point": a material-point case (gransph point)
+  std::string material;   ///< the material whose law carries the candidate effects
+  std::vector<ChannelSpec> channels;
+  std::vector<Window> windows;
+  std::vector<FitParameter> baseline;    ///< always fitted
+  std::vector<std::string> candidates;   ///< effect names (default: every effect of the law)
+  int starts = 3;                 ///< fit starts (the current values, then a Halton sequence)
+  int max_iterations = 4;         ///< effects added at most
+  long budget = 20000;            ///< model evaluations at most
+  double significance = 0.01;     ///< of every test (windows after Holm's correction)
+};
+
+/// Read and validate an experiment TOML (not its data: read_measurements does that).
+Experiment read_experiment(const std::string& path);
+
+}  // namespace gransph::discovery

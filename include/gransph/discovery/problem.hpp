@@ -1,0 +1,69 @@
+#pragma once
+// The misfit between an experiment's data and its simulation (issue 6): the model evaluated
+// for named values of the law's parameters, the residuals whitened by the data's covariance,
+// and the time windows they are tested in. Point tier: the experiment's material-point case,
+// driven by the same update the SPH loop calls.
+#include <Eigen/Dense>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gransph/discovery/measurements.hpp"
+#include "gransph/materials/point_driver.hpp"
+
+namespace gransph::discovery {
+
+/// Values of law parameters by name (the material table's keys), overriding the case's.
+using Values = std::map<std::string, double>;
+
+class Problem {
+ public:
+  /// Reads the experiment's case and checks that every channel's quantity exists and that the
+  /// simulation covers every measurement time.
+  Problem(Experiment e, Dataset d);
+
+  const Experiment& experiment() const { return e_; }
+  const Dataset& data() const { return d_; }
+  const std::string& law() const { return law_; }  ///< model name of the case's law
+  /// The case's own value of a law parameter (its material table, before any override).
+  double case_value(const std::string& name) const;
+
+  /// The model at the data's times, per channel (one model evaluation).
+  std::vector<std::vector<double>> predict(const Values& v) const;
+  /// The model along a modified path (segments transformed), per channel: (times, values).
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> predict_path(
+      const Values& v, const std::function<std::vector<materials::PathSegment>(
+                           std::vector<materials::PathSegment>)>& transform) const;
+  /// Whitened residuals w = L^-1 (y - model), channels concatenated (C = L L^T per channel).
+  Eigen::VectorXd whitened(const Values& v) const;
+  Eigen::VectorXd whiten(const std::vector<std::vector<double>>& model) const;
+  long evaluations() const { return evaluations_; }
+  std::size_t points() const { return d_.points(); }
+
+  /// The points (offsets into the whitened vector) of each window; every channel is one
+  /// window "all:<channel>" when the experiment names none.
+  struct WindowPoints {
+    Window window;
+    std::vector<Eigen::Index> index;
+  };
+  const std::vector<WindowPoints>& windows() const { return windows_; }
+  /// The offset of each channel's first point in the whitened vector.
+  const std::vector<Eigen::Index>& offsets() const { return offsets_; }
+
+ private:
+  std::vector<std::string> overrides(const Values& v) const;
+  Experiment e_;
+  Dataset d_;
+  std::string law_;
+  std::vector<Eigen::MatrixXd> chol_;  ///< lower Cholesky factor per correlated channel (empty: diagonal)
+  std::vector<Eigen::Index> offsets_;
+  std::vector<WindowPoints> windows_;
+  mutable long evaluations_ = 0;
+};
+
+/// Gaussian noise of the data's sigma (and correlated fraction) added to a model prediction:
+/// synthetic measurements for tests and worked examples (std::mt19937_64 seeded with `seed`).
+Dataset synthesize(const Problem& p, const Values& truth, unsigned long seed);
+
+}  // namespace gransph::discovery

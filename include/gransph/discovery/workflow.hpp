@@ -1,0 +1,87 @@
+#pragma once
+// `gransph discover`: find where simulation and measurement disagree, name the missing effect,
+// add it, and show the gap shrink (issue 6). README "Discrepancy workflow" states every test,
+// threshold and formula used here.
+#include <string>
+#include <vector>
+
+#include "gransph/discovery/effects.hpp"
+#include "gransph/discovery/fit.hpp"
+#include "gransph/discovery/statistics.hpp"
+
+namespace gransph::discovery {
+
+/// The misfit in one window of the data.
+struct WindowMisfit {
+  std::string window, phase, channel;  ///< channel "" : all channels
+  std::size_t points = 0;
+  double chi2 = 0.0, dof = 0.0, p_value = 1.0, p_holm = 1.0;
+  double mean_residual = 0.0, max_residual = 0.0;  ///< y - model, the channel's unit (first channel of the window)
+  bool flagged = false;                            ///< p_holm < significance
+};
+
+struct Detection {
+  double chi2 = 0.0, dof = 0.0, p_value = 1.0;
+  TestResult runs, ljung_box;  ///< over all whitened residuals, channel by channel concatenated
+  std::vector<WindowMisfit> windows;
+  bool consistent = true;  ///< no test below the significance
+  double chi2_per_dof() const { return dof > 0 ? chi2 / dof : 0.0; }
+};
+
+/// Detect: the tests on the whitened residuals of a fit with `n_free` fitted parameters.
+Detection detect(const Problem& p, const Fitted& f, double significance);
+
+/// The score (Lagrange-multiplier) test of an inactive candidate at the current fit.
+struct Score {
+  std::string effect;
+  double lm = 0.0;          ///< (d' P w)^2 / (d' P d), one-sided (0 if the effect moves away from the data)
+  double p_value = 1.0;     ///< chi^2_1 tail, Bonferroni over the probes
+  double probe = 0.0;       ///< the parameter value whose sensitivity gave lm
+  double explained = 0.0;   ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
+  Eigen::VectorXd direction;  ///< P d normalised (for collinearity)
+};
+
+struct Decision {
+  std::string effect;               ///< tried
+  Fitted fit;                       ///< with the effect
+  double lrt = 0.0, lrt_p = 1.0;    ///< chi^2 before - after; p with the null on a bound
+  double delta_bic = 0.0;           ///< lrt - k ln n (> 0 favours the effect)
+  bool accepted = false;
+  std::vector<std::string> flags;   ///< compensation
+};
+
+struct Iteration {
+  Fitted before;
+  Detection detection;
+  std::vector<Score> scores;               ///< sorted, best first
+  std::vector<std::vector<double>> collinearity;  ///< |cos| between the scores' directions
+  std::vector<Decision> tried;             ///< the best (and its rivals when close)
+  std::string added;                       ///< "" when none
+  std::string outcome;                     ///< why the loop went on or stopped
+};
+
+struct Report {
+  std::vector<Iteration> iterations;
+  Fitted initial, final;
+  Detection final_detection;
+  std::vector<std::string> added;
+  /// "consistent": the misfit is noise; "unexplained": a misfit no candidate explains;
+  /// "ambiguous": two candidates explain it equally; "budget": evaluations spent;
+  /// "iterations": max_iterations effects added.
+  std::string outcome;
+  std::vector<std::string> ambiguous;     ///< the pair
+  std::string separating_loading;         ///< the loading that would separate them
+  double separation = 0.0;                ///< their largest difference on it, in units of the data's sigma
+  long evaluations = 0;
+  double wall_time = 0.0;                 ///< s
+};
+
+/// The loop (README): fit the baseline, detect, score the candidates, add the best if the
+/// likelihood-ratio test and BIC both favour it, until the misfit is noise, nothing passes, or
+/// the budget is spent.
+Report discover(const Problem& p, std::vector<std::string> candidates = {});
+
+/// bands-style outputs in `dir`: report.json, report.md, overlay.csv (data, initial and final model).
+void write_report(const Problem& p, const Report& r, const std::string& dir);
+
+}  // namespace gransph::discovery

@@ -1,0 +1,173 @@
+#include "gransph/discovery/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlopt.hpp>
+
+#include "gransph/core/error.hpp"
+
+namespace gransph::discovery {
+
+double from_unit(const FitParameter& p, double z) {
+  z = std::clamp(z, 0.0, 1.0);
+  return p.scale == Scale::log ? p.lower * std::pow(p.upper / p.lower, z) : p.lower + z * (p.upper - p.lower);
+}
+
+double to_unit(const FitParameter& p, double x) {
+  const double z = p.scale == Scale::log ? std::log(x / p.lower) / std::log(p.upper / p.lower)
+                                         : (x - p.lower) / (p.upper - p.lower);
+  return std::clamp(z, 0.0, 1.0);
+}
+
+namespace {
+
+Values with(const Values& fixed, const std::vector<FitParameter>& free, const std::vector<double>& z) {
+  Values v = fixed;
+  for (std::size_t k = 0; k < free.size(); ++k) v[free[k].name] = from_unit(free[k], z[k]);
+  return v;
+}
+
+/// The k-th point of the Halton sequence in `dim` dimensions (bases 2, 3, 5, 7, 11, ...).
+std::vector<double> halton(int k, std::size_t dim) {
+  static constexpr int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29};
+  std::vector<double> z(dim);
+  for (std::size_t d = 0; d < dim; ++d) {
+    double f = 1.0, r = 0.0;
+    for (int i = k; i > 0; i /= primes[d % 10]) {
+      f /= primes[d % 10];
+      r += f * (i % primes[d % 10]);
+    }
+    z[d] = r;
+  }
+  return z;
+}
+
+/// d w / d z on the unit scale.
+Eigen::MatrixXd unit_jacobian(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& z,
+                              const Values& fixed) {
+  const auto n = static_cast<Eigen::Index>(p.points());
+  Eigen::MatrixXd J(n, static_cast<Eigen::Index>(free.size()));
+  const double h = 1e-4;
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    auto up = z, dn = z;
+    up[k] = std::min(1.0, z[k] + h);
+    dn[k] = std::max(0.0, z[k] - h);
+    J.col(static_cast<Eigen::Index>(k)) =
+        (p.whitened(with(fixed, free, up)) - p.whitened(with(fixed, free, dn))) / (up[k] - dn[k]);
+  }
+  return J;
+}
+
+}  // namespace
+
+Eigen::MatrixXd jacobian(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& at,
+                         const Values& fixed) {
+  std::vector<double> z;
+  for (std::size_t k = 0; k < free.size(); ++k) z.push_back(to_unit(free[k], at[k]));
+  Eigen::MatrixXd J = unit_jacobian(p, free, z, fixed);
+  for (std::size_t k = 0; k < free.size(); ++k) {  // dz/dtheta
+    const auto& f = free[k];
+    const double dz = f.scale == Scale::log ? 1.0 / (at[k] * std::log(f.upper / f.lower)) : 1.0 / (f.upper - f.lower);
+    J.col(static_cast<Eigen::Index>(k)) *= dz;
+  }
+  return J;
+}
+
+Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& start,
+           const Values& fixed, int starts) {
+  const long e0 = p.evaluations();
+  const std::size_t m = free.size();
+  auto chi2_at = [&](const std::vector<double>& z) {
+    const Eigen::VectorXd w = p.whitened(with(fixed, free, z));
+    return w.squaredNorm();
+  };
+  std::vector<double> best_z;
+  for (std::size_t k = 0; k < m; ++k) best_z.push_back(to_unit(free[k], start[k]));
+  double best = m > 0 ? chi2_at(best_z) : 0.0;
+  if (m > 0) {
+    for (int s = 0; s < starts; ++s) {
+      std::vector<double> z = s == 0 ? best_z : halton(s, m);
+      // BOBYQA needs two dimensions; one parameter gets a dummy second that the objective ignores.
+      const std::size_t dim = std::max<std::size_t>(m, 2);
+      nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(dim));
+      opt.set_lower_bounds(0.0);
+      opt.set_upper_bounds(1.0);
+      opt.set_xtol_abs(1e-7);
+      opt.set_ftol_abs(1e-8);
+      opt.set_maxeval(static_cast<int>(150 * m + 50));
+      opt.set_initial_step(0.05);
+      struct Ctx {
+        decltype(chi2_at)* f;
+        std::size_t m;
+      } ctx{&chi2_at, m};
+      opt.set_min_objective(
+          [](unsigned, const double* x, double*, void* data) {
+            auto* c = static_cast<Ctx*>(data);
+            const std::vector<double> z(x, x + c->m);
+            const double v = (*c->f)(z);
+            return std::isfinite(v) ? v : 1e300;
+          },
+          &ctx);
+      std::vector<double> x(dim, 0.5);
+      std::copy(z.begin(), z.end(), x.begin());
+      double f = 0;
+      try {
+        opt.optimize(x, f);
+      } catch (const nlopt::roundoff_limited&) {
+      } catch (const std::runtime_error&) {
+        f = chi2_at(std::vector<double>(x.begin(), x.begin() + static_cast<long>(m)));
+      }
+      if (f < best) {
+        best = f;
+        best_z.assign(x.begin(), x.begin() + static_cast<long>(m));
+      }
+    }
+    // Gauss-Newton polish (bounded, halving): least squares converges fast near the minimum.
+    for (int it = 0; it < 8; ++it) {
+      const Eigen::MatrixXd J = unit_jacobian(p, free, best_z, fixed);
+      const Eigen::VectorXd w = p.whitened(with(fixed, free, best_z));
+      // w = y - model: d chi2/dz = 2 J^T w with J = dw/dz; Gauss-Newton dz = -(J^T J)^-1 J^T w.
+      const Eigen::MatrixXd A = J.transpose() * J + 1e-12 * Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+      const Eigen::VectorXd dz = -A.ldlt().solve(J.transpose() * w);
+      bool improved = false;
+      for (double step = 1.0; step > 1e-3; step *= 0.5) {
+        auto z = best_z;
+        for (std::size_t k = 0; k < m; ++k) z[k] = std::clamp(z[k] + step * dz[static_cast<Eigen::Index>(k)], 0.0, 1.0);
+        const double f = chi2_at(z);
+        if (f < best) {
+          improved = best - f > 1e-9 * (1 + best);
+          best = f;
+          best_z = z;
+          break;
+        }
+      }
+      if (!improved) break;
+    }
+  }
+  Fitted out;
+  out.parameters = free;
+  for (std::size_t k = 0; k < m; ++k) out.values.push_back(from_unit(free[k], best_z[k]));
+  out.all = with(fixed, free, best_z);
+  out.w = p.whitened(out.all);
+  out.chi2 = out.w.squaredNorm();
+  if (m > 0) {
+    out.J = jacobian(p, free, out.values, fixed);
+    const Eigen::MatrixXd F = out.J.transpose() * out.J;
+    out.covariance = F.completeOrthogonalDecomposition().pseudoInverse();
+    out.correlation = out.covariance;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double s = std::sqrt(std::max(0.0, out.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
+      out.sigma.push_back(s);
+      out.at_bound.push_back(best_z[k] < 1e-3 || best_z[k] > 1.0 - 1e-3);
+    }
+    for (Eigen::Index a = 0; a < static_cast<Eigen::Index>(m); ++a)
+      for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(m); ++b) {
+        const double d = out.sigma[static_cast<std::size_t>(a)] * out.sigma[static_cast<std::size_t>(b)];
+        out.correlation(a, b) = d > 0 ? out.covariance(a, b) / d : 0.0;
+      }
+  }
+  out.evaluations = p.evaluations() - e0;
+  return out;
+}
+
+}  // namespace gransph::discovery

@@ -1,0 +1,183 @@
+#include "gransph/discovery/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/toml_reader.hpp"
+#include "gransph/io/vtk_writer.hpp"
+
+namespace gransph::discovery {
+
+std::size_t Dataset::points() const {
+  std::size_t n = 0;
+  for (const auto& s : channels) n += s.t.size();
+  return n;
+}
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+Dataset read_measurements(const std::string& path, const std::vector<std::string>& channels) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the measurement file");
+  auto fail = [&](int line, const std::string& column, const std::string& what) -> void {
+    throw InputError(path + ":" + std::to_string(line) + ": " +
+                     (column.empty() ? std::string() : "column '" + column + "': ") + what);
+  };
+  Dataset d;
+  d.path = path;
+  for (const auto& c : channels) d.channels.push_back(Series{c, {}, {}, {}, 0.0, {}});
+  std::string line;
+  int no = 0;
+  std::vector<std::string> header;
+  std::vector<bool> seen_correlated(channels.size(), false);
+  while (std::getline(in, line)) {
+    ++no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const auto cells = split_csv(line);
+    if (header.empty()) {
+      header = cells;
+      const std::vector<std::string> need{"channel", "t", "y", "sigma"};
+      const bool ok = (header.size() == 4 || (header.size() == 5 && header[4] == "correlated")) &&
+                      std::equal(need.begin(), need.end(), header.begin());
+      if (!ok) fail(no, "", "expected the header channel,t,y,sigma[,correlated], got '" + line + "'");
+      continue;
+    }
+    if (cells.size() != header.size())
+      fail(no, "", "expected " + std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+    const auto it = std::find(channels.begin(), channels.end(), cells[0]);
+    if (it == channels.end()) {
+      std::string known;
+      for (const auto& c : channels) known += (known.empty() ? "" : ", ") + c;
+      fail(no, "channel", "unknown channel '" + cells[0] + "' (the experiment's channels: " + known + ")");
+    }
+    Series& s = d.channels[static_cast<std::size_t>(it - channels.begin())];
+    double v[4] = {0, 0, 0, 0};
+    for (std::size_t k = 1; k < cells.size(); ++k) {
+      if (cells[k].empty()) fail(no, header[k], "missing value");
+      std::size_t used = 0;
+      double x = 0;
+      try {
+        x = std::stod(cells[k], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != cells[k].size()) fail(no, header[k], "not a number: '" + cells[k] + "'");
+      if (!std::isfinite(x)) fail(no, header[k], "must be finite, got " + cells[k]);
+      v[k - 1] = x;
+    }
+    if (!(v[2] > 0)) fail(no, "sigma", "must be > 0, got " + cells[3]);
+    if (header.size() == 5) {
+      if (!(v[3] >= 0 && v[3] < 1)) fail(no, "correlated", "must be in [0, 1), got " + cells[4]);
+      const auto ci = static_cast<std::size_t>(it - channels.begin());
+      if (seen_correlated[ci] && v[3] != s.correlated)
+        fail(no, "correlated", "differs from the channel's earlier rows (one fraction per channel)");
+      s.correlated = v[3];
+      seen_correlated[ci] = true;
+    }
+    if (!s.t.empty() && !(v[0] > s.t.back()))
+      fail(no, "t", "times of channel '" + s.channel + "' must increase (line " + std::to_string(s.lines.back()) +
+                        " has t = " + std::to_string(s.t.back()) + ")");
+    s.t.push_back(v[0]);
+    s.y.push_back(v[1]);
+    s.sigma.push_back(v[2]);
+    s.lines.push_back(no);
+  }
+  if (header.empty()) fail(no, "", "empty file (expected the header channel,t,y,sigma[,correlated])");
+  for (const auto& s : d.channels)
+    if (s.t.empty()) fail(no, "channel", "no rows for the experiment's channel '" + s.channel + "'");
+  return d;
+}
+
+void write_measurements(const std::string& path, const Dataset& d) {
+  std::ostringstream out;
+  bool correlated = false;
+  for (const auto& s : d.channels) correlated = correlated || s.correlated > 0;
+  out << "channel,t,y,sigma" << (correlated ? ",correlated" : "") << '\n' << std::setprecision(17);
+  for (const auto& s : d.channels)
+    for (std::size_t i = 0; i < s.t.size(); ++i) {
+      out << s.channel << ',' << s.t[i] << ',' << s.y[i] << ',' << s.sigma[i];
+      if (correlated) out << ',' << s.correlated;
+      out << '\n';
+    }
+  io::write_atomically(path, out.str());
+}
+
+Experiment read_experiment(const std::string& path) {
+  const toml::value root = io::parse_file(path);
+  io::TableReader top(root, "");
+  Experiment e;
+  e.path = path;
+  const auto dir = std::filesystem::path(path).parent_path();
+  auto resolve = [&](const std::string& p) {
+    return std::filesystem::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
+  };
+  auto ex = top.table("experiment");
+  e.case_path = resolve(ex.string("case"));
+  e.data_path = resolve(ex.string("data"));
+  e.tier = ex.choice("tier", {"point"}, "point");
+  e.material = ex.string("material", "");
+  e.starts = static_cast<int>(ex.integer("starts", 3));
+  if (e.starts < 1) ex.fail("starts", "must be >= 1");
+  e.max_iterations = static_cast<int>(ex.integer("max_iterations", 4));
+  if (e.max_iterations < 0) ex.fail("max_iterations", "must be >= 0");
+  e.budget = ex.integer("budget", 20000);
+  if (e.budget < 1) ex.fail("budget", "must be >= 1");
+  e.significance = ex.positive("significance", 0.01);
+  if (!(e.significance < 0.5)) ex.fail("significance", "must be < 0.5");
+  if (ex.has("candidates"))
+    for (const auto& v : ex.raw("candidates").as_array()) e.candidates.push_back(v.as_string());
+  ex.finish();
+  if (!std::filesystem::exists(e.case_path)) top.fail("experiment", "case file " + e.case_path + " does not exist");
+
+  for (auto& c : top.array_of_tables("channels")) {
+    ChannelSpec s{c.string("name"), c.string("quantity")};
+    for (const auto& o : e.channels)
+      if (o.name == s.name) c.fail("name", "channel '" + s.name + "' given twice");
+    e.channels.push_back(s);
+    c.finish();
+  }
+  if (e.channels.empty()) top.fail("channels", "at least one [[channels]] is needed");
+  if (top.has("windows"))
+    for (auto& w : top.array_of_tables("windows")) {
+      Window x{w.string("name"), w.string("phase", ""), w.string("channel", ""), w.number("start"), w.number("end")};
+      if (x.phase.empty()) x.phase = x.name;
+      if (!(x.end > x.start)) w.fail("end", "must be > start");
+      if (!x.channel.empty() && std::none_of(e.channels.begin(), e.channels.end(),
+                                             [&](const ChannelSpec& c) { return c.name == x.channel; }))
+        w.fail("channel", "unknown channel '" + x.channel + "'");
+      e.windows.push_back(x);
+      w.finish();
+    }
+  if (top.has("baseline"))
+    for (auto& b : top.array_of_tables("baseline")) {
+      FitParameter f{b.string("name"), b.number("lower"), b.number("upper"),
+                     b.choice("scale", {"linear", "log"}, "linear") == "log" ? Scale::log : Scale::linear};
+      if (!(f.upper > f.lower)) b.fail("upper", "must be > lower");
+      if (f.scale == Scale::log && !(f.lower > 0)) b.fail("lower", "must be > 0 on a log scale");
+      e.baseline.push_back(f);
+      b.finish();
+    }
+  top.finish();
+  return e;
+}
+
+}  // namespace gransph::discovery

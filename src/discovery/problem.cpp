@@ -1,0 +1,181 @@
+#include "gransph/discovery/problem.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/io/toml_reader.hpp"
+#include "gransph/solver/point_run.hpp"
+
+namespace gransph::discovery {
+
+namespace {
+
+/// Linear interpolation of column `q` of a point table at time t (inside its time span).
+double interpolate(const solver::PointTable& tab, std::size_t q, double t) {
+  const auto& rows = tab.rows;
+  std::size_t lo = 0, hi = rows.size() - 1;
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    (rows[mid][0] <= t ? lo : hi) = mid;
+  }
+  const double t0 = rows[lo][0], t1 = rows[hi][0];
+  const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+  return (1.0 - a) * rows[lo][q] + a * rows[hi][q];
+}
+
+std::string format_value(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  std::string s(buf);
+  // A TOML float (an integer-looking value would be read as an integer, which is fine, but
+  // "inf"/"nan" are refused here: the fit stays inside finite bounds).
+  if (!std::isfinite(x)) throw NumericalError("parameter value " + s + " is not finite");
+  return s;
+}
+
+}  // namespace
+
+Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
+  const auto pc = io::read_point_case(e_.case_path);
+  law_ = pc.material.model_name();
+  if (!e_.material.empty() && e_.material != pc.material.name)
+    throw InputError(e_.path + ": key 'experiment.material': the case's material is '" + pc.material.name +
+                     "', not '" + e_.material + "'");
+  Eigen::Index off = 0;
+  for (std::size_t c = 0; c < d_.channels.size(); ++c) {
+    const Series& s = d_.channels[c];
+    offsets_.push_back(off);
+    off += static_cast<Eigen::Index>(s.t.size());
+    const auto n = static_cast<Eigen::Index>(s.t.size());
+    if (s.correlated > 0) {
+      Eigen::MatrixXd C(n, n);
+      const double f2 = s.correlated * s.correlated;
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j)
+          C(i, j) = f2 * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(j)] +
+                    (i == j ? (1.0 - f2) * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(i)] : 0.0);
+      chol_.push_back(C.llt().matrixL());
+    } else {
+      chol_.emplace_back();
+    }
+  }
+  // Windows: the experiment's, each over its channel or all channels; else one per channel.
+  std::vector<Window> ws = e_.windows;
+  if (ws.empty())
+    for (const auto& s : d_.channels) ws.push_back(Window{"all:" + s.channel, "all", s.channel, -1e300, 1e300});
+  for (const auto& w : ws) {
+    WindowPoints wp{w, {}};
+    for (std::size_t c = 0; c < d_.channels.size(); ++c) {
+      if (!w.channel.empty() && w.channel != d_.channels[c].channel) continue;
+      for (std::size_t i = 0; i < d_.channels[c].t.size(); ++i)
+        if (d_.channels[c].t[i] >= w.start && d_.channels[c].t[i] <= w.end)
+          wp.index.push_back(offsets_[c] + static_cast<Eigen::Index>(i));
+    }
+    if (wp.index.empty())
+      throw InputError(e_.path + ": window '" + w.name + "' holds no measurement");
+    windows_.push_back(std::move(wp));
+  }
+  // One evaluation now: the quantities exist and the path covers the data.
+  predict({});
+  evaluations_ = 0;
+}
+
+double Problem::case_value(const std::string& name) const {
+  const toml::value root = io::parse_file(e_.case_path);
+  const toml::value& m = root.at("material");
+  if (m.contains(name)) return toml::get<double>(m.at(name));
+  if (m.contains("file")) {
+    const auto path = (std::filesystem::path(e_.case_path).parent_path() / m.at("file").as_string().str).string();
+    const toml::value f = io::parse_file(path);
+    if (f.contains(name)) {
+      const toml::value& x = f.at(name);
+      return x.is_integer() ? static_cast<double>(x.as_integer()) : x.as_floating();
+    }
+  }
+  throw InputError(e_.case_path + ": the material has no parameter '" + name + "'");
+}
+
+std::vector<std::string> Problem::overrides(const Values& v) const {
+  std::vector<std::string> o;
+  for (const auto& [k, x] : v) o.push_back("material." + k + "=" + format_value(x));
+  return o;
+}
+
+std::vector<std::vector<double>> Problem::predict(const Values& v) const {
+  ++evaluations_;
+  const auto pc = io::read_point_case(e_.case_path, overrides(v));
+  const auto tab = solver::point_table(pc);
+  std::vector<std::vector<double>> out;
+  for (std::size_t c = 0; c < d_.channels.size(); ++c) {
+    const Series& s = d_.channels[c];
+    const std::size_t q = tab.column(e_.channels[c].quantity);
+    if (s.t.front() < tab.rows.front()[0] || s.t.back() > tab.rows.back()[0] * (1 + 1e-12))
+      throw InputError(d_.path + ":" + std::to_string(s.lines.back()) + ": channel '" + s.channel +
+                       "' has times outside the simulated span [" + std::to_string(tab.rows.front()[0]) + ", " +
+                       std::to_string(tab.rows.back()[0]) + "] s");
+    std::vector<double> y;
+    y.reserve(s.t.size());
+    for (const double t : s.t) y.push_back(interpolate(tab, q, t));
+    out.push_back(std::move(y));
+  }
+  return out;
+}
+
+std::vector<std::pair<std::vector<double>, std::vector<double>>> Problem::predict_path(
+    const Values& v,
+    const std::function<std::vector<materials::PathSegment>(std::vector<materials::PathSegment>)>& transform) const {
+  ++evaluations_;
+  auto pc = io::read_point_case(e_.case_path, overrides(v));
+  pc.segments = transform(pc.segments);
+  const auto tab = solver::point_table(pc);
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> out;
+  for (std::size_t c = 0; c < d_.channels.size(); ++c) {
+    const std::size_t q = tab.column(e_.channels[c].quantity);
+    std::pair<std::vector<double>, std::vector<double>> series;
+    for (const auto& r : tab.rows) {
+      series.first.push_back(r[0]);
+      series.second.push_back(r[q]);
+    }
+    out.push_back(std::move(series));
+  }
+  return out;
+}
+
+Eigen::VectorXd Problem::whiten(const std::vector<std::vector<double>>& model) const {
+  Eigen::VectorXd w(static_cast<Eigen::Index>(points()));
+  for (std::size_t c = 0; c < d_.channels.size(); ++c) {
+    const Series& s = d_.channels[c];
+    const auto n = static_cast<Eigen::Index>(s.t.size());
+    Eigen::VectorXd r(n);
+    for (Eigen::Index i = 0; i < n; ++i) r[i] = s.y[static_cast<std::size_t>(i)] - model[c][static_cast<std::size_t>(i)];
+    if (chol_[c].size() == 0) {
+      for (Eigen::Index i = 0; i < n; ++i) r[i] /= s.sigma[static_cast<std::size_t>(i)];
+    } else {
+      r = chol_[c].triangularView<Eigen::Lower>().solve(r);
+    }
+    w.segment(offsets_[c], n) = r;
+  }
+  return w;
+}
+
+Eigen::VectorXd Problem::whitened(const Values& v) const { return whiten(predict(v)); }
+
+Dataset synthesize(const Problem& p, const Values& truth, unsigned long seed) {
+  Dataset d = p.data();
+  const auto model = p.predict(truth);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (std::size_t c = 0; c < d.channels.size(); ++c) {
+    Series& s = d.channels[c];
+    const double f = s.correlated, shared = z(rng);
+    for (std::size_t i = 0; i < s.t.size(); ++i)
+      s.y[i] = model[c][i] + s.sigma[i] * (f * shared + std::sqrt(1.0 - f * f) * z(rng));
+  }
+  return d;
+}
+
+}  // namespace gransph::discovery

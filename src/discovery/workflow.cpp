@@ -1,0 +1,425 @@
+#include "gransph/discovery/workflow.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/vtk_writer.hpp"
+
+namespace gransph::discovery {
+
+Detection detect(const Problem& p, const Fitted& f, double significance) {
+  Detection d;
+  const auto n = static_cast<double>(f.w.size());
+  const double k = static_cast<double>(f.parameters.size());
+  d.chi2 = f.chi2;
+  d.dof = n - k;
+  d.p_value = chi2_sf(d.chi2, d.dof);
+  const std::vector<double> w(f.w.data(), f.w.data() + f.w.size());
+  d.runs = runs_test(w);
+  d.ljung_box = ljung_box(w, std::clamp(static_cast<int>(n / 10), 1, 20));
+  const auto model = p.predict(f.all);
+  std::vector<double> ps;
+  for (const auto& wp : p.windows()) {
+    WindowMisfit m;
+    m.window = wp.window.name;
+    m.phase = wp.window.phase;
+    m.channel = wp.window.channel;
+    m.points = wp.index.size();
+    for (const auto i : wp.index) m.chi2 += f.w[i] * f.w[i];
+    m.dof = static_cast<double>(m.points) * d.dof / n;  // the fitted parameters' share
+    m.p_value = chi2_sf(m.chi2, m.dof);
+    // The raw residual y - model over the window's points (of its channels).
+    double sum = 0;
+    for (std::size_t c = 0; c < p.data().channels.size(); ++c) {
+      const auto& s = p.data().channels[c];
+      if (!m.channel.empty() && m.channel != s.channel) continue;
+      for (std::size_t i = 0; i < s.t.size(); ++i)
+        if (s.t[i] >= wp.window.start && s.t[i] <= wp.window.end) {
+          const double r = s.y[i] - model[c][i];
+          sum += r;
+          if (std::abs(r) > std::abs(m.max_residual)) m.max_residual = r;
+        }
+    }
+    m.mean_residual = sum / static_cast<double>(m.points);
+    ps.push_back(m.p_value);
+    d.windows.push_back(m);
+  }
+  const auto adj = holm(ps);
+  bool flagged = false;
+  for (std::size_t i = 0; i < adj.size(); ++i) {
+    d.windows[i].p_holm = adj[i];
+    d.windows[i].flagged = adj[i] < significance;
+    flagged = flagged || d.windows[i].flagged;
+  }
+  d.consistent = d.p_value >= significance && !flagged && d.runs.p_value >= significance &&
+                 d.ljung_box.p_value >= significance;
+  return d;
+}
+
+namespace {
+
+/// The probes of a candidate's range (unit scale): its sensitivity is taken as the secant from
+/// the off value to each, so a term that only shows beyond a threshold is still seen.
+constexpr double kProbes[] = {0.2, 0.5, 0.8};
+
+Eigen::MatrixXd projector_apply(const Eigen::MatrixXd& J, const Eigen::VectorXd& v) {
+  if (J.cols() == 0) return v;
+  const Eigen::VectorXd c = J.completeOrthogonalDecomposition().solve(v);
+  return v - J * c;
+}
+
+Score score(const Problem& p, const Fitted& f, const Effect& e) {
+  Score s;
+  s.effect = e.name;
+  const auto& par = e.parameters.front();
+  for (const double z : kProbes) {
+    Values v = f.all;
+    v[par.fit.name] = from_unit(par.fit, z);
+    const Eigen::VectorXd d = f.w - p.whitened(v);  // whitened model change
+    const Eigen::VectorXd Pd = projector_apply(f.J, d);
+    const double dd = Pd.squaredNorm(), dw = Pd.dot(f.w);
+    const double lm = dd > 0 && dw > 0 ? dw * dw / dd : 0.0;
+    if (lm > s.lm || s.direction.size() == 0) {
+      s.lm = lm;
+      s.probe = v[par.fit.name];
+      s.direction = dd > 0 ? Eigen::VectorXd(Pd / std::sqrt(dd)) : Eigen::VectorXd(Pd);
+    }
+  }
+  s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
+  const double excess = f.chi2 - static_cast<double>(f.w.size() - f.parameters.size());
+  s.explained = excess > 0 ? std::min(1.0, s.lm / excess) : 0.0;
+  return s;
+}
+
+Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, double probe, int starts,
+                    double significance) {
+  Decision d;
+  d.effect = e.name;
+  auto free = before.parameters;
+  auto start = before.values;
+  Values fixed = before.all;
+  for (const auto& q : e.parameters) {
+    free.push_back(q.fit);
+    start.push_back(probe);
+    fixed.erase(q.fit.name);
+  }
+  for (const auto& q : before.parameters) fixed.erase(q.name);
+  d.fit = fit(p, free, start, fixed, starts);
+  d.lrt = std::max(0.0, before.chi2 - d.fit.chi2);
+  // The effect's null (its off value) is on the boundary of its range: the statistic is
+  // distributed as 1/2 chi^2_0 + 1/2 chi^2_1 (Self & Liang 1987).
+  d.lrt_p = 0.5 * chi2_sf(d.lrt, 1.0);
+  d.delta_bic = d.lrt - static_cast<double>(e.parameters.size()) * std::log(static_cast<double>(p.points()));
+  d.accepted = d.lrt_p < significance && d.delta_bic > 0;
+  // Compensation: the new parameter at a bound; a correlation above 0.95 with an old one; an old
+  // one moved by more than 3 of its sigma.
+  const std::size_t k_new = free.size() - 1;
+  if (d.fit.at_bound[k_new]) d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
+  for (std::size_t k = 0; k < before.parameters.size(); ++k) {
+    const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
+    if (std::abs(r) > 0.95)
+      d.flags.push_back(e.name + ": correlation " + std::to_string(r) + " with " + free[k].name);
+    if (before.sigma[k] > 0 && std::abs(d.fit.values[k] - before.values[k]) > 3 * before.sigma[k])
+      d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
+                        std::to_string(std::abs(d.fit.values[k] - before.values[k]) / before.sigma[k]) + " sigma");
+  }
+  return d;
+}
+
+/// Loadings that would separate two fitted alternatives (the point tier's path, extended).
+std::vector<std::pair<std::string, std::function<std::vector<materials::PathSegment>(std::vector<materials::PathSegment>)>>>
+loadings() {
+  using Segs = std::vector<materials::PathSegment>;
+  return {
+      {"hold: the last segment held for its own duration (relaxation)",
+       [](Segs s) {
+         auto h = s.back();
+         h.rate = 0.0;
+         h.L = Mat3::Zero();
+         s.push_back(h);
+         return s;
+       }},
+      {"rate jump: the last segment repeated at 10 times its rate",
+       [](Segs s) {
+         auto h = s.back();
+         h.rate *= 10.0;
+         h.L *= 10.0;
+         h.duration /= 10.0;
+         s.push_back(h);
+         return s;
+       }},
+      {"reversal: the last segment run backwards (unloading)",
+       [](Segs s) {
+         auto h = s.back();
+         h.rate = -h.rate;
+         h.L = -h.L;
+         s.push_back(h);
+         return s;
+       }},
+  };
+}
+
+}  // namespace
+
+Report discover(const Problem& p, std::vector<std::string> candidates) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Experiment& ex = p.experiment();
+  const long e0 = p.evaluations();
+  if (candidates.empty()) candidates = ex.candidates;
+  if (candidates.empty())
+    for (const auto& e : effects())
+      if (e.law == p.law()) candidates.push_back(e.name);
+  std::vector<const Effect*> pool;
+  for (const auto& c : candidates) {
+    const Effect& e = effect(c);
+    if (e.law != p.law())
+      throw InputError(ex.path + ": candidate '" + c + "' belongs to the law " + e.law + ", the case's is " + p.law());
+    if (e.parameters.size() != 1)
+      throw InputError("candidate '" + c + "': only one-parameter effects are scored");
+    pool.push_back(&e);
+  }
+  // Every candidate starts off: the analysis never reads the truth.
+  Values off;
+  for (const auto* e : pool)
+    for (const auto& q : e->parameters) off[q.fit.name] = q.off;
+  std::vector<double> start;
+  for (const auto& b : ex.baseline) start.push_back(p.case_value(b.name));
+  Report r;
+  r.initial = fit(p, ex.baseline, start, off, ex.starts);
+  Fitted cur = r.initial;
+  for (int it = 0;; ++it) {
+    Iteration step;
+    step.before = cur;
+    step.detection = detect(p, cur, ex.significance);
+    auto finish = [&](const std::string& outcome, const std::string& why) {
+      step.outcome = why;
+      r.iterations.push_back(step);
+      r.outcome = outcome;
+    };
+    if (step.detection.consistent) {
+      finish("consistent", "the misfit is consistent with noise: stop");
+      break;
+    }
+    if (it >= ex.max_iterations) {
+      finish("iterations", "max_iterations effects added: stop");
+      break;
+    }
+    if (p.evaluations() - e0 > ex.budget) {
+      finish("budget", "the evaluation budget is spent: stop");
+      break;
+    }
+    for (const auto* e : pool)
+      if (std::find(r.added.begin(), r.added.end(), e->name) == r.added.end()) step.scores.push_back(score(p, cur, *e));
+    std::sort(step.scores.begin(), step.scores.end(), [](const Score& a, const Score& b) { return a.lm > b.lm; });
+    const std::size_t ns = step.scores.size();
+    step.collinearity.assign(ns, std::vector<double>(ns, 0.0));
+    for (std::size_t a = 0; a < ns; ++a)
+      for (std::size_t b = 0; b < ns; ++b)
+        step.collinearity[a][b] = std::abs(step.scores[a].direction.dot(step.scores[b].direction));
+    if (ns == 0 || !(step.scores[0].p_value < ex.significance)) {
+      finish("unexplained", "a misfit no candidate's score test explains: unexplained");
+      break;
+    }
+    // The best and every rival whose score is within a factor 2 of it: refit each.
+    for (std::size_t k = 0; k < ns; ++k)
+      if (k == 0 || (step.scores[k].p_value < ex.significance && step.scores[k].lm > 0.5 * step.scores[0].lm))
+        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].probe, ex.starts,
+                                        ex.significance));
+    std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) { return a.fit.chi2 < b.fit.chi2; });
+    const Decision& best = step.tried.front();
+    if (!best.accepted) {
+      finish("unexplained", "the best candidate (" + best.effect + ") fails the likelihood-ratio test or BIC: unexplained");
+      break;
+    }
+    // Ambiguity: a rival also accepted and within a chi^2 of 9 (three sigma) of the best.
+    if (step.tried.size() > 1 && step.tried[1].accepted && step.tried[1].fit.chi2 - best.fit.chi2 < 9.0) {
+      const Decision& rival = step.tried[1];
+      r.ambiguous = {best.effect, rival.effect};
+      double sep = -1;
+      for (const auto& [name, transform] : loadings()) {
+        const auto a = p.predict_path(best.fit.all, transform), b = p.predict_path(rival.fit.all, transform);
+        double m = 0;
+        for (std::size_t c = 0; c < a.size(); ++c) {
+          auto sig = p.data().channels[c].sigma;
+          std::nth_element(sig.begin(), sig.begin() + static_cast<long>(sig.size() / 2), sig.end());
+          const double s = sig[sig.size() / 2];
+          for (std::size_t i = 0; i < std::min(a[c].second.size(), b[c].second.size()); ++i)
+            m = std::max(m, std::abs(a[c].second[i] - b[c].second[i]) / s);
+        }
+        if (m > sep) {
+          sep = m;
+          r.separating_loading = name;
+        }
+      }
+      r.separation = sep;
+      finish("ambiguous", best.effect + " and " + rival.effect + " explain the misfit equally (chi2 " +
+                              std::to_string(best.fit.chi2) + " and " + std::to_string(rival.fit.chi2) +
+                              "): ambiguous, nothing added");
+      break;
+    }
+    step.added = best.effect;
+    step.outcome = "added " + best.effect;
+    r.added.push_back(best.effect);
+    cur = best.fit;
+    r.iterations.push_back(step);
+  }
+  r.final = cur;
+  r.final_detection = detect(p, cur, ex.significance);
+  r.evaluations = p.evaluations() - e0;
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+
+std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream o;
+  o << std::setprecision(10) << x;
+  return o.str();
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string fit_json(const Fitted& f) {
+  std::ostringstream o;
+  o << "{\"chi2\": " << json_number(f.chi2) << ", \"parameters\": [";
+  for (std::size_t k = 0; k < f.parameters.size(); ++k)
+    o << (k ? ", " : "") << "{\"name\": " << json_string(f.parameters[k].name) << ", \"value\": " << json_number(f.values[k])
+      << ", \"sigma\": " << json_number(f.sigma[k]) << ", \"at_bound\": " << (f.at_bound[k] ? "true" : "false") << "}";
+  o << "]}";
+  return o.str();
+}
+
+std::string detection_json(const Detection& d) {
+  std::ostringstream o;
+  o << "{\"chi2\": " << json_number(d.chi2) << ", \"dof\": " << json_number(d.dof)
+    << ", \"chi2_per_dof\": " << json_number(d.chi2_per_dof()) << ", \"p_value\": " << json_number(d.p_value)
+    << ", \"runs_z\": " << json_number(d.runs.statistic) << ", \"runs_p\": " << json_number(d.runs.p_value)
+    << ", \"ljung_box_q\": " << json_number(d.ljung_box.statistic) << ", \"ljung_box_p\": " << json_number(d.ljung_box.p_value)
+    << ", \"consistent\": " << (d.consistent ? "true" : "false") << ", \"windows\": [";
+  for (std::size_t i = 0; i < d.windows.size(); ++i) {
+    const auto& w = d.windows[i];
+    o << (i ? ", " : "") << "{\"window\": " << json_string(w.window) << ", \"phase\": " << json_string(w.phase)
+      << ", \"channel\": " << json_string(w.channel) << ", \"points\": " << w.points << ", \"chi2\": " << json_number(w.chi2)
+      << ", \"dof\": " << json_number(w.dof) << ", \"p_holm\": " << json_number(w.p_holm)
+      << ", \"mean_residual\": " << json_number(w.mean_residual) << ", \"max_residual\": " << json_number(w.max_residual)
+      << ", \"flagged\": " << (w.flagged ? "true" : "false") << "}";
+  }
+  o << "]}";
+  return o.str();
+}
+
+}  // namespace
+
+void write_report(const Problem& p, const Report& r, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream j;
+  j << "{\n  \"experiment\": " << json_string(p.experiment().path) << ",\n  \"outcome\": " << json_string(r.outcome)
+    << ",\n  \"added\": [";
+  for (std::size_t k = 0; k < r.added.size(); ++k) j << (k ? ", " : "") << json_string(r.added[k]);
+  j << "],\n  \"ambiguous\": [";
+  for (std::size_t k = 0; k < r.ambiguous.size(); ++k) j << (k ? ", " : "") << json_string(r.ambiguous[k]);
+  j << "],\n  \"separating_loading\": " << json_string(r.separating_loading)
+    << ",\n  \"separation_in_sigma\": " << json_number(r.separation) << ",\n  \"model_evaluations\": " << r.evaluations
+    << ",\n  \"wall_time_s\": " << json_number(r.wall_time) << ",\n  \"initial_fit\": " << fit_json(r.initial)
+    << ",\n  \"final_fit\": " << fit_json(r.final) << ",\n  \"final_detection\": " << detection_json(r.final_detection)
+    << ",\n  \"iterations\": [";
+  for (std::size_t i = 0; i < r.iterations.size(); ++i) {
+    const auto& it = r.iterations[i];
+    j << (i ? ",\n" : "\n") << "    {\"detection\": " << detection_json(it.detection) << ",\n     \"scores\": [";
+    for (std::size_t k = 0; k < it.scores.size(); ++k) {
+      const auto& s = it.scores[k];
+      j << (k ? ", " : "") << "{\"effect\": " << json_string(s.effect) << ", \"lm\": " << json_number(s.lm)
+        << ", \"p_value\": " << json_number(s.p_value) << ", \"probe\": " << json_number(s.probe)
+        << ", \"explained_share\": " << json_number(s.explained) << ", \"collinearity\": [";
+      for (std::size_t q = 0; q < it.scores.size(); ++q) j << (q ? ", " : "") << json_number(it.collinearity[k][q]);
+      j << "]}";
+    }
+    j << "],\n     \"tried\": [";
+    for (std::size_t k = 0; k < it.tried.size(); ++k) {
+      const auto& d = it.tried[k];
+      j << (k ? ", " : "") << "{\"effect\": " << json_string(d.effect) << ", \"lrt\": " << json_number(d.lrt)
+        << ", \"lrt_p\": " << json_number(d.lrt_p) << ", \"delta_bic\": " << json_number(d.delta_bic)
+        << ", \"accepted\": " << (d.accepted ? "true" : "false") << ", \"fit\": " << fit_json(d.fit) << ", \"flags\": [";
+      for (std::size_t q = 0; q < d.flags.size(); ++q) j << (q ? ", " : "") << json_string(d.flags[q]);
+      j << "]}";
+    }
+    j << "],\n     \"added\": " << json_string(it.added) << ", \"outcome\": " << json_string(it.outcome) << "}";
+  }
+  j << "\n  ]\n}\n";
+  io::write_atomically(dir + "/report.json", j.str());
+
+  // Markdown: what a reader needs first.
+  std::ostringstream m;
+  m << std::setprecision(4);
+  m << "# Discrepancy report: " << p.experiment().path << "\n\n";
+  m << "Outcome: **" << r.outcome << "**";
+  if (!r.added.empty()) {
+    m << "; effects added:";
+    for (const auto& a : r.added) m << " `" << a << "`";
+  }
+  m << ". " << r.evaluations << " model evaluations, " << r.wall_time << " s.\n\n";
+  if (!r.ambiguous.empty())
+    m << "Ambiguous pair: `" << r.ambiguous[0] << "` and `" << r.ambiguous[1] << "`. The loading that would separate them: "
+      << r.separating_loading << " (their predictions differ there by up to " << r.separation << " sigma).\n\n";
+  m << "| | chi2/dof | p | runs p | Ljung-Box p | flagged windows |\n|---|---|---|---|---|---|\n";
+  auto row = [&](const std::string& label, const Detection& d) {
+    std::string fl;
+    for (const auto& w : d.windows)
+      if (w.flagged) fl += (fl.empty() ? "" : ", ") + w.window;
+    m << "| " << label << " | " << d.chi2_per_dof() << " | " << d.p_value << " | " << d.runs.p_value << " | "
+      << d.ljung_box.p_value << " | " << (fl.empty() ? "none" : fl) << " |\n";
+  };
+  for (std::size_t i = 0; i < r.iterations.size(); ++i) row("iteration " + std::to_string(i + 1) + " (before)", r.iterations[i].detection);
+  row("final", r.final_detection);
+  for (std::size_t i = 0; i < r.iterations.size(); ++i) {
+    const auto& it = r.iterations[i];
+    m << "\n## Iteration " << i + 1 << "\n\n";
+    for (const auto& w : it.detection.windows)
+      if (w.flagged)
+        m << "- disagreement in window `" << w.window << "` (phase " << w.phase << ", channel "
+          << (w.channel.empty() ? "all" : w.channel) << "): chi2 " << w.chi2 << " on " << w.dof
+          << " dof, Holm p " << w.p_holm << ", mean residual " << w.mean_residual << ", largest " << w.max_residual << "\n";
+    if (!it.scores.empty()) {
+      m << "\n| candidate | LM score | p | share of excess misfit | probe value |\n|---|---|---|---|---|\n";
+      for (const auto& s : it.scores)
+        m << "| " << s.effect << " | " << s.lm << " | " << s.p_value << " | " << s.explained << " | " << s.probe << " |\n";
+    }
+    for (const auto& d : it.tried) {
+      m << "\nTried `" << d.effect << "`: chi2 " << it.before.chi2 << " -> " << d.fit.chi2 << ", LRT p " << d.lrt_p
+        << ", delta BIC " << d.delta_bic << (d.accepted ? " (accepted by both)" : " (rejected)") << "; fitted";
+      for (std::size_t k = 0; k < d.fit.parameters.size(); ++k)
+        m << " " << d.fit.parameters[k].name << " = " << d.fit.values[k] << " +- " << d.fit.sigma[k];
+      m << "\n";
+      for (const auto& f : d.flags) m << "  - compensation flag: " << f << "\n";
+    }
+    m << "\n" << it.outcome << "\n";
+  }
+  io::write_atomically(dir + "/report.md", m.str());
+
+  // Overlays: data, initial and final model.
+  const auto a = p.predict(r.initial.all), b = p.predict(r.final.all);
+  std::ostringstream o;
+  o << "channel,t,y,sigma,model_initial,model_final\n" << std::setprecision(12);
+  for (std::size_t c = 0; c < p.data().channels.size(); ++c) {
+    const auto& s = p.data().channels[c];
+    for (std::size_t i = 0; i < s.t.size(); ++i)
+      o << s.channel << ',' << s.t[i] << ',' << s.y[i] << ',' << s.sigma[i] << ',' << a[c][i] << ',' << b[c][i] << '\n';
+  }
+  io::write_atomically(dir + "/overlay.csv", o.str());
+}
+
+}  // namespace gransph::discovery

@@ -1,0 +1,88 @@
+// The discrepancy workflow's statistics at the material point (issue 6, section 5): for each
+// candidate effect hidden alone in synthetic data, over seeds, how often the right name and
+// nothing else is added, the parameter recovered within max(3 sigma, 10%), the final chi2/dof
+// within 1 +- 3 sqrt(2/nu) and at least 80% of the excess misfit removed; and for data with
+// nothing hidden, how often nothing is added. Prints one row per effect (tools/discovery_study).
+//   discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT]
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "gransph/discovery/workflow.hpp"
+
+using namespace gransph::discovery;
+
+namespace {
+
+/// The hidden values: each effect at a typical value of the paper's Table 3.
+const std::vector<std::pair<std::string, double>> kTruth = {
+    {"rate_dependence", 3e-9}, {"friction_evolution", 300.0}, {"dilatancy", 2.5},
+    {"cohesion", 30e6},        {"density_elasticity", 3.6619}, {"cap_hardening", 5.0}};
+
+Problem make(const std::string& exp) {
+  const auto ex = read_experiment(exp);
+  std::vector<std::string> ch;
+  for (const auto& c : ex.channels) ch.push_back(c.name);
+  return Problem(ex, read_measurements(ex.data_path, ch));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT]\n");
+    return 2;
+  }
+  const std::string exp = std::string(argv[1]) + "/cases/discovery/al2o3_point_experiment.toml";
+  const int seeds = argc > 2 ? std::stoi(argv[2]) : 20, null_seeds = argc > 3 ? std::stoi(argv[3]) : 100;
+  const std::string only = argc > 4 ? argv[4] : "";
+  Values off;
+  for (const auto& e : effects())
+    if (e.law == "anand_gu") off[e.parameters.front().fit.name] = e.parameters.front().off;
+  std::printf("| hidden effect | value | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, value] : kTruth) {
+    if (!only.empty() && only != name) continue;
+    const std::string param = effect(name).parameters.front().fit.name;
+    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
+    double wall = 0;
+#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, wall)
+    for (int s = 1; s <= seeds; ++s) {
+      const Problem p0 = make(exp);
+      Values truth = off;
+      truth[param] = value;
+      const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(s)));
+      const Report r = discover(p);
+      wall += r.wall_time;
+      right += r.added.size() == 1 && r.added[0] == name;
+      for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
+        if (r.final.parameters[k].name == param)
+          param_ok += std::abs(r.final.values[k] - value) <= std::max(3 * r.final.sigma[k], 0.1 * value);
+      const double nu = r.final_detection.dof;
+      chi_ok += std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu);
+      const double e0 = r.initial.chi2 - nu, e1 = r.final.chi2 - nu;
+      excess_ok += e0 > 0 && e1 <= 0.2 * e0;
+    }
+    std::printf("| %s | %s = %g | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(), param.c_str(), value, seeds, right,
+                param_ok, chi_ok, excess_ok, wall / seeds);
+    std::fflush(stdout);
+  }
+  if (only.empty() || only == "null") {
+    int nothing = 0;
+    double wall = 0;
+#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, wall)
+    for (int s = 1; s <= null_seeds; ++s) {
+      const Problem p0 = make(exp);
+      const Problem p(p0.experiment(), synthesize(p0, off, static_cast<unsigned long>(1000 + s)));
+      const Report r = discover(p);
+      wall += r.wall_time;
+      nothing += r.added.empty();
+    }
+    std::printf("\nnull (nothing hidden): nothing added in %d of %d seeds (mean %.2f s)\n", nothing, null_seeds,
+                wall / null_seeds);
+  }
+  return 0;
+}

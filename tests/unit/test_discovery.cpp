@@ -1,0 +1,233 @@
+// The discrepancy workflow's pieces (issue 6): the tests' distributions, the measurement reader's
+// refusals, the effects' neutrality when off, the fit, and one hidden effect found.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "gransph/core/error.hpp"
+#include "gransph/discovery/workflow.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/materials/anand_gu_functions.hpp"
+#include "gransph/solver/point_run.hpp"
+
+using namespace gransph;
+using namespace gransph::discovery;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExperiment = std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/al2o3_point_experiment.toml";
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "gransph_discovery_tests";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+Problem point_problem() {
+  const auto ex = read_experiment(kExperiment);
+  std::vector<std::string> ch;
+  for (const auto& c : ex.channels) ch.push_back(c.name);
+  return Problem(ex, read_measurements(ex.data_path, ch));
+}
+
+/// Every Anand-Gu effect off: the analysis's starting model.
+Values all_off() {
+  Values v;
+  for (const auto& e : effects())
+    if (e.law == "anand_gu") v[e.parameters.front().fit.name] = e.parameters.front().off;
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("chi-square, normal and Holm against tabulated values") {
+  // Abramowitz & Stegun Table 26.8: the 5% points of chi^2 with 1, 10 and 100 dof.
+  CHECK(chi2_sf(3.841458820694124, 1) == doctest::Approx(0.05).epsilon(1e-9));
+  CHECK(chi2_sf(18.30703805327515, 10) == doctest::Approx(0.05).epsilon(1e-9));
+  CHECK(chi2_sf(124.3421134, 100) == doctest::Approx(0.05).epsilon(1e-7));
+  CHECK(chi2_sf(0.0, 3) == 1.0);
+  CHECK(normal_sf(1.959963984540054) == doctest::Approx(0.025).epsilon(1e-12));
+  const auto h = holm({0.01, 0.04, 0.03});  // sorted 0.01*3, 0.03*2, max(0.04*1, 0.06)
+  CHECK(h[0] == doctest::Approx(0.03));
+  CHECK(h[2] == doctest::Approx(0.06));
+  CHECK(h[1] == doctest::Approx(0.06));
+}
+
+TEST_CASE("runs and Ljung-Box tests hold their size on white noise and see a trend") {
+  // 2000 series of 200 standard normals: the share with p < 0.05 is 0.05 within 4 binomial
+  // standard deviations (0.0049 each).
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> z;
+  int runs_rejects = 0, lb_rejects = 0;
+  const int trials = 2000;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<double> r(200);
+    for (auto& x : r) x = z(rng);
+    runs_rejects += runs_test(r).p_value < 0.05;
+    lb_rejects += ljung_box(r, 10).p_value < 0.05;
+  }
+  CHECK(std::abs(runs_rejects / double(trials) - 0.05) < 4 * 0.0049);
+  CHECK(std::abs(lb_rejects / double(trials) - 0.05) < 4 * 0.0049);
+  // A slow sine under the noise: both tests reject.
+  std::vector<double> r(200);
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = z(rng) + 2.0 * std::sin(0.05 * static_cast<double>(i));
+  CHECK(runs_test(r).p_value < 1e-6);
+  CHECK(ljung_box(r, 10).p_value < 1e-6);
+}
+
+TEST_CASE("measurement files: bad data is refused with file, line and column") {
+  const std::vector<std::string> ch{"a", "b"};
+  struct Bad {
+    const char* name;
+    const char* text;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {"header.csv", "chan,t,y,sigma\na,0,1,1\n", ":1: expected the header channel,t,y,sigma"},
+      {"unsorted.csv", "channel,t,y,sigma\na,1e-6,1,1\na,0.5e-6,1,1\nb,0,1,1\n", ":3: column 't': times of channel 'a' must increase"},
+      {"missing_sigma.csv", "channel,t,y,sigma\na,0,1,\nb,0,1,1\n", ":2: column 'sigma': missing value"},
+      {"zero_sigma.csv", "channel,t,y,sigma\na,0,1,0\nb,0,1,1\n", ":2: column 'sigma': must be > 0"},
+      {"nan.csv", "channel,t,y,sigma\na,0,nan,1\nb,0,1,1\n", ":2: column 'y': must be finite"},
+      {"word.csv", "channel,t,y,sigma\na,0,1x,1\nb,0,1,1\n", ":2: column 'y': not a number"},
+      {"unknown.csv", "channel,t,y,sigma\nc,0,1,1\n", ":2: column 'channel': unknown channel 'c'"},
+      {"columns.csv", "channel,t,y,sigma\na,0,1\n", ":2: expected 4 columns, got 3"},
+      {"absent.csv", "channel,t,y,sigma\na,0,1,1\n", "no rows for the experiment's channel 'b'"},
+      {"fraction.csv", "channel,t,y,sigma,correlated\na,0,1,1,1.5\nb,0,1,1,0\n", ":2: column 'correlated': must be in [0, 1)"},
+      {"fraction2.csv", "channel,t,y,sigma,correlated\na,0,1,1,0.5\na,1,1,1,0.2\nb,0,1,1,0\n", ":3: column 'correlated': differs"},
+  };
+  for (const auto& b : bad) {
+    CAPTURE(b.name);
+    const auto path = write_file(b.name, b.text);
+    CHECK_THROWS_WITH_AS(read_measurements(path, ch), doctest::Contains(b.message), InputError);
+    try {
+      read_measurements(path, ch);
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).rfind(path, 0) == 0);  // the message starts with the file
+    }
+  }
+  const auto ok = read_measurements(write_file("ok.csv", "channel,t,y,sigma\n# a comment\na,0,1,2\na,1,3,2\nb,0,1,1\n"), ch);
+  CHECK(ok.points() == 3);
+  CHECK(ok.channels[0].sigma[1] == 2.0);
+}
+
+TEST_CASE("experiment files: unknown keys, channels and windows are refused") {
+  const std::string dir = std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/";
+  auto exp = [&](const std::string& body) {
+    return write_file("exp.toml", "[experiment]\ncase = \"" + dir + "al2o3_point.toml\"\ndata = \"d.csv\"\n" + body);
+  };
+  CHECK_THROWS_WITH_AS(read_experiment(exp("colour = 1\n[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n")),
+                       doctest::Contains("experiment.colour"), InputError);
+  CHECK_THROWS_WITH_AS(read_experiment(exp("")), doctest::Contains("channels"), InputError);
+  CHECK_THROWS_WITH_AS(
+      read_experiment(exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = \"w\"\nchannel = \"z\"\nstart = 0\nend = 1\n")),
+      doctest::Contains("unknown channel 'z'"), InputError);
+  CHECK_THROWS_WITH_AS(
+      read_experiment(exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = \"w\"\nstart = 1\nend = 0\n")),
+      doctest::Contains("windows"), InputError);
+}
+
+TEST_CASE("effects are bitwise neutral when off") {
+  using namespace materials::anand_gu;
+  // Every registered effect names a parameter its law has, with the off value inside the
+  // law's valid range and outside or at the edge of the searched range.
+  for (const auto& e : effects()) {
+    CAPTURE(e.name);
+    const auto& q = e.parameters.front();
+    CHECK((q.off <= q.fit.lower));
+  }
+  Params p;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Params off = p;
+  off.h_beta = 0;
+  off.cohesion_a = 0;
+  off.e2 = 0;
+  off.cap_n = 0;
+  off.h_mu = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double eta = 0.31 + 0.68 * u(rng), mu = 0.1 + 0.8 * u(rng);
+    CHECK(dilatancy(off, mu) == 0.0);                                    // eq. 14: beta = 0, M1 = P
+    CHECK(cohesion(off, eta) == 0.0);                                    // eq. 8
+    CHECK(elastic_moduli(off, eta).E == off.dense_youngs_modulus);       // eq. 3: E(eta) = E(1)
+    CHECK(friction_hardening(off, mu, eta) == 0.0);                      // eq. 10: mu stays mu(0)
+    Params no_factor = off;                                              // eq. 23 without eta^n
+    CHECK(cap_pressure(off, eta) == no_factor.cap_b * (eta - no_factor.eta_m) / (1.0 - eta));
+  }
+  // Whole paths: with h_mu = 0 the friction law's other parameters (p, b, q, eta_cr) and, with
+  // h_beta = 0 as well, mu_cv have no effect at all; with A = 0 neither has m; with e2 = 0 the
+  // path does not depend on how E was split. Bit for bit.
+  const auto pc = io::read_point_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/al2o3_point.toml",
+                                      {"material.h_mu=0.0", "material.h_beta=0.0", "material.cohesion_a=0.0",
+                                       "material.relaxation_time=0.0"});
+  const auto base = solver::point_table(pc).rows;
+  for (const auto& o : std::vector<std::vector<std::string>>{
+           {"material.p_exp=3.0", "material.b=0.3", "material.q=2.0", "material.eta_cr=0.4", "material.mu_cv=0.6"},
+           {"material.cohesion_m=1.5"}}) {
+    auto over = std::vector<std::string>{"material.h_mu=0.0", "material.h_beta=0.0", "material.cohesion_a=0.0",
+                                         "material.relaxation_time=0.0"};
+    over.insert(over.end(), o.begin(), o.end());
+    const auto rows = solver::point_table(io::read_point_case(pc.path, over)).rows;
+    REQUIRE(rows.size() == base.size());
+    bool same = true;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (std::size_t j = 0; j < rows[i].size(); ++j)
+        same = same && (rows[i][j] == base[i][j] || (std::isnan(rows[i][j]) && std::isnan(base[i][j])));
+    CHECK(same);
+  }
+  // T_R = 0: the Duvaut-Lions blend is the rate-independent return: every plastic step ends on
+  // its surface (phi1 or phi2 = 0 to the return's tolerance, 1e-9 of the stress scale).
+  const auto tab = solver::point_table(pc);
+  const auto a = tab.column("active_set"), f1 = tab.column("phi1"), f2 = tab.column("phi2");
+  for (const auto& r : tab.rows)
+    if (r[a] != 0) CHECK(std::abs(std::max(r[f1], r[f2])) < 1e-6 * 5e8);  // s* = 500 MPa
+}
+
+TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
+  // Data = the model at h_beta = 2.5 without noise: the fit lands on it to 1e-4 and chi2 ~ 0.
+  const Problem p0 = point_problem();
+  Values truth = all_off();
+  truth["h_mu"] = 300.0;
+  truth["h_beta"] = 2.5;
+  Dataset exact = p0.data();
+  const auto model = p0.predict(truth);
+  for (std::size_t c = 0; c < exact.channels.size(); ++c) exact.channels[c].y = model[c];
+  const Problem p(p0.experiment(), exact);
+  Values fixed = truth;
+  fixed.erase("h_beta");
+  const auto f = fit(p, {effect("dilatancy").parameters.front().fit}, {1.0}, fixed, 2);
+  CHECK(f.values[0] == doctest::Approx(2.5).epsilon(1e-4));
+  CHECK(f.chi2 < 1e-6);
+  CHECK(f.sigma[0] > 0);
+  CHECK(f.sigma[0] < 0.5);
+}
+
+TEST_CASE("one hidden effect at the material point: named, fitted, the gap closed") {
+  // Synthetic data with dilatancy (h_beta = 2.5) and friction evolution (h_mu = 300) on top of
+  // the all-off model, Gaussian noise of the data's sigma (seed 1). The analysis starts with
+  // every effect off and must add friction evolution and dilatancy, nothing else, with each
+  // parameter within max(3 sigma, 10%) and the final chi2/dof within 1 +- 3 sqrt(2/nu).
+  const Problem p0 = point_problem();
+  Values truth = all_off();
+  truth["h_mu"] = 300.0;
+  truth["h_beta"] = 2.5;
+  const Problem p(p0.experiment(), synthesize(p0, truth, 1));
+  const Report r = discover(p);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "friction_evolution") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "dilatancy") != r.added.end());
+  CHECK(r.outcome == "consistent");
+  for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
+    const double t = truth.at(r.final.parameters[k].name);
+    CHECK(std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * t));
+  }
+  const double nu = r.final_detection.dof;
+  CHECK(std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu));
+  const double excess0 = r.initial.chi2 - nu, excess1 = r.final.chi2 - nu;
+  CHECK(excess1 <= 0.2 * excess0);
+}
