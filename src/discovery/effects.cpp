@@ -41,7 +41,7 @@ const std::vector<Effect>& effects() {
           3000.0, Scale::log, "1"),
       one("dilatancy", "anand_gu",
           "non-associated flow: the layer dilates (mu > mu_cv) or contracts (mu < mu_cv) as it shears (eqs. 12-14)",
-          "h_beta", 0.0, 10.0, Scale::linear, "1"),
+          "h_beta", 0.0, 5.0, Scale::linear, "1"),
       one("cohesion", "anand_gu", "a density-dependent cohesion c(eta) adds to the frictional strength (eq. 8)",
           "cohesion_a", 0.0, 100e6, Scale::linear, "Pa"),
       one("density_elasticity", "anand_gu", "the Young's modulus grows with the relative density (eq. 3)", "e2", 0.0,

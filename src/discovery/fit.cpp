@@ -47,7 +47,9 @@ Eigen::MatrixXd unit_jacobian(const Problem& p, const std::vector<FitParameter>&
                               const Values& fixed) {
   const auto n = static_cast<Eigen::Index>(p.points());
   Eigen::MatrixXd J(n, static_cast<Eigen::Index>(free.size()));
-  const double h = 1e-4;
+  // Small against the parameters' sigma on the unit scale (~1e-4 for a sharp effect), large
+  // against the return mapping's tolerance (1e-12).
+  const double h = 1e-6;
   for (std::size_t k = 0; k < free.size(); ++k) {
     auto up = z, dn = z;
     up[k] = std::min(1.0, z[k] + h);
@@ -123,7 +125,7 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
       }
     }
     // Gauss-Newton polish (bounded, halving): least squares converges fast near the minimum.
-    for (int it = 0; it < 8; ++it) {
+    for (int it = 0; it < 20; ++it) {
       const Eigen::MatrixXd J = unit_jacobian(p, free, best_z, fixed);
       const Eigen::VectorXd w = p.whitened(with(fixed, free, best_z));
       // w = y - model: d chi2/dz = 2 J^T w with J = dw/dz; Gauss-Newton dz = -(J^T J)^-1 J^T w.

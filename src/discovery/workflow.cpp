@@ -50,14 +50,18 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
     d.windows.push_back(m);
   }
   const auto adj = holm(ps);
-  bool flagged = false;
   for (std::size_t i = 0; i < adj.size(); ++i) {
     d.windows[i].p_holm = adj[i];
     d.windows[i].flagged = adj[i] < significance;
-    flagged = flagged || d.windows[i].flagged;
   }
-  d.consistent = d.p_value >= significance && !flagged && d.runs.p_value >= significance &&
-                 d.ljung_box.p_value >= significance;
+  // One family: the global chi2, the runs and Ljung-Box tests and the windows, Holm-corrected
+  // together, so that noise alone is called inconsistent at the rate `significance`.
+  auto family = ps;
+  family.push_back(d.p_value);
+  family.push_back(d.runs.p_value);
+  family.push_back(d.ljung_box.p_value);
+  const auto fam = holm(family);
+  d.consistent = *std::min_element(fam.begin(), fam.end()) >= significance;
   return d;
 }
 
@@ -115,19 +119,28 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, dou
   // distributed as 1/2 chi^2_0 + 1/2 chi^2_1 (Self & Liang 1987).
   d.lrt_p = 0.5 * chi2_sf(d.lrt, 1.0);
   d.delta_bic = d.lrt - static_cast<double>(e.parameters.size()) * std::log(static_cast<double>(p.points()));
-  d.accepted = d.lrt_p < significance && d.delta_bic > 0;
   // Compensation: the new parameter at a bound; a correlation above 0.95 with an old one; an old
   // one moved by more than 3 of its sigma.
   const std::size_t k_new = free.size() - 1;
-  if (d.fit.at_bound[k_new]) d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
+  bool stands_in = false;  // the new term only stands in for the old ones
+  if (d.fit.at_bound[k_new]) {
+    d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
+    stands_in = true;
+  }
   for (std::size_t k = 0; k < before.parameters.size(); ++k) {
     const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
-    if (std::abs(r) > 0.95)
+    if (std::abs(r) > 0.95) {
       d.flags.push_back(e.name + ": correlation " + std::to_string(r) + " with " + free[k].name);
+      stands_in = true;
+    }
     if (before.sigma[k] > 0 && std::abs(d.fit.values[k] - before.values[k]) > 3 * before.sigma[k])
       d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
                         std::to_string(std::abs(d.fit.values[k] - before.values[k]) / before.sigma[k]) + " sigma");
   }
+  // A new parameter at a bound or bound to an old one is compensation (the new term stands in
+  // for a misfit of the old ones), not evidence of the effect: not accepted. An old parameter
+  // that moves is reported but accepted: it was compensating for the missing term before.
+  d.accepted = d.lrt_p < significance && d.delta_bic > 0 && !stands_in;
   return d;
 }
 
@@ -233,7 +246,8 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
     std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) { return a.fit.chi2 < b.fit.chi2; });
     const Decision& best = step.tried.front();
     if (!best.accepted) {
-      finish("unexplained", "the best candidate (" + best.effect + ") fails the likelihood-ratio test or BIC: unexplained");
+      finish("unexplained", "the best candidate (" + best.effect +
+                                 ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
       break;
     }
     // Ambiguity: a rival also accepted and within a chi^2 of 9 (three sigma) of the best.

@@ -1,6 +1,13 @@
+#include <cstdio>
 #include "gransph/materials/point_driver.hpp"
 
 namespace gransph::materials {
+
+std::string format_time(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", t);
+  return b;
+}
 
 Mat3 path_velocity_gradient(const PathSegment& s, const std::vector<double>& u) {
   Mat3 L = Mat3::Zero();

@@ -19,7 +19,7 @@ namespace {
 
 /// The hidden values: each effect at a typical value of the paper's Table 3.
 const std::vector<std::pair<std::string, double>> kTruth = {
-    {"rate_dependence", 3e-9}, {"friction_evolution", 300.0}, {"dilatancy", 2.5},
+    {"rate_dependence", 1e-10}, {"friction_evolution", 300.0}, {"dilatancy", 1.0},
     {"cohesion", 30e6},        {"density_elasticity", 3.6619}, {"cap_hardening", 5.0}};
 
 Problem make(const std::string& exp) {

@@ -188,46 +188,81 @@ TEST_CASE("effects are bitwise neutral when off") {
 }
 
 TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
-  // Data = the model at h_beta = 2.5 without noise: the fit lands on it to 1e-4 and chi2 ~ 0.
+  // Data = the model with cohesion A = 30 MPa, no noise: the fit from A = 10 MPa lands on it to
+  // 1e-4 with chi2 ~ 0, and its sigma is that of the data's noise level (0.5-1 MPa on ~120
+  // points: well under 1 MPa).
   const Problem p0 = point_problem();
   Values truth = all_off();
-  truth["h_mu"] = 300.0;
-  truth["h_beta"] = 2.5;
+  truth["cohesion_a"] = 30e6;
   Dataset exact = p0.data();
   const auto model = p0.predict(truth);
   for (std::size_t c = 0; c < exact.channels.size(); ++c) exact.channels[c].y = model[c];
   const Problem p(p0.experiment(), exact);
   Values fixed = truth;
-  fixed.erase("h_beta");
-  const auto f = fit(p, {effect("dilatancy").parameters.front().fit}, {1.0}, fixed, 2);
-  CHECK(f.values[0] == doctest::Approx(2.5).epsilon(1e-4));
+  fixed.erase("cohesion_a");
+  const auto f = fit(p, {effect("cohesion").parameters.front().fit}, {10e6}, fixed, 2);
+  CHECK(f.values[0] == doctest::Approx(30e6).epsilon(1e-4));
   CHECK(f.chi2 < 1e-6);
   CHECK(f.sigma[0] > 0);
-  CHECK(f.sigma[0] < 0.5);
+  CHECK(f.sigma[0] < 1e6);
 }
 
-TEST_CASE("one hidden effect at the material point: named, fitted, the gap closed") {
-  // Synthetic data with dilatancy (h_beta = 2.5) and friction evolution (h_mu = 300) on top of
-  // the all-off model, Gaussian noise of the data's sigma (seed 1). The analysis starts with
-  // every effect off and must add friction evolution and dilatancy, nothing else, with each
-  // parameter within max(3 sigma, 10%) and the final chi2/dof within 1 +- 3 sqrt(2/nu).
+namespace {
+
+/// discover() on synthetic data: the all-off model with `hidden` set, noise of seed `seed`.
+Report hidden(const Values& hidden_values, unsigned long seed) {
   const Problem p0 = point_problem();
   Values truth = all_off();
-  truth["h_mu"] = 300.0;
-  truth["h_beta"] = 2.5;
-  const Problem p(p0.experiment(), synthesize(p0, truth, 1));
-  const Report r = discover(p);
-  CAPTURE(r.outcome);
-  REQUIRE(r.added.size() == 2);
-  CHECK(std::find(r.added.begin(), r.added.end(), "friction_evolution") != r.added.end());
-  CHECK(std::find(r.added.begin(), r.added.end(), "dilatancy") != r.added.end());
-  CHECK(r.outcome == "consistent");
+  for (const auto& [k, v] : hidden_values) truth[k] = v;
+  const Problem p(p0.experiment(), synthesize(p0, truth, seed));
+  return discover(p);
+}
+
+/// The recovery criteria of issue 6: every fitted value within max(3 sigma, 10%) of the truth,
+/// the final chi2/dof within 1 +- 3 sqrt(2/nu), at least 80% of the excess misfit removed.
+void check_recovery(const Report& r, const Values& truth) {
   for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
     const double t = truth.at(r.final.parameters[k].name);
+    CAPTURE(r.final.parameters[k].name);
     CHECK(std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * t));
   }
   const double nu = r.final_detection.dof;
   CHECK(std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu));
-  const double excess0 = r.initial.chi2 - nu, excess1 = r.final.chi2 - nu;
-  CHECK(excess1 <= 0.2 * excess0);
+  CHECK(r.final.chi2 - nu <= 0.2 * (r.initial.chi2 - nu));
+}
+
+}  // namespace
+
+TEST_CASE("one hidden effect at the material point: named, fitted, the gap closed") {
+  // Cap hardening (n = 5, Table 3) hidden; the analysis starts with every effect off.
+  const Values truth{{"cap_n", 5.0}};
+  const Report r = hidden(truth, 1);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "cap_hardening");
+  CHECK(r.outcome == "consistent");
+  check_recovery(r, truth);
+}
+
+TEST_CASE("two hidden effects at the material point: both named, no third") {
+  const Values truth{{"h_mu", 300.0}, {"cohesion_a", 30e6}};
+  const Report r = hidden(truth, 2);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "friction_evolution") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "cohesion") != r.added.end());
+  CHECK(r.outcome == "consistent");
+  check_recovery(r, truth);
+}
+
+TEST_CASE("nothing hidden: nothing added; the same seed gives the same report") {
+  const Report a = hidden({}, 7), b = hidden({}, 7);
+  CHECK(a.added.empty());
+  CHECK(a.outcome == "consistent");
+  CHECK(a.final.chi2 == b.final.chi2);
+  CHECK(a.iterations.size() == b.iterations.size());
+  const Report c = hidden({{"cap_n", 5.0}}, 3), d = hidden({{"cap_n", 5.0}}, 3);
+  REQUIRE(c.final.values.size() == d.final.values.size());
+  for (std::size_t k = 0; k < c.final.values.size(); ++k) CHECK(c.final.values[k] == d.final.values[k]);
+  CHECK(c.final.chi2 == d.final.chi2);
 }

@@ -24,7 +24,7 @@ struct Detection {
   double chi2 = 0.0, dof = 0.0, p_value = 1.0;
   TestResult runs, ljung_box;  ///< over all whitened residuals, channel by channel concatenated
   std::vector<WindowMisfit> windows;
-  bool consistent = true;  ///< no test below the significance
+  bool consistent = true;  ///< no test of the family (windows, chi2, runs, Ljung-Box; Holm) below the significance
   double chi2_per_dof() const { return dof > 0 ? chi2 / dof : 0.0; }
 };
 

@@ -49,6 +49,9 @@ struct PointSettings {
   double mixed_tolerance = 1e-10; ///< relative tolerance of the mixed-control residual
 };
 
+/// "%.6g" of a time (messages: std::to_string would print 3e-7 s as 0.000000).
+std::string format_time(double t);
+
 /// Velocity gradient of a path at the given unknown diagonal components (the solved ones).
 Mat3 path_velocity_gradient(const PathSegment& s, const std::vector<double>& unknowns);
 /// Indices (0..2 on the diagonal) of the components solved by mixed control, and their targets.
@@ -135,11 +138,11 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
         }
         if (!ok)
           throw NumericalError("point driver: mixed control did not converge at step " + std::to_string(step) +
-                               ", t = " + std::to_string(t) + " s");
+                               ", t = " + format_time(t) + " s");
       }
       if (!next.stress.allFinite())
         throw NumericalError("point driver: non-finite stress at step " + std::to_string(step) + ", t = " +
-                             std::to_string(t) + " s");
+                             format_time(t) + " s");
       const Mat3 L = path_velocity_gradient(seg, u);
       const Mat3 D = 0.5 * (L + L.transpose());
       const double rho_next = rho * std::exp(-D.trace() * dt);
