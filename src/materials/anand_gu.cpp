@@ -442,12 +442,19 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
   // cheap tests first: the distortion needs an inner Newton solve).
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
+  double f1 = 0.0;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             distortion(p_, ts, s0.mu, c, Corner::none).phi1 <= 1e-9 * S;
+                             (f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1) <= 1e-9 * S;
   if (elastic_trial) {
-    s.stress = trial;
+    // The end state is the trial: its yield functions are the ones just evaluated (eta, mu and
+    // the principal stresses unchanged), so the step ends here without a second eigen-solve.
+    s.stress = 0.5 * (trial + trial.transpose());
     s.active = elastic;
+    s.plastic_volume = std::log(eta0_ / s.eta);
+    s.phi1 = f1;
+    s.phi2 = f2;
+    return s;
   } else {
     const Return ret = return_map(ts, s0.mu, s0.eta, static_cast<int>(s0.active));
     const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
