@@ -140,7 +140,13 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, dou
   // A new parameter at a bound or bound to an old one is compensation (the new term stands in
   // for a misfit of the old ones), not evidence of the effect: not accepted. An old parameter
   // that moves is reported but accepted: it was compensating for the missing term before.
-  d.accepted = d.lrt_p < significance && d.delta_bic > 0 && !stands_in;
+  // And the term must remove at least half of the excess misfit (chi2 - dof) it was added for: a
+  // term that only bends the model part of the way towards an effect outside the library (measured:
+  // a hidden change of the cap's shape M drew rate dependence, 35% of the excess) is not that effect.
+  const double excess = before.chi2 - static_cast<double>(p.points() - before.parameters.size());
+  d.explained = excess > 0 ? d.lrt / excess : 0.0;
+  if (d.explained < 0.5) d.flags.push_back(e.name + ": removes only " + std::to_string(d.explained) + " of the excess misfit");
+  d.accepted = d.lrt_p < significance && d.delta_bic > 0 && !stands_in && d.explained >= 0.5;
   return d;
 }
 
@@ -367,7 +373,7 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
       const auto& d = it.tried[k];
       j << (k ? ", " : "") << "{\"effect\": " << json_string(d.effect) << ", \"lrt\": " << json_number(d.lrt)
         << ", \"lrt_p\": " << json_number(d.lrt_p) << ", \"delta_bic\": " << json_number(d.delta_bic)
-        << ", \"accepted\": " << (d.accepted ? "true" : "false") << ", \"fit\": " << fit_json(d.fit) << ", \"flags\": [";
+        << ", \"explained_share\": " << json_number(d.explained) << ", \"accepted\": " << (d.accepted ? "true" : "false") << ", \"fit\": " << fit_json(d.fit) << ", \"flags\": [";
       for (std::size_t q = 0; q < d.flags.size(); ++q) j << (q ? ", " : "") << json_string(d.flags[q]);
       j << "]}";
     }

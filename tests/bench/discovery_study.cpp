@@ -2,8 +2,9 @@
 // candidate effect hidden alone in synthetic data, over seeds, how often the right name and
 // nothing else is added, the parameter recovered within max(3 sigma, 10%), the final chi2/dof
 // within 1 +- 3 sqrt(2/nu) and at least 80% of the excess misfit removed; and for data with
-// nothing hidden, how often nothing is added. Prints one row per effect (tools/discovery_study).
-//   discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT]
+// nothing hidden, how often nothing is added; for changes outside the registry, how often the
+// answer is "unexplained". Prints one row per effect (tools/discovery_study).
+//   discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]
 #include <omp.h>
 
 #include <cmath>
@@ -69,6 +70,30 @@ int main(int argc, char** argv) {
     std::printf("| %s | %s = %g | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(), param.c_str(), value, seeds, right,
                 param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
+  }
+  if (only.empty() || only == "outside") {
+    // Changes the registry has no term for: the answer must be "unexplained".
+    const std::vector<std::pair<std::string, double>> outside = {
+        {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};
+    std::printf("\n| hidden change outside the library | seeds | unexplained | nothing added | added |\n|---|---|---|---|---|\n");
+    for (const auto& [param, value] : outside) {
+      int unexplained = 0, nothing = 0;
+      std::string added;
+      for (int s = 1; s <= seeds; ++s) {
+        const Problem p0 = make(exp);
+        Values truth = off;
+        truth[param] = value;
+        const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(2000 + s)));
+        const Report r = discover(p);
+        unexplained += r.outcome == "unexplained";
+        nothing += r.added.empty();
+        for (const auto& a : r.added)
+          if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
+      }
+      std::printf("| %s = %g | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, nothing,
+                  added.empty() ? "-" : added.c_str());
+      std::fflush(stdout);
+    }
   }
   if (only.empty() || only == "null") {
     int nothing = 0;

@@ -266,3 +266,11 @@ TEST_CASE("nothing hidden: nothing added; the same seed gives the same report") 
   for (std::size_t k = 0; k < c.final.values.size(); ++k) CHECK(c.final.values[k] == d.final.values[k]);
   CHECK(c.final.chi2 == d.final.chi2);
 }
+
+TEST_CASE("an effect outside the library is reported as unexplained") {
+  // s* = 300 MPa instead of 500 MPa (eq. 4): no candidate is that; nothing may be added.
+  const Report r = hidden({{"s_star", 300e6}}, 4);
+  CHECK(r.outcome == "unexplained");
+  CHECK(r.added.empty());
+  CHECK(!r.final_detection.consistent);
+}

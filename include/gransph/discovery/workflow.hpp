@@ -46,6 +46,7 @@ struct Decision {
   Fitted fit;                       ///< with the effect
   double lrt = 0.0, lrt_p = 1.0;    ///< chi^2 before - after; p with the null on a bound
   double delta_bic = 0.0;           ///< lrt - k ln n (> 0 favours the effect)
+  double explained = 0.0;           ///< lrt / (chi2_before - dof): the share of the excess removed
   bool accepted = false;
   std::vector<std::string> flags;   ///< compensation
 };
