@@ -225,10 +225,7 @@ int main(int argc, char** argv) {
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
     if (dis->parsed() || syn->parsed()) {
-      const auto ex = discovery::read_experiment(exp_path);
-      std::vector<std::string> channels;
-      for (const auto& c : ex.channels) channels.push_back(c.name);
-      const discovery::Problem prob(ex, discovery::read_measurements(ex.data_path, channels));
+      const discovery::Problem prob = discovery::load_problem(exp_path);
       if (syn->parsed()) {
         discovery::Values v;
         for (const auto& t : truth) {

@@ -164,6 +164,14 @@ Eigen::VectorXd Problem::whiten(const std::vector<std::vector<double>>& model) c
 
 Eigen::VectorXd Problem::whitened(const Values& v) const { return whiten(predict(v)); }
 
+Problem load_problem(const std::string& experiment_path) {
+  Experiment ex = read_experiment(experiment_path);
+  std::vector<std::string> channels;
+  for (const auto& c : ex.channels) channels.push_back(c.name);
+  Dataset d = read_measurements(ex.data_path, channels);
+  return Problem(std::move(ex), std::move(d));
+}
+
 Dataset synthesize(const Problem& p, const Values& truth, unsigned long seed) {
   Dataset d = p.data();
   const auto model = p.predict(truth);

@@ -22,7 +22,6 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   const std::vector<double> w(f.w.data(), f.w.data() + f.w.size());
   d.runs = runs_test(w);
   d.ljung_box = ljung_box(w, std::clamp(static_cast<int>(n / 10), 1, 20));
-  const auto model = p.predict(f.all);
   std::vector<double> ps;
   for (const auto& wp : p.windows()) {
     WindowMisfit m;
@@ -30,22 +29,16 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
     m.phase = wp.window.phase;
     m.channel = wp.window.channel;
     m.points = wp.index.size();
-    for (const auto i : wp.index) m.chi2 += f.w[i] * f.w[i];
-    m.dof = static_cast<double>(m.points) * d.dof / n;  // the fitted parameters' share
-    m.p_value = chi2_sf(m.chi2, m.dof);
-    // The raw residual y - model over the window's points (of its channels).
+    // Sizes in units of the data's sigma (whitened), comparable across the channels a window spans.
     double sum = 0;
-    for (std::size_t c = 0; c < p.data().channels.size(); ++c) {
-      const auto& s = p.data().channels[c];
-      if (!m.channel.empty() && m.channel != s.channel) continue;
-      for (std::size_t i = 0; i < s.t.size(); ++i)
-        if (s.t[i] >= wp.window.start && s.t[i] <= wp.window.end) {
-          const double r = s.y[i] - model[c][i];
-          sum += r;
-          if (std::abs(r) > std::abs(m.max_residual)) m.max_residual = r;
-        }
+    for (const auto i : wp.index) {
+      m.chi2 += f.w[i] * f.w[i];
+      sum += f.w[i];
+      if (std::abs(f.w[i]) > std::abs(m.max_residual)) m.max_residual = f.w[i];
     }
     m.mean_residual = sum / static_cast<double>(m.points);
+    m.dof = static_cast<double>(m.points) * d.dof / n;  // the fitted parameters' share
+    m.p_value = chi2_sf(m.chi2, m.dof);
     ps.push_back(m.p_value);
     d.windows.push_back(m);
   }
@@ -71,21 +64,28 @@ namespace {
 /// the off value to each, so a term that only shows beyond a threshold is still seen.
 constexpr double kProbes[] = {0.2, 0.5, 0.8};
 
-Eigen::MatrixXd projector_apply(const Eigen::MatrixXd& J, const Eigen::VectorXd& v) {
-  if (J.cols() == 0) return v;
-  const Eigen::VectorXd c = J.completeOrthogonalDecomposition().solve(v);
-  return v - J * c;
-}
+/// P v = v - J J^+ v: v with the active parameters' sensitivities (the columns of J) taken out.
+struct Projector {
+  const Eigen::MatrixXd& J;
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+  explicit Projector(const Eigen::MatrixXd& j) : J(j) {
+    if (J.cols() > 0) cod.compute(J);
+  }
+  Eigen::VectorXd operator()(const Eigen::VectorXd& v) const {
+    return J.cols() == 0 ? v : Eigen::VectorXd(v - J * cod.solve(v));
+  }
+};
 
 Score score(const Problem& p, const Fitted& f, const Effect& e) {
   Score s;
   s.effect = e.name;
   const auto& par = e.parameters.front();
+  const Projector project(f.J);
   for (const double z : kProbes) {
     Values v = f.all;
     v[par.fit.name] = from_unit(par.fit, z);
     const Eigen::VectorXd d = f.w - p.whitened(v);  // whitened model change
-    const Eigen::VectorXd Pd = projector_apply(f.J, d);
+    const Eigen::VectorXd Pd = project(d);
     const double dd = Pd.squaredNorm(), dw = Pd.dot(f.w);
     const double lm = dd > 0 && dw > 0 ? dw * dw / dd : 0.0;
     if (lm > s.lm || s.direction.size() == 0) {
@@ -335,7 +335,7 @@ std::string detection_json(const Detection& d) {
     o << (i ? ", " : "") << "{\"window\": " << json_string(w.window) << ", \"phase\": " << json_string(w.phase)
       << ", \"channel\": " << json_string(w.channel) << ", \"points\": " << w.points << ", \"chi2\": " << json_number(w.chi2)
       << ", \"dof\": " << json_number(w.dof) << ", \"p_holm\": " << json_number(w.p_holm)
-      << ", \"mean_residual\": " << json_number(w.mean_residual) << ", \"max_residual\": " << json_number(w.max_residual)
+      << ", \"mean_residual_sigma\": " << json_number(w.mean_residual) << ", \"max_residual_sigma\": " << json_number(w.max_residual)
       << ", \"flagged\": " << (w.flagged ? "true" : "false") << "}";
   }
   o << "]}";
@@ -412,7 +412,8 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
       if (w.flagged)
         m << "- disagreement in window `" << w.window << "` (phase " << w.phase << ", channel "
           << (w.channel.empty() ? "all" : w.channel) << "): chi2 " << w.chi2 << " on " << w.dof
-          << " dof, Holm p " << w.p_holm << ", mean residual " << w.mean_residual << ", largest " << w.max_residual << "\n";
+          << " dof, Holm p " << w.p_holm << ", mean residual " << w.mean_residual << " sigma, largest " << w.max_residual
+          << " sigma\n";
     if (!it.scores.empty()) {
       m << "\n| candidate | LM score | p | share of excess misfit | probe value |\n|---|---|---|---|---|\n";
       for (const auto& s : it.scores)

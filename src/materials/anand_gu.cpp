@@ -33,26 +33,6 @@ struct SurfaceEval {
   Arr3 M;  ///< flow direction in the principal frame
 };
 
-/// phi1 on plane (a, b) and the non-associated flow M1 = (P + beta N)/|P + beta N| (eqs. 12-17).
-SurfaceEval plane(const Params& p, const Arr3& s, const Surface& sf, double mu, double eta) {
-  const double c = cohesion(p, eta);
-  const auto d = distortion(p, {s[sf.a], 0.5 * (s[sf.a] + s[sf.b]), s[sf.b]}, mu, c, Corner::none);
-  const double beta = dilatancy(p, mu);
-  Arr3 M{0, 0, 0};
-  M[sf.a] = d.P[0] + beta * d.N[0];
-  M[sf.b] = d.P[2] + beta * d.N[2];
-  const double nrm = std::sqrt(M[sf.a] * M[sf.a] + M[sf.b] * M[sf.b]);
-  M[sf.a] /= nrm;
-  M[sf.b] /= nrm;
-  return {d.phi1, M};
-}
-
-SurfaceEval evaluate(const Params& p, const Arr3& s, const Surface& sf, double mu, double eta, bool extended = false) {
-  if (!sf.is_cap) return plane(p, s, sf, mu, eta);
-  const auto c = cap(p, s, eta, extended);
-  return {c.phi2, c.M2};
-}
-
 struct Candidate {
   std::vector<Surface> surfaces;
   AnandGu::Active active;
@@ -97,7 +77,7 @@ enum class Scope { all, cone, cap };
 /// lie inside that of (1,3) and s(sigma) rises with sigma, so their phi1 never exceeds the main
 /// plane's (unit test "the main plane (1,3) bounds the others").
 std::array<double, 2> all_F(const Params& p, const Arr3& s, double mu, double eta) {
-  return {evaluate(p, s, kP13, mu, eta).F, evaluate(p, s, kCap, mu, eta).F};
+  return {distortion(p, s, mu, cohesion(p, eta), Corner::none).phi1, cap(p, s, eta).phi2};
 }
 
 bool admissible_F(const std::array<double, 2>& F, Scope scope, double ftol) {
@@ -447,11 +427,11 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
                              (f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1) <= 1e-9 * S;
   if (elastic_trial) {
-    // The end state is the trial: its yield functions are the ones just evaluated (eta, mu and
-    // the principal stresses unchanged), so the step ends here without a second eigen-solve.
+    // The end state is the trial: its yield functions are the ones just evaluated (eta, mu, the
+    // plastic volume and the principal stresses unchanged), so the step ends here without a
+    // second eigen-solve.
     s.stress = 0.5 * (trial + trial.transpose());
     s.active = elastic;
-    s.plastic_volume = std::log(eta0_ / s.eta);
     s.phi1 = f1;
     s.phi2 = f2;
     return s;

@@ -1,5 +1,6 @@
-#include <cstdio>
 #include "gransph/materials/point_driver.hpp"
+
+#include <cstdio>
 
 namespace gransph::materials {
 

@@ -23,13 +23,6 @@ const std::vector<std::pair<std::string, double>> kTruth = {
     {"rate_dependence", 1e-10}, {"friction_evolution", 300.0}, {"dilatancy", 1.0},
     {"cohesion", 30e6},        {"density_elasticity", 3.6619}, {"cap_hardening", 5.0}};
 
-Problem make(const std::string& exp) {
-  const auto ex = read_experiment(exp);
-  std::vector<std::string> ch;
-  for (const auto& c : ex.channels) ch.push_back(c.name);
-  return Problem(ex, read_measurements(ex.data_path, ch));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,7 +45,7 @@ int main(int argc, char** argv) {
     double wall = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, wall)
     for (int s = 1; s <= seeds; ++s) {
-      const Problem p0 = make(exp);
+      const Problem p0 = load_problem(exp);
       Values truth = off;
       truth[param] = value;
       const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(s)));
@@ -80,7 +73,7 @@ int main(int argc, char** argv) {
       int unexplained = 0, nothing = 0;
       std::string added;
       for (int s = 1; s <= seeds; ++s) {
-        const Problem p0 = make(exp);
+        const Problem p0 = load_problem(exp);
         Values truth = off;
         truth[param] = value;
         const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(2000 + s)));
@@ -100,7 +93,7 @@ int main(int argc, char** argv) {
     double wall = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : nothing, wall)
     for (int s = 1; s <= null_seeds; ++s) {
-      const Problem p0 = make(exp);
+      const Problem p0 = load_problem(exp);
       const Problem p(p0.experiment(), synthesize(p0, off, static_cast<unsigned long>(1000 + s)));
       const Report r = discover(p);
       wall += r.wall_time;

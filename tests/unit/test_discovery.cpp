@@ -28,12 +28,7 @@ std::string write_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-Problem point_problem() {
-  const auto ex = read_experiment(kExperiment);
-  std::vector<std::string> ch;
-  for (const auto& c : ex.channels) ch.push_back(c.name);
-  return Problem(ex, read_measurements(ex.data_path, ch));
-}
+Problem point_problem() { return load_problem(kExperiment); }
 
 /// Every Anand-Gu effect off: the analysis's starting model.
 Values all_off() {

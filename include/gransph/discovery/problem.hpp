@@ -62,6 +62,9 @@ class Problem {
   mutable long evaluations_ = 0;
 };
 
+/// The Problem of an experiment TOML: the experiment, its measurements (read for its channels).
+Problem load_problem(const std::string& experiment_path);
+
 /// Gaussian noise of the data's sigma (and correlated fraction) added to a model prediction:
 /// synthetic measurements for tests and worked examples (std::mt19937_64 seeded with `seed`).
 Dataset synthesize(const Problem& p, const Values& truth, unsigned long seed);

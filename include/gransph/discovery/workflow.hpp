@@ -16,7 +16,7 @@ struct WindowMisfit {
   std::string window, phase, channel;  ///< channel "" : all channels
   std::size_t points = 0;
   double chi2 = 0.0, dof = 0.0, p_value = 1.0, p_holm = 1.0;
-  double mean_residual = 0.0, max_residual = 0.0;  ///< y - model, the channel's unit (first channel of the window)
+  double mean_residual = 0.0, max_residual = 0.0;  ///< whitened (y - model), units of the data's sigma
   bool flagged = false;                            ///< p_holm < significance
 };
 
