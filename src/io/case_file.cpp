@@ -204,6 +204,13 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
   b.shape = read_shape(t.table("geometry"));
   b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
                                                                           : particles::Lattice::square;
+  if (b.lattice == particles::Lattice::polar) {
+    const auto ph = t.choice("row_phase", {"aligned", "golden", "scattered"}, "aligned");
+    b.row_phase = ph == "golden" ? particles::RowPhase::golden
+                  : ph == "scattered" ? particles::RowPhase::scattered : particles::RowPhase::aligned;
+    b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1));
+    if (b.lattice_symmetry < 1) t.fail("lattice_symmetry", "must be >= 1");
+  }
   if (spacing > 0 && !t.has("dx")) b.dx = spacing;
   else b.dx = t.positive("dx");  // names the key when neither is given
   const auto& mat = mats[static_cast<std::size_t>(b.material_index)];
@@ -410,6 +417,10 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
     c.sector = read_sector(*s);
     for (const auto& b : c.bodies)
       if (b.motion == Motion::rigid) top.fail("periodic_sector", "body \"" + b.name + "\" moves rigidly: not in a sector");
+    for (const auto& b : c.bodies)
+      if (b.lattice_symmetry % c.sector.copies != 0 && b.lattice_symmetry != 1)
+        top.fail("periodic_sector", "body \"" + b.name + "\": lattice_symmetry = " + std::to_string(b.lattice_symmetry) +
+                                        " is not a multiple of the sector's " + std::to_string(c.sector.copies) + " copies");
   }
   c.pressure_loads = read_named(top, "pressure_loads", "pressure load",
                                 [&](TableReader t) { return read_pressure_load(std::move(t), c.bodies); });

@@ -1,6 +1,7 @@
 #include "gransph/particles/geometry.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 
@@ -62,17 +63,20 @@ std::vector<LatticePoint> fill_round_square(const Round& g, double dx) {
   return out;
 }
 
-std::vector<LatticePoint> fill_round_polar(const Round& g, double dx) {
+std::vector<LatticePoint> fill_round_polar(const Round& g, double dx, const PolarRows& rows) {
+  if (rows.groups < 1) throw std::invalid_argument("polar lattice: groups must be >= 1");
   std::vector<LatticePoint> out;
   const auto nr = std::max<Index>(1, std::llround((g.r1 - g.r0) / dx));
   const double dr = (g.r1 - g.r0) / static_cast<double>(nr);
   const double span = g.t1 - g.t0;
   for (Index k = 0; k < nr; ++k) {
     const double r = g.r0 + (static_cast<double>(k) + 0.5) * dr;
-    const auto nt = std::max<Index>(1, std::llround(span * r / dx));
+    const Index groups = rows.groups;
+    const auto nt = groups * std::max<Index>(1, std::llround(span / static_cast<double>(groups) * r / dx));
     const double dt = span / static_cast<double>(nt);
+    const double phase = row_phase(rows.phase, k);
     for (Index l = 0; l < nt; ++l) {
-      const double t = g.t0 + (static_cast<double>(l) + 0.5) * dt;
+      const double t = g.t0 + (static_cast<double>(l) + phase) * dt;
       out.push_back({g.c + r * Vec(std::cos(t), std::sin(t)), r * dr * dt});
     }
   }
@@ -81,11 +85,27 @@ std::vector<LatticePoint> fill_round_polar(const Round& g, double dx) {
 
 }  // namespace
 
-std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice) {
+double row_phase(RowPhase phase, Index k) {
+  switch (phase) {
+    case RowPhase::aligned: return 0.5;
+    case RowPhase::golden: return std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0);
+    case RowPhase::scattered: {
+      // splitmix64 of k: a fixed, platform-independent sequence.
+      std::uint64_t z = static_cast<std::uint64_t>(k) + 0x9E3779B97F4A7C15ull;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      return static_cast<double>(z >> 11) * 0x1.0p-53;
+    }
+  }
+  return 0.5;
+}
+
+std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice, const PolarRows& rows) {
   if (!(dx > 0)) throw std::invalid_argument("dx must be > 0");
   if (auto r = std::get_if<Rectangle>(&shape)) return fill_rectangle(*r, dx);
   const Round g = as_round(shape);
-  return lattice == Lattice::polar ? fill_round_polar(g, dx) : fill_round_square(g, dx);
+  return lattice == Lattice::polar ? fill_round_polar(g, dx, rows) : fill_round_square(g, dx);
 }
 
 double area(const Shape& shape) {

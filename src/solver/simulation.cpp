@@ -63,7 +63,10 @@ std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::Bo
     if (const auto* a = std::get_if<particles::Annulus>(&shape))
       shape = particles::AnnularSector{a->center, a->inner_radius, a->outer_radius, sector.start,
                                        sector.start + sector.angle()};
-  auto pts = particles::fill(shape, spec.dx, spec.lattice);
+  // lattice_symmetry = N: rows of N x round(2 pi r / (N dx)) points round the full turn, so a
+  // full ring is N copies of its 360/N deg sector's lattice (in a sector: N / copies groups).
+  const int groups = std::max(1, spec.lattice_symmetry / std::max(1, sector.copies));
+  auto pts = particles::fill(shape, spec.dx, spec.lattice, {spec.row_phase, groups});
   if (sector.copies > 1)
     std::erase_if(pts, [&](const particles::LatticePoint& q) { return sector.turns(q.x) != 0; });
   return pts;

@@ -86,30 +86,44 @@ TEST_CASE("sector_spinning_ring") {
   // The ring spinning freely at 1e5 rad/s (200 m/s at the rim) for 10.5 us: it turns 60 deg, so
   // every particle of the 30 deg sector crosses the radial faces twice. A rigid spin strains
   // nothing; the only stress is the centrifugal one (rho w^2 ro^2 = 312 MPa is its scale),
-  // suddenly applied, so the ring breathes about its static state. The sector's faces must add
-  // nothing: at mid-wall its hoop stress is nearly as uniform round the circle as the full
-  // ring's (largest deviation from the mean at most 1.5 times the ring's, which is the polar
-  // lattice's own noise, under 5% of the mean), its mean is the ring's
-  // within 6% (the two polar lattices differ, and with them the breathing's phase at 10.5 us),
-  // and the sector keeps its angular momentum within 1e-6 (a spin has no torque).
+  // suddenly applied, so the ring breathes about its static state.
+  // 1. The sector's faces add nothing: a 30 deg sector is the full ring whose lattice is twelve
+  //    copies of the sector's (lattice_symmetry = 12). On the golden-phase lattice (chiral in a
+  //    wedge, README "Particle lattices") the two runs' angular momenta agree within 1e-9 of
+  //    its size (round-off in a different summation order) and the mid-wall hoop stress's
+  //    mean and spread within 1e-6, while the lattice's own torque moves both by ~1e-4.
+  // 2. On the mirror-symmetric aligned lattice there is no torque: the sector keeps its angular
+  //    momentum within 1e-6; so does the full ring with its own (not tiled) golden lattice, whose
+  //    row offsets vary round the circle.
   const auto path = source("cases/verification/pressurised_ring.toml");
   const std::vector<std::string> spin = {"spacing=0.1e-3", "simulation.end_time=1.05e-5",
                                          "pressure_loads.outside.pressure=[0.0, 0.0]",
                                          "bodies.ring.angular_velocity=1e5", "bodies.ring.rotation_center=[0.0, 0.0]"};
-  auto ring_set = spin;
-  ring_set.push_back("periodic_sector.angle_deg=360");
-  solver::Simulation a(io::read_case(path, spin)), b(io::read_case(path, ring_set));
-  const double L0 = a.angular_momentum();
-  run_to_end(a);
-  run_to_end(b);
-  const auto ha = hoop_stats(a, 1.45e-3, 1.55e-3), hb = hoop_stats(b, 1.45e-3, 1.55e-3);
-  MESSAGE("mid-wall hoop stress sector ", ha.mean, " (spread ", ha.spread, ") ring ", hb.mean, " (spread ", hb.spread,
-          "); angular momentum drift ", (a.angular_momentum() - L0) / L0);
-  CHECK(hb.spread < 0.05 * std::abs(hb.mean));
-  CHECK(ha.spread < 1.5 * hb.spread);
-  CHECK(ha.mean == doctest::Approx(hb.mean).epsilon(0.06));
-  CHECK(std::abs(ha.mean) < 7800.0 * 1e10 * 4e-6);
-  CHECK(std::abs(a.angular_momentum() - L0) < 1e-6 * std::abs(L0));
+  auto with = [&](std::vector<std::string> extra) {
+    auto s = spin;
+    s.insert(s.end(), extra.begin(), extra.end());
+    return io::read_case(path, s);
+  };
+  const std::string golden = "bodies.ring.row_phase=\"golden\"", ring = "periodic_sector.angle_deg=360";
+  solver::Simulation sector(with({golden})), tiled(with({golden, ring, "bodies.ring.lattice_symmetry=12"}));
+  solver::Simulation aligned(with({})), full(with({golden, ring}));
+  REQUIRE(tiled.particles().n_real == 12 * sector.particles().n_real);
+  std::vector<double> L0;
+  for (auto* s : {&sector, &tiled, &aligned, &full}) L0.push_back(s->angular_momentum());
+  for (auto* s : {&sector, &tiled, &aligned, &full}) run_to_end(*s);
+  const auto hs = hoop_stats(sector, 1.45e-3, 1.55e-3), ht = hoop_stats(tiled, 1.45e-3, 1.55e-3);
+  const double Ls = sector.angular_momentum(), Lt = tiled.angular_momentum();
+  MESSAGE("golden sector: angular momentum drift ", (Ls - L0[0]) / L0[0], ", tiled ring ", (Lt - L0[1]) / L0[1],
+          "; mid-wall hoop stress sector ", hs.mean, " (spread ", hs.spread, ") tiled ring ", ht.mean, " (spread ",
+          ht.spread, ")");
+  CHECK(std::abs(12 * Ls - Lt) < 1e-9 * std::abs(Lt));
+  CHECK(hs.mean == doctest::Approx(ht.mean).epsilon(1e-6));
+  CHECK(hs.spread == doctest::Approx(ht.spread).epsilon(1e-6));
+  CHECK(std::abs(hs.mean) < 7800.0 * 1e10 * 4e-6);
+  const double da = (aligned.angular_momentum() - L0[2]) / L0[2], df = (full.angular_momentum() - L0[3]) / L0[3];
+  MESSAGE("aligned sector: angular momentum drift ", da, "; golden full ring ", df);
+  CHECK(std::abs(da) < 1e-6);
+  CHECK(std::abs(df) < 1e-6);
 }
 
 TEST_CASE("contact_bars") {

@@ -1,6 +1,7 @@
 // Geometry builders: particle counts and areas.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "gransph/particles/geometry.hpp"
@@ -43,5 +44,58 @@ TEST_CASE("polar lattice: areas sum to the exact area of annuli, sectors and dis
     CHECK(r < 6e-3);
     CHECK(t > 0.1);
     CHECK(t < 0.6);
+  }
+}
+
+TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered offsets lean neither way") {
+  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered})
+    for (Index k = 0; k < 200; ++k) {
+      const double f = row_phase(ph, k);
+      CHECK(f >= 0.0);
+      CHECK(f < 1.0);
+    }
+  CHECK(row_phase(RowPhase::aligned, 17) == 0.5);
+  // Golden: the first N starts split [0, 1) into gaps of at most three lengths, the smallest
+  // above 1/(phi^2 N) (three-distance theorem): no two of the first 60 rows line up, and every
+  // row is offset 1/phi (mod 1) from the one below it (the same way: chiral).
+  for (Index a = 0; a < 60; ++a)
+    for (Index b = a + 1; b < 60; ++b)
+      CHECK(std::abs(row_phase(RowPhase::golden, a) - row_phase(RowPhase::golden, b)) > 1.0 / (2.618 * 60));
+  for (Index k = 0; k < 50; ++k) {
+    const double d = std::fmod(row_phase(RowPhase::golden, k + 1) - row_phase(RowPhase::golden, k) + 1.0, 1.0);
+    CHECK(d == doctest::Approx(0.6180339887498949).epsilon(1e-12));
+  }
+  // Scattered: the offsets between neighbouring rows lean neither way: over 2000 rows the mean
+  // of sin(2 pi offset) is 0 within 0.07 (4.4 sigma of a uniform offset, sigma = 1/sqrt(2 N)),
+  // and the starts cover [0, 1) evenly (mean 1/2 within 0.03, 4.6 sigma).
+  double lean = 0, mean = 0;
+  const int N = 2000;
+  for (Index k = 0; k < N; ++k) {
+    lean += std::sin(2 * std::numbers::pi * (row_phase(RowPhase::scattered, k + 1) - row_phase(RowPhase::scattered, k)));
+    mean += row_phase(RowPhase::scattered, k);
+  }
+  CHECK(std::abs(lean / N) < 0.07);
+  CHECK(std::abs(mean / N - 0.5) < 0.03);
+}
+
+TEST_CASE("polar lattice with groups = 12: the full ring is twelve rotated copies of its 30 deg sector") {
+  const double pi = std::numbers::pi;
+  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered}) {
+    const auto ring = fill(Annulus{Vec(0, 0), 1e-3, 2e-3}, 0.1e-3, Lattice::polar, {ph, 12});
+    const auto wedge = fill(AnnularSector{Vec(0, 0), 1e-3, 2e-3, 0.0, pi / 6}, 0.1e-3, Lattice::polar, {ph, 1});
+    REQUIRE(ring.size() == 12 * wedge.size());
+    // Every ring point is a wedge point turned by a multiple of 30 deg, to round-off.
+    double worst = 0;
+    for (const auto& q : ring) {
+      double t = std::atan2(q.x[1], q.x[0]);
+      if (t < 0) t += 2 * pi;
+      const double turn = std::floor(t / (pi / 6)) * (pi / 6);
+      const Vec back(std::cos(-turn) * q.x[0] - std::sin(-turn) * q.x[1], std::sin(-turn) * q.x[0] + std::cos(-turn) * q.x[1]);
+      double best = 1.0;
+      for (const auto& w : wedge) best = std::min(best, (w.x - back).norm());
+      worst = std::max(worst, best);
+    }
+    CHECK(worst < 1e-15);
+    CHECK(total_area(ring) == doctest::Approx(area(Annulus{Vec(0, 0), 1e-3, 2e-3})).epsilon(1e-12));
   }
 }

@@ -31,6 +31,8 @@ struct BodySpec {
   std::string group;             ///< SPH interaction group (default: the body's own name)
   particles::Shape shape;
   particles::Lattice lattice = particles::Lattice::square;
+  particles::RowPhase row_phase = particles::RowPhase::aligned;  ///< polar lattices only
+  int lattice_symmetry = 1;      ///< polar: rows hold multiples of this many points per full turn
   double dx = 0.0;               ///< particle spacing, m
   double density = 0.0;          ///< initial density, kg/m^3 (default: the material's)
   Vec velocity = Vec::Zero();    ///< initial translation velocity, m/s

@@ -23,12 +23,31 @@ using Shape = std::variant<Rectangle, Disc, Annulus, AnnularSector>;
 /// each with round(arc/dx) equally spaced points (conforms to circular boundaries).
 enum class Lattice { square, polar };
 
+/// Where each row of a polar lattice starts, in units of its angular step dtheta from the start
+/// angle. aligned: 1/2 in every row, so every row starts at the same angle and the lattice is
+/// mirror symmetric (no net torque from the SPH stress forces) but carries radial lines where
+/// rows line up (a moire that seeds shear bands). golden: frac(1/2 + k/phi) in row k (the rows'
+/// offsets never repeat, no lines; every row is shifted the same way from the one below, so a
+/// wedge of a few points per row is chiral: anisotropic stress gives a net torque). scattered:
+/// a fixed hash of k (no lines, the offsets' signs random: the chirality averages out).
+enum class RowPhase { aligned, golden, scattered };
+
+struct PolarRows {
+  RowPhase phase = RowPhase::aligned;
+  /// Each row's point count is a multiple of this: the lattice is then invariant under a
+  /// rotation by span/groups, i.e. a full ring is `groups` copies of one sector's lattice.
+  int groups = 1;
+};
+
 struct LatticePoint {
   Vec x;
   double area;  ///< m^2
 };
 
-std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice);
+std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice, const PolarRows& rows = {});
+
+/// The start of polar row k in units of its angular step, in [0, 1).
+double row_phase(RowPhase phase, Index k);
 
 /// Area of the shape itself (m^2), to compare with the sum of particle areas.
 double area(const Shape& shape);
