@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cmath>
+#include <csignal>
 #include <iomanip>
 #include <filesystem>
 #include <sstream>
@@ -157,7 +158,12 @@ int main(int argc, char** argv) {
   bool force = false, no_frames = false;
 
   auto* run = app.add_subcommand("run", "Run a case file to its end time");
-  run->add_option("case", case_path, "Case file (TOML)")->required()->check(CLI::ExistingFile);
+  std::string restart_dir;
+  long stop_at_step = -1;
+  run->add_option("case", case_path, "Case file (TOML)")->check(CLI::ExistingFile);
+  run->add_option("--restart", restart_dir, "Continue the run in this directory from its checkpoint")
+      ->check(CLI::ExistingDirectory);
+  run->add_option("--stop-at-step", stop_at_step, "Checkpoint and stop after this step, as on SIGTERM (tests)");
   run->add_option("--out", out_dir, "Output directory (default: output/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   run->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
@@ -261,14 +267,20 @@ int main(int argc, char** argv) {
       std::printf("%s: %ld rows (material %s)\n", csv.c_str(), n, pc.material.name.c_str());
       return 0;
     }
-    const io::Case c = io::read_case(case_path, sets);
     solver::RunOptions o;
     o.out_dir = out_dir;
     o.threads = threads;
     o.force = force;
     o.write_frames = !no_frames;
     o.overrides = sets;
-    const auto s = solver::run_case(c, o);
+    o.stop_at_step = stop_at_step;
+    if (restart_dir.empty() == case_path.empty())
+      throw InputError("gransph run: give either a case file or --restart RUN_DIR");
+    if (!restart_dir.empty() && (!sets.empty() || !out_dir.empty() || force))
+      throw InputError("gransph run --restart: the case, its --set overrides and the output directory come from "
+                       "the checkpoint; --set, --out and --force cannot be given");
+    const auto s = restart_dir.empty() ? solver::run_case(io::read_case(case_path, sets), o)
+                                       : solver::restart_run(restart_dir, o);
     std::printf("done: %ld particles, %ld steps to t = %.4e s in %.2f s wall (%.3e particle-steps/s, %d threads), "
                 "%d frames\n",
                 s.particles, s.steps, s.simulated_time, s.wall_time, s.particle_steps_per_second, s.threads,
@@ -280,6 +292,10 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "gransph: run stopped: %s\n", e.what());
     return 3;
+  } catch (const solver::Interrupted& e) {
+    std::fprintf(stderr, "gransph: interrupted%s: %s\n", e.signal == SIGINT ? " (SIGINT)" : e.signal == SIGTERM ? " (SIGTERM)" : "",
+                 e.what());
+    return e.signal != 0 ? 128 + e.signal : 4;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gransph: error: %s\n", e.what());
     return 1;

@@ -333,6 +333,8 @@ OutputSettings read_outputs(TableReader t) {
   o.vtk_interval = t.non_negative("vtk_interval", 0.0);
   o.history_interval = t.non_negative("history_interval", 0.0);
   o.progress_interval = t.positive("progress_interval", 5.0);
+  o.checkpoint_interval = t.non_negative("checkpoint_interval", 0.0);
+  o.checkpoint_wall_interval = t.non_negative("checkpoint_wall_interval", 600.0);
   t.finish();
   return o;
 }

@@ -133,6 +133,15 @@ void write_vtp(const std::string& path, const particles::ParticleSet& p) {
 
 void PvdSeries::add(double time, const std::string& relative_frame) {
   frames_.emplace_back(time, relative_frame);
+  write();
+}
+
+void PvdSeries::reset(std::vector<std::pair<double, std::string>> frames) {
+  frames_ = std::move(frames);
+  write();
+}
+
+void PvdSeries::write() const {
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n"
     << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n";

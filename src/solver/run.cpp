@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include <sstream>
 
 #include "gransph/core/error.hpp"
+#include "gransph/io/binary.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/solver/simulation.hpp"
 
@@ -21,25 +24,35 @@ namespace fs = std::filesystem;
 namespace gransph::solver {
 namespace {
 
-void prepare_dir(const fs::path& dir, bool force) {
+/// Refuse an output directory that cannot take the run, writing nothing.
+void check_dir(const fs::path& dir, bool force) {
   std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir)) throw InputError("output path " + dir.string() + " exists and is not a directory");
-    if (!fs::is_empty(dir)) {
-      if (!force)
-        throw InputError("output directory " + dir.string() +
-                         " holds a previous run; choose another --out or pass --force to replace it");
-      fs::remove_all(dir, ec);
-      if (ec) throw InputError("cannot clear output directory " + dir.string() + ": " + ec.message());
-    }
+  if (!fs::exists(dir, ec)) {
+    // The nearest existing ancestor must be a writable directory.
+    fs::path up = fs::absolute(dir).parent_path();
+    while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
+    if (!fs::is_directory(up, ec))
+      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not a directory");
+    if (::access(up.c_str(), W_OK) != 0)
+      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not writable");
+    return;
+  }
+  if (!fs::is_directory(dir)) throw InputError("output path " + dir.string() + " exists and is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0) throw InputError("output directory " + dir.string() + " is not writable");
+  if (!fs::is_empty(dir) && !force)
+    throw InputError("output directory " + dir.string() +
+                     " holds a previous run; choose another --out, pass --force to replace it, or --restart it");
+}
+
+/// Empty (or create) the checked output directory.
+void create_dir(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir)) {
+    fs::remove_all(dir, ec);
+    if (ec) throw InputError("cannot clear output directory " + dir.string() + ": " + ec.message());
   }
   fs::create_directories(dir / "frames", ec);
   if (ec) throw InputError("cannot create output directory " + dir.string() + ": " + ec.message());
-  const fs::path probe = dir / ".write_test";
-  std::ofstream f(probe);
-  if (!f) throw InputError("output directory " + dir.string() + " is not writable");
-  f.close();
-  fs::remove(probe, ec);
 }
 
 /// The process's peak resident set size (getrusage), bytes.
@@ -104,110 +117,351 @@ void write_setup(const fs::path& dir, const io::Case& c, const Simulation& sim) 
   io::write_atomically((dir / "setup.toml").string(), s.str());
 }
 
-}  // namespace
 
-RunSummary run_case(const io::Case& c, const RunOptions& o) {
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-  const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
-  prepare_dir(dir, o.force);
+// ---- Interruption (SIGINT, SIGTERM): the loop checks the flag after every step. ----
 
-  const auto t_start = std::chrono::steady_clock::now();
-  Simulation sim(c);
-  const auto& out = c.outputs;
-  write_setup(dir, c, sim);
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
 
-  std::ofstream hist(dir / "histories.csv");
-  hist << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
-          "angular_momentum,closest_contact\n" << std::setprecision(12);
-  long history_step = -1;  // the step of the last row written
-  auto write_history = [&](double dt) {
-    if (sim.steps() == history_step) return;
-    history_step = sim.steps();
-    const auto E = sim.energies();
-    hist << sim.time() << ',' << sim.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
-         << E.internal << ',' << E.total() << ',' << sim.boundary_work() << ',' << E.momentum[0] << ','
-         << E.momentum[1] << ',' << sim.contact_work() << ',' << sim.angular_momentum() << ','
-         << (std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0) << '\n';
-    hist.flush();
-  };
+/// Installs the handlers for the life of a run and puts the previous ones back.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+constexpr char kMagic[] = "GRANSPH-CHECKPOINT-1\n";
+constexpr std::uint64_t kEndianProbe = 0x0102030405060708ull;
+/// Steps between the in-memory copies of the state a failed step falls back to.
+constexpr long kSnapshotEvery = 10;  // about 0.5% of a step's cost
+
+std::uint64_t file_hash(const std::string& path) {
+  const std::string t = io::read_file(path);
+  return io::fnv1a(t.data(), t.size());
+}
+
+/// What a run's checkpoint says about the case it came from.
+struct CheckpointHeader {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  std::uint64_t case_hash = 0;
+};
+
+/// Check the file's frame (magic, layout, hash) and read its header; the reader is left at the
+/// run's state.
+io::BinaryReader open_checkpoint(const std::string& path, CheckpointHeader& h) {
+  std::string bytes = io::read_file(path);
+  const std::size_t m = sizeof kMagic - 1;
+  if (bytes.size() < m + 8 || bytes.compare(0, m, kMagic) != 0)
+    throw InputError(path + ": not a gransph checkpoint (wrong magic)");
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  if (io::fnv1a(bytes.data(), bytes.size() - 8) != stored)
+    throw InputError(path + ": checkpoint is corrupt (its hash does not match its contents)");
+  bytes.resize(bytes.size() - 8);
+  io::BinaryReader r(bytes.substr(m), path);
+  if (r.get<std::uint64_t>("endianness") != kEndianProbe || r.get<std::uint32_t>("layout") != sizeof(Vec) * 100 + sizeof(Mat3))
+    throw InputError(path + ": checkpoint written on a machine with another byte order or layout");
+  const std::string version = r.get_string("version");
+  if (version != GRANSPH_VERSION)
+    throw InputError(path + ": checkpoint written by gransph " + version + ", this is " + GRANSPH_VERSION);
+  h.case_path = r.get_string("case_path");
+  const auto n = r.get<std::uint64_t>("overrides");
+  for (std::uint64_t k = 0; k < n; ++k) h.overrides.push_back(r.get_string("override"));
+  h.case_hash = r.get<std::uint64_t>("case_hash");
+  return r;
+}
+
+/// One run in one directory: its output streams, its output schedule and its checkpoints.
+class Runner {
+ public:
+  Runner(const io::Case& c, const RunOptions& o, fs::path dir)
+      : c_(c), o_(o), dir_(std::move(dir)), sim_(c), pvd_((dir_ / (c.name + ".pvd")).string()),
+        progress_(c.simulation.end_time, c.outputs.progress_interval) {}
+
+  /// A fresh run: the directory emptied, setup.toml, the opening rows and frame.
+  void start() {
+    create_dir(dir_);
+    write_setup(dir_, c_, sim_);
+    open_streams(false);
+    hist_ << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+             "angular_momentum,closest_contact\n";
+    for (auto& p : probes_) p << "time,normal_stress,shear_stress,normal_velocity,shear_velocity\n";
+    next_probe_.assign(c_.impedance_faces.size(), 0.0);
+    write_history(0.0);
+    write_probes();
+    write_frame();
+    next_frame_ = c_.outputs.vtk_interval > 0 ? c_.outputs.vtk_interval : c_.simulation.end_time;
+    next_hist_ = c_.outputs.history_interval;
+    next_checkpoint_ = c_.outputs.checkpoint_interval;
+  }
+
+  /// Continue from the checkpoint's reader: outputs cut back to what they were when it was
+  /// written, frames written after it removed.
+  void resume(io::BinaryReader& r) {
+    read_run_state(r);
+    sim_.restore(r);
+    std::error_code ec;
+    fs::remove(dir_ / "failure.txt", ec);
+    for (const auto& e : fs::directory_iterator(dir_ / "frames")) {
+      const std::string name = "frames/" + e.path().filename().string();
+      bool kept = false;
+      for (const auto& f : pvd_frames_) kept = kept || f.second == name;
+      if (!kept) fs::remove(e.path(), ec);
+    }
+    pvd_.reset(pvd_frames_);
+    frames_ = static_cast<int>(pvd_frames_.size());
+    fs::resize_file(dir_ / "histories.csv", hist_bytes_);
+    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k)
+      fs::resize_file(probe_path(k), probe_bytes_[k]);
+    open_streams(true);
+  }
+
+  RunSummary loop() {
+    const SignalGuard signals;
+    const auto t_loop = std::chrono::steady_clock::now();
+    auto last_checkpoint = t_loop;
+    const double end = c_.simulation.end_time;
+    const long steps0 = sim_.steps();
+    bool last_frame_written = true;
+    double dt = 0.0;
+    snapshot_ = checkpoint_bytes();
+    while (sim_.time() < end * (1.0 - 1e-12) &&
+           (c_.simulation.max_steps < 0 || sim_.steps() < c_.simulation.max_steps)) {
+      try {
+        dt = sim_.step();
+      } catch (const NumericalError& e) {
+        fail(e.what());
+      }
+      last_frame_written = false;
+      write_probes();
+      const auto& out = c_.outputs;
+      if (sim_.time() >= next_hist_ * (1.0 - 1e-12)) {
+        write_history(dt);
+        next_hist_ += out.history_interval;
+        while (out.history_interval > 0 && next_hist_ <= sim_.time()) next_hist_ += out.history_interval;
+      }
+      if (out.vtk_interval > 0 && sim_.time() >= next_frame_ * (1.0 - 1e-12)) {
+        write_frame();
+        last_frame_written = true;
+        while (next_frame_ <= sim_.time() * (1.0 + 1e-12)) next_frame_ += out.vtk_interval;
+      }
+      progress_.update(sim_.time(), sim_.steps());
+      const auto now = std::chrono::steady_clock::now();
+      bool due = out.checkpoint_interval > 0 && sim_.time() >= next_checkpoint_ * (1.0 - 1e-12);
+      if (due)
+        while (next_checkpoint_ <= sim_.time() * (1.0 + 1e-12)) next_checkpoint_ += out.checkpoint_interval;
+      due = due || (out.checkpoint_wall_interval > 0 &&
+                    std::chrono::duration<double>(now - last_checkpoint).count() >= out.checkpoint_wall_interval);
+      if (due) {
+        write_checkpoint(checkpoint_bytes());
+        last_checkpoint = now;
+      }
+      if (sim_.steps() % kSnapshotEvery == 0) snapshot_ = checkpoint_bytes();
+      const bool stop_here = o_.stop_at_step >= 0 && sim_.steps() >= o_.stop_at_step;
+      if (g_signal != 0 || stop_here) {
+        write_checkpoint(checkpoint_bytes());
+        progress_.update(sim_.time(), sim_.steps(), true);
+        throw Interrupted(g_signal != 0 ? static_cast<int>(g_signal) : 0,
+                          "step " + std::to_string(sim_.steps()) + ", t = " + num(sim_.time()) +
+                              " s: checkpoint written to " + (dir_ / "checkpoint.bin").string() +
+                              "; continue with gransph run --restart " + dir_.string());
+      }
+    }
+    if (!last_frame_written) write_frame();
+    write_history(dt);  // the final state (once)
+    progress_.update(sim_.time(), sim_.steps(), true);
+    write_checkpoint(checkpoint_bytes());  // a finished run's state (its end can be extended)
+    const double loop_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_loop).count();
+    RunSummary s;
+    s.steps = sim_.steps();
+    s.particles = sim_.particles().n_real;
+    s.rebuilds = sim_.rebuilds();
+    s.simulated_time = sim_.time();
+    s.step_wall_time = loop_wall;
+    s.particle_steps_per_second =
+        loop_wall > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.steps - steps0) / loop_wall : 0;
+    s.threads = omp_get_max_threads();
+    s.frames = frames_;
+    return s;
+  }
+
+  const Simulation& sim() const { return sim_; }
+
+ private:
+  static std::string num(double x) {
+    std::ostringstream s;
+    s << std::setprecision(6) << x;
+    return s.str();
+  }
+  fs::path probe_path(std::size_t k) const { return dir_ / "probes" / (c_.impedance_faces[k].name + ".csv"); }
+
+  void open_streams(bool append) {
+    const auto mode = append ? std::ios::app : std::ios::trunc;
+    hist_.open(dir_ / "histories.csv", std::ios::out | mode);
+    hist_ << std::setprecision(12);
+    if (!c_.impedance_faces.empty()) fs::create_directories(dir_ / "probes");
+    probes_.clear();
+    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k) {
+      probes_.emplace_back(probe_path(k), std::ios::out | mode);
+      probes_.back() << std::setprecision(10);
+    }
+  }
+
+  void write_history(double dt) {
+    if (sim_.steps() == history_step_) return;
+    history_step_ = sim_.steps();
+    const auto E = sim_.energies();
+    hist_ << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
+          << E.internal << ',' << E.total() << ',' << sim_.boundary_work() << ',' << E.momentum[0] << ','
+          << E.momentum[1] << ',' << sim_.contact_work() << ',' << sim_.angular_momentum() << ','
+          << (std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0) << '\n';
+    hist_.flush();
+  }
 
   // Probes: one CSV per impedance face, a row every probe_interval (0: every step).
-  const auto& faces = c.impedance_faces;
-  std::vector<std::ofstream> probes;
-  std::vector<double> next_probe(faces.size(), 0.0);
-  if (!faces.empty()) fs::create_directories(dir / "probes");
-  for (const auto& f : faces) {
-    probes.emplace_back(dir / "probes" / (f.name + ".csv"));
-    probes.back() << "time,normal_stress,shear_stress,normal_velocity,shear_velocity\n" << std::setprecision(10);
-  }
-  auto write_probes = [&]() {
+  void write_probes() {
+    const auto& faces = c_.impedance_faces;
     for (std::size_t k = 0; k < faces.size(); ++k) {
-      if (sim.time() < next_probe[k] * (1.0 - 1e-12)) continue;
-      const auto r = sim.face_reading(k);
-      probes[k] << sim.time() << ',' << r.normal_stress << ',' << r.shear_stress << ',' << r.normal_velocity << ','
-                << r.shear_velocity << '\n';
-      next_probe[k] += faces[k].probe_interval;
-      while (faces[k].probe_interval > 0 && next_probe[k] <= sim.time()) next_probe[k] += faces[k].probe_interval;
+      if (sim_.time() < next_probe_[k] * (1.0 - 1e-12)) continue;
+      const auto r = sim_.face_reading(k);
+      probes_[k] << sim_.time() << ',' << r.normal_stress << ',' << r.shear_stress << ',' << r.normal_velocity << ','
+                 << r.shear_velocity << '\n';
+      next_probe_[k] += faces[k].probe_interval;
+      while (faces[k].probe_interval > 0 && next_probe_[k] <= sim_.time()) next_probe_[k] += faces[k].probe_interval;
     }
-  };
-
-  io::PvdSeries pvd((dir / (c.name + ".pvd")).string());
-  int frames = 0;
-  auto write_frame = [&]() {
-    if (!o.write_frames) return;
-    char name[64];
-    std::snprintf(name, sizeof name, "frames/frame_%06d.vtp", frames);
-    io::write_vtp((dir / name).string(), sim.particles());
-    pvd.add(sim.time(), name);
-    ++frames;
-  };
-
-  write_history(0.0);
-  write_probes();
-  write_frame();
-  double next_frame = out.vtk_interval > 0 ? out.vtk_interval : c.simulation.end_time;
-  double next_hist = out.history_interval;
-  Progress progress(c.simulation.end_time, out.progress_interval);
-  const auto t_loop = std::chrono::steady_clock::now();
-  const double end = c.simulation.end_time;
-  bool last_frame_written = true;
-  double dt = 0.0;
-  while (sim.time() < end * (1.0 - 1e-12) &&
-         (c.simulation.max_steps < 0 || sim.steps() < c.simulation.max_steps)) {
-    dt = sim.step();
-    last_frame_written = false;
-    write_probes();
-    if (sim.time() >= next_hist * (1.0 - 1e-12)) {
-      write_history(dt);
-      next_hist += out.history_interval;
-      while (out.history_interval > 0 && next_hist <= sim.time()) next_hist += out.history_interval;
-    }
-    if (out.vtk_interval > 0 && sim.time() >= next_frame * (1.0 - 1e-12)) {
-      write_frame();
-      last_frame_written = true;
-      while (next_frame <= sim.time() * (1.0 + 1e-12)) next_frame += out.vtk_interval;
-    }
-    progress.update(sim.time(), sim.steps());
   }
-  if (!last_frame_written) write_frame();
-  write_history(dt);  // the final state (once)
-  progress.update(sim.time(), sim.steps(), true);
-  const auto t_end = std::chrono::steady_clock::now();
-  const double wall = std::chrono::duration<double>(t_end - t_start).count();
-  const double loop_wall = std::chrono::duration<double>(t_end - t_loop).count();
 
-  RunSummary s;
-  s.steps = sim.steps();
-  s.particles = sim.particles().n_real;
-  s.rebuilds = sim.rebuilds();
-  s.simulated_time = sim.time();
-  s.wall_time = wall;
-  s.step_wall_time = loop_wall;
-  s.particle_steps_per_second =
-      loop_wall > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.steps) / loop_wall : 0;
-  s.threads = omp_get_max_threads();
-  s.frames = frames;
+  void write_frame() { write_frame_of(sim_.particles(), sim_.time()); }
+  void write_frame_of(const particles::ParticleSet& p, double t) {
+    if (!o_.write_frames) return;
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%06d.vtp", frames_);
+    io::write_vtp((dir_ / name).string(), p);
+    pvd_.add(t, name);
+    ++frames_;
+  }
 
+  /// The checkpoint file's bytes for the current state.
+  std::string checkpoint_bytes() {
+    hist_.flush();
+    for (auto& p : probes_) p.flush();
+    io::BinaryWriter w;
+    w.put(kEndianProbe);
+    w.put<std::uint32_t>(sizeof(Vec) * 100 + sizeof(Mat3));
+    w.put(std::string(GRANSPH_VERSION));
+    w.put(c_.path);
+    w.put<std::uint64_t>(o_.overrides.size());
+    for (const auto& s : o_.overrides) w.put(s);
+    w.put(case_hash_);
+    // The run's own state: output schedule, written frames, file lengths.
+    w.put<std::int32_t>(frames_);
+    w.put(next_frame_);
+    w.put(next_hist_);
+    w.put(next_checkpoint_);
+    w.put<std::int64_t>(history_step_);
+    w.put(next_probe_);
+    w.put<std::uint64_t>(pvd_.frames().size());
+    for (const auto& [t, f] : pvd_.frames()) {
+      w.put(t);
+      w.put(f);
+    }
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(hist_.tellp()));
+    w.put<std::uint64_t>(probes_.size());
+    for (auto& p : probes_) w.put<std::uint64_t>(static_cast<std::uint64_t>(p.tellp()));
+    sim_.save(w);
+    std::string bytes = std::string(kMagic) + w.bytes();
+    const std::uint64_t h = io::fnv1a(bytes.data(), bytes.size());
+    bytes.append(reinterpret_cast<const char*>(&h), sizeof h);
+    return bytes;
+  }
+
+  void read_run_state(io::BinaryReader& r) {
+    frames_ = r.get<std::int32_t>("frames");
+    next_frame_ = r.get<double>("next_frame");
+    next_hist_ = r.get<double>("next_history");
+    next_checkpoint_ = r.get<double>("next_checkpoint");
+    history_step_ = r.get<std::int64_t>("history_step");
+    next_probe_ = r.get_vector<double>("next_probe");
+    if (next_probe_.size() != c_.impedance_faces.size()) r.fail("next_probe", "does not match the case's faces");
+    const auto n = r.get<std::uint64_t>("pvd frames");
+    pvd_frames_.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = r.get<double>("pvd time");
+      pvd_frames_.emplace_back(t, r.get_string("pvd frame"));
+    }
+    hist_bytes_ = r.get<std::uint64_t>("histories bytes");
+    const auto np = r.get<std::uint64_t>("probes");
+    if (np != c_.impedance_faces.size()) r.fail("probes", "do not match the case's faces");
+    probe_bytes_.clear();
+    for (std::uint64_t k = 0; k < np; ++k) probe_bytes_.push_back(r.get<std::uint64_t>("probe bytes"));
+  }
+
+  void write_checkpoint(const std::string& bytes) { io::write_durably((dir_ / "checkpoint.bin").string(), bytes); }
+
+  /// A step failed: the last good state (at most kSnapshotEvery steps back) becomes the
+  /// checkpoint and the series' last frame; failure.txt holds the message; no summary.json.
+  [[noreturn]] void fail(const std::string& what) {
+    std::string msg = what;
+    try {
+      write_checkpoint(snapshot_);
+      CheckpointHeader h;
+      io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
+      Runner good(c_, o_, dir_);
+      good.read_run_state(r);
+      good.sim_.restore(r);
+      // Its frame joins the series unless a later (good) frame is already there.
+      const bool newer = pvd_.frames().empty() || good.sim_.time() > pvd_.frames().back().first;
+      if (newer) write_frame_of(good.sim_.particles(), good.sim_.time());
+      std::ostringstream m;
+      m << what << "; the last good state (step " << good.sim_.steps() << ", t = " << num(good.sim_.time())
+        << " s) is written as " << (o_.write_frames && newer ? "the series' last frame and " : "")
+        << (dir_ / "checkpoint.bin").string();
+      msg = m.str();
+    } catch (const std::exception& e) {
+      msg += std::string("; writing the last good state failed too: ") + e.what();
+    }
+    io::write_atomically((dir_ / "failure.txt").string(), msg + "\n");
+    throw NumericalError(msg);
+  }
+
+  const io::Case& c_;
+  const RunOptions& o_;
+  fs::path dir_;
+  Simulation sim_;
+  io::PvdSeries pvd_;
+  Progress progress_;
+  std::ofstream hist_;
+  std::vector<std::ofstream> probes_;
+  std::vector<double> next_probe_;
+  std::vector<std::pair<double, std::string>> pvd_frames_;  ///< read from a checkpoint
+  std::uint64_t hist_bytes_ = 0;
+  std::vector<std::uint64_t> probe_bytes_;
+  int frames_ = 0;
+  long history_step_ = -1;  ///< the step of the last history row
+  double next_frame_ = 0, next_hist_ = 0, next_checkpoint_ = 0;
+  std::string snapshot_;    ///< checkpoint bytes of the last good state
+ public:
+  std::uint64_t case_hash_ = 0;
+};
+
+/// summary.json, written last: its presence marks a finished run.
+void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, const Simulation& sim,
+                   const RunSummary& s) {
   const auto E = sim.energies();
   std::ostringstream j;
   j << std::setprecision(12) << "{\n"
@@ -218,6 +472,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     j << (k ? ", " : "") << '"' << json_escape(o.overrides[k]) << '"';
   j << "],\n"
     << "  \"version\": \"" << GRANSPH_VERSION << "\",\n"
+    << "  \"restarted\": " << (o.restart ? "true" : "false") << ",\n"
     << "  \"threads\": " << s.threads << ",\n"
     << "  \"particles\": " << s.particles << ",\n"
     << "  \"steps\": " << s.steps << ",\n"
@@ -236,7 +491,51 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
     << "\n"
     << "}\n";
   io::write_atomically((dir / "summary.json").string(), j.str());
+}
+
+RunSummary finish(Runner& r, const fs::path& dir, const io::Case& c, const RunOptions& o,
+                  std::chrono::steady_clock::time_point t_start) {
+  RunSummary s = r.loop();
+  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  write_summary(dir, c, o, r.sim(), s);
   return s;
+}
+
+}  // namespace
+
+RunSummary run_case(const io::Case& c, const RunOptions& o) {
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
+  check_dir(dir, o.force);
+  const auto t_start = std::chrono::steady_clock::now();
+  // The case's particles, bodies, surfaces and loads are built before anything is written: a
+  // case that cannot be set up leaves no directory behind.
+  Runner r(c, o, dir);
+  r.case_hash_ = file_hash(c.path);
+  r.start();
+  return finish(r, dir, c, o, t_start);
+}
+
+RunSummary restart_run(const std::string& run_dir, RunOptions o) {
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const fs::path dir(run_dir);
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::string ck = (dir / "checkpoint.bin").string();
+  if (!fs::exists(ck)) throw InputError(run_dir + ": no checkpoint.bin to restart from");
+  if (fs::exists(dir / "summary.json"))
+    throw InputError(run_dir + ": the run finished (summary.json); nothing to restart");
+  CheckpointHeader h;
+  io::BinaryReader reader = open_checkpoint(ck, h);
+  if (!fs::exists(h.case_path)) throw InputError(ck + ": its case file " + h.case_path + " no longer exists");
+  if (file_hash(h.case_path) != h.case_hash)
+    throw InputError(ck + ": case file " + h.case_path + " changed since the checkpoint; a restart needs the same case");
+  const io::Case c = io::read_case(h.case_path, h.overrides);
+  o.overrides = h.overrides;
+  o.restart = true;
+  Runner r(c, o, dir);
+  r.case_hash_ = h.case_hash;
+  r.resume(reader);
+  return finish(r, dir, c, o, t_start);
 }
 
 }  // namespace gransph::solver

@@ -85,6 +85,9 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   build_faces();
   build_loads();
   check_finite();
+  // The floor under the adaptive step: the case's dt_min, else a thousandth of the first step
+  // (a step that falls that far is a run going unstable, not physics).
+  dt_floor_ = case_.simulation.dt_min > 0 || case_.simulation.dt > 0 ? case_.simulation.dt_min : 1e-3 * next_dt();
 }
 
 void Simulation::build_loads() {
@@ -346,10 +349,10 @@ void Simulation::update_materials(double dt) {
 
 double Simulation::step() {
   const double dt = next_dt();
-  if (!(dt > case_.simulation.dt_min) || !std::isfinite(dt)) {
+  if (!(dt > dt_floor_) || !std::isfinite(dt)) {
     std::ostringstream m;
-    m << "step " << step_ << ", t = " << t_ << " s: time step " << dt << " s collapsed below dt_min = "
-      << case_.simulation.dt_min << " s";
+    m << "step " << step_ << ", t = " << t_ << " s: time step " << dt << " s collapsed below "
+      << (case_.simulation.dt_min > 0 ? "dt_min = " : "1e-3 x the first step = ") << dt_floor_ << " s";
     throw NumericalError(m.str());
   }
   if (needs_rebuild(dt)) rebuild_neighbors();
@@ -439,22 +442,41 @@ void Simulation::check_finite() const {
   {
     const auto [b, e] = thread_block(n);
     for (Index i = b; i < e; ++i) {
-      const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && std::isfinite(p_.rho[i]) &&
+      const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && p_.a[i].allFinite() && std::isfinite(p_.rho[i]) &&
                       std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
       if (!ok) bad = std::min(bad, i);
     }
   }
+  // The laws' own state (eta, mu, gamma1, temperature, ...): the first NaN of any field (an
+  // infinity can be meant: a yield function far off its surface reports -inf).
+  std::string state_field;
+  for (std::size_t k = 0; k < p_.bodies.size(); ++k) {
+    const auto& blk = p_.state[k];
+    const Index begin = p_.bodies[k].begin;
+    for (std::size_t f = 0; f < blk.fields.size(); ++f) {
+      const auto& a = blk.fields[f];
+      for (std::size_t j = 0; j < a.size() && begin + static_cast<Index>(j) < bad; ++j)
+        if (std::isnan(a[j])) {
+          bad = begin + static_cast<Index>(j);
+          state_field = blk.names[f];
+          break;
+        }
+    }
+  }
   if (bad == n) return;
   const Index i = bad;
-  const char* what = !p_.x[i].allFinite()       ? "position"
-                     : !p_.v[i].allFinite()     ? "velocity"
-                     : !p_.stress[i].allFinite() ? "stress"
-                     : !std::isfinite(p_.rho[i]) ? "density"
-                     : !(p_.rho[i] > 0.0)        ? "density (not positive)"
-                                                 : "internal energy";
+  const std::string what = !p_.x[i].allFinite()       ? "position"
+                           : !p_.v[i].allFinite()     ? "velocity"
+                           : !p_.a[i].allFinite()     ? "acceleration"
+                           : !p_.stress[i].allFinite() ? "stress"
+                           : !std::isfinite(p_.rho[i]) ? "density"
+                           : !(p_.rho[i] > 0.0)        ? "density (not positive)"
+                           : !std::isfinite(p_.e[i])   ? "internal energy"
+                                                       : "state field '" + state_field + "' (NaN)";
   std::ostringstream m;
   m << "step " << step_ << ", t = " << t_ << " s: particle " << i << " of body '"
-    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' has a non-finite " << what;
+    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' at (" << p_.x[i][0] << ", " << p_.x[i][1]
+    << ") m has a non-finite " << what;
   throw NumericalError(m.str());
 }
 

@@ -18,7 +18,7 @@ struct SimulationSettings {
   double end_time = 0.0;   ///< s
   double dt = 0.0;         ///< fixed time step, s (0: use cfl)
   double cfl = 0.0;        ///< safety factor of the adaptive step (0: use dt)
-  double dt_min = 0.0;     ///< the run stops if the adaptive step falls below this, s
+  double dt_min = 0.0;     ///< the run stops if the adaptive step falls below this, s (0: 1e-3 x the first step)
   long max_steps = -1;     ///< stop after this many steps (-1: no limit)
 };
 
@@ -47,6 +47,8 @@ struct OutputSettings {
   double vtk_interval = 0.0;      ///< s between VTK frames (0: first and last only)
   double history_interval = 0.0;  ///< s between histories.csv rows (0: every step)
   double progress_interval = 5.0; ///< wall-clock s between progress lines when not on a terminal
+  double checkpoint_interval = 0.0;        ///< simulated s between checkpoints (0: none on that clock)
+  double checkpoint_wall_interval = 600.0; ///< wall-clock s between checkpoints (0: none on that clock)
 };
 
 struct Case {

@@ -22,7 +22,12 @@ class PvdSeries {
   explicit PvdSeries(std::string path) : path_(std::move(path)) {}
   /// Record a frame (path relative to the .pvd's directory) and rewrite the .pvd atomically.
   void add(double time, const std::string& relative_frame);
+  /// The frames recorded so far (time, path), e.g. for a checkpoint.
+  const std::vector<std::pair<double, std::string>>& frames() const { return frames_; }
+  /// Replace the recorded frames (a restart) and rewrite the .pvd.
+  void reset(std::vector<std::pair<double, std::string>> frames);
  private:
+  void write() const;
   std::string path_;
   std::vector<std::pair<double, std::string>> frames_;
 };

@@ -2,6 +2,7 @@
 // Running a case to its end time with its outputs: VTK frames and the .pvd series, histories.csv,
 // a progress line, and summary.json. summary.json is written last: a directory without it holds
 // an unfinished run (every frame and history row in it is complete nonetheless).
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,17 @@ struct RunOptions {
   int threads = 0;                     ///< 0: OpenMP's default
   bool force = false;                  ///< replace a previous run in out_dir
   bool write_frames = true;            ///< false: no VTK output (benchmarks)
-  std::vector<std::string> overrides;  ///< recorded in the summary
+  std::vector<std::string> overrides;  ///< recorded in the summary and the checkpoint
+  /// Stop after this step as SIGINT/SIGTERM would (checkpoint written, Interrupted thrown);
+  /// -1: never. For tests of the restart.
+  long stop_at_step = -1;
+  bool restart = false;                ///< set by restart_run
+};
+
+/// A run stopped by SIGINT/SIGTERM (or stop_at_step) after writing its checkpoint.
+struct Interrupted : std::runtime_error {
+  Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal(sig) {}
+  int signal;  ///< 0 for stop_at_step
 };
 
 struct RunSummary {
@@ -30,6 +41,17 @@ struct RunSummary {
 };
 
 /// Prepare the output directory (refusing a previous run unless force), run, write outputs.
+/// The case is set up before anything is written: a case that cannot be built leaves nothing.
+/// Checkpoints (RUN_DIR/checkpoint.bin, replaced atomically) every outputs.checkpoint_interval
+/// of simulated time and checkpoint_wall_interval of wall time, on SIGINT/SIGTERM (then
+/// Interrupted is thrown) and at the end. A step that fails (NumericalError) writes the last
+/// good state, at most 10 steps back, as the checkpoint and the series' last frame, and
+/// failure.txt with the message, then rethrows.
 RunSummary run_case(const io::Case& c, const RunOptions& o);
+
+/// Continue the run in run_dir from its checkpoint, bit for bit as if it had never stopped
+/// (the same case file, unchanged, and its overrides are read back from the checkpoint; any
+/// thread count). Histories, probes and the frame series are cut back to the checkpoint's.
+RunSummary restart_run(const std::string& run_dir, RunOptions o);
 
 }  // namespace gransph::solver

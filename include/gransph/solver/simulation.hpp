@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gransph/analysis/energy.hpp"
+#include "gransph/io/binary.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/neighbors/neighbor_list.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -77,6 +78,16 @@ class Simulation {
   /// The time step the next call to step() will use.
   double next_dt() const;
 
+  /// Everything the run needs to continue bit for bit (README "Checkpoint and restart"): the
+  /// real particles, every body's material state, the neighbour list's reference positions,
+  /// the rates carried from one step to the next (XSPH, viscous signal speed, load, contact and
+  /// face forces), the surface sets, the energy accounts and counters. Not the wall times.
+  void save(io::BinaryWriter& w) const;
+  /// Continue from save()'s bytes. The simulation must have been built from the same case: the
+  /// particle and body counts are checked. The neighbour list is rebuilt at the saved reference
+  /// positions, so it, its ghosts and its pair order are the ones the saved run had.
+  void restore(io::BinaryReader& r);
+
  private:
   void build_particles();
   void rebuild_neighbors();
@@ -117,6 +128,7 @@ class Simulation {
   long step_ = 0;
   long rebuilds_ = 0;
   double skin_ = 0.0;
+  double dt_floor_ = 0.0;          ///< the run stops if the step falls to this, s
   double material_seconds_ = 0.0;
   std::vector<FaceSet> faces_;     ///< one per case impedance face
   std::vector<int> face_of_;       ///< per real particle: its face, or -1

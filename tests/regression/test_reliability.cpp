@@ -1,0 +1,183 @@
+// Reliability (README "Checkpoint and restart"): a run stopped and restarted ends bit for bit
+// where the uninterrupted run ends, whatever the thread counts; SIGTERM checkpoints and exits
+// 143; a run that blows up stops naming step, time, particle, body and field and leaves its last
+// good state; malformed inputs (tests/data/bad/manifest.tsv) fail with their message and write
+// nothing.
+#include <doctest/doctest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "gransph/io/binary.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/solver/run.hpp"
+
+namespace fs = std::filesystem;
+using namespace gransph;
+
+namespace {
+
+std::string src() { return GRANSPH_SOURCE_DIR; }
+std::string bin() { return GRANSPH_BINARY; }
+
+std::string slurp(const fs::path& p) { return io::read_file(p.string()); }
+
+/// Every file of run a is byte-identical in run b (checkpoint, histories, probes, frames, .pvd);
+/// summary.json (wall times) and setup.toml aside. Returns the number of files compared.
+int compare_runs(const fs::path& a, const fs::path& b) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), a);
+    if (rel == "summary.json") continue;
+    CAPTURE(rel.string());
+    REQUIRE(fs::exists(b / rel));
+    CHECK(slurp(e.path()) == slurp(b / rel));
+    ++n;
+  }
+  return n;
+}
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result sh(const std::string& cmd) {
+  std::array<char, 4096> buf{};
+  std::string out;
+  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+  REQUIRE(f != nullptr);
+  while (fgets(buf.data(), buf.size(), f)) out += buf.data();
+  const int status = pclose(f);
+  return {WEXITSTATUS(status), out};
+}
+
+}  // namespace
+
+TEST_CASE("restart_bit_identical") {
+  // The SiC cylinder at 100 um to 3 us (granular law, copper, sector ghosts, contact, pressure
+  // loads) and the SS-9402 plate to 0.2 us (impedance faces, probes): stopped at a step, then
+  // restarted, at 1 and 2 threads either way round; every output file equals the uninterrupted
+  // run's byte for byte (the checkpoint holds the full state, so equal checkpoints mean equal
+  // states).
+  struct Job { std::string file; std::vector<std::string> sets; long stop; };
+  const std::vector<Job> jobs = {
+      {"cases/cylinder_collapse/sic.toml", {"spacing=100e-6", "simulation.end_time=3e-6", "outputs.vtk_interval=1e-6"}, 437},
+      {"cases/plate_impact/ss9402.toml", {"simulation.end_time=2e-7", "outputs.vtk_interval=5e-8"}, 1111}};
+  const fs::path root = fs::temp_directory_path() / "gransph_restart";
+  fs::remove_all(root);
+  for (const auto& j : jobs) {
+    const io::Case c = io::read_case(src() + "/" + j.file, j.sets);
+    solver::RunOptions o;
+    o.overrides = j.sets;
+    o.out_dir = (root / (c.name + "_whole")).string();
+    o.threads = 2;
+    const auto whole = solver::run_case(c, o);
+    REQUIRE(whole.steps > j.stop);
+    for (const auto& [before, after] : {std::pair{1, 2}, std::pair{2, 1}}) {
+      CAPTURE(j.file);
+      CAPTURE(before);
+      solver::RunOptions s = o;
+      s.out_dir = (root / (c.name + "_stopped_" + std::to_string(before))).string();
+      s.threads = before;
+      s.stop_at_step = j.stop;
+      CHECK_THROWS_AS(solver::run_case(c, s), solver::Interrupted);
+      CHECK(!fs::exists(fs::path(s.out_dir) / "summary.json"));
+      solver::RunOptions r;
+      r.threads = after;
+      const auto rest = solver::restart_run(s.out_dir, r);
+      CHECK(rest.steps == whole.steps);
+      const int files = compare_runs(o.out_dir, s.out_dir);
+      MESSAGE(c.name, ": stopped at step ", j.stop, " of ", whole.steps, " on ", before, " thread(s), restarted on ",
+              after, ": ", files, " files byte-identical");
+      CHECK(files >= 5);
+      // A finished run is not restarted.
+      CHECK_THROWS_AS(solver::restart_run(s.out_dir, r), InputError);
+    }
+  }
+  fs::remove_all(root);
+}
+
+TEST_CASE("restart_sigterm") {
+  // The CLI under SIGTERM: the loop finishes its step, writes the checkpoint and exits 143
+  // (128 + 15); `gransph run --restart` finishes the run; it equals the uninterrupted run. A
+  // corrupted checkpoint is refused by its hash, never read.
+  const fs::path root = fs::temp_directory_path() / "gransph_sigterm";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const std::string run = bin() + " run " + src() + "/cases/cylinder_collapse/sic.toml --set spacing=100e-6" +
+                          " --set simulation.end_time=4e-6 --threads 2 --out ";
+  REQUIRE(sh(run + (root / "whole").string()).code == 0);
+  const fs::path cut = root / "cut";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + run + cut.string() + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Signal once the stepping loop runs (histories.csv has rows beyond the first).
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rows = [&] {
+    std::ifstream f(cut / "histories.csv");
+    long n = 0;
+    for (std::string l; std::getline(f, l);) ++n;
+    return n;
+  };
+  while (rows() < 4 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  const int code = WEXITSTATUS(status);
+  MESSAGE("exit code after SIGTERM ", code, " with ", rows(), " history rows written");
+  CHECK(code == 143);
+  CHECK(fs::exists(cut / "checkpoint.bin"));
+  CHECK(!fs::exists(cut / "checkpoint.bin.tmp"));
+  CHECK(!fs::exists(cut / "summary.json"));
+  // A copy with one byte flipped is refused, naming the hash.
+  const fs::path bad = root / "bad";
+  fs::create_directories(bad);
+  std::string bytes = slurp(cut / "checkpoint.bin");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  { std::ofstream(bad / "checkpoint.bin", std::ios::binary) << bytes; }
+  const auto refused = sh(bin() + " run --restart " + bad.string());
+  CHECK(refused.code == 2);
+  CHECK(refused.out.find("hash does not match") != std::string::npos);
+  const auto again = sh(bin() + " run --restart " + cut.string() + " --threads 1");
+  CAPTURE(again.out);
+  REQUIRE(again.code == 0);
+  CHECK(compare_runs(root / "whole", cut) >= 5);
+  fs::remove_all(root);
+}
+
+TEST_CASE("guard_non_finite") {
+  // tests/data/unstable_ring.toml takes a fixed step of 1.35 h/c_l (unstable): the velocities
+  // blow up at step 98. The run stops (exit 3) naming step, time, particle, body and field;
+  // failure.txt says the same; the last good state (step 90, the last of the ten-step
+  // snapshots) is the checkpoint and the series' last frame; there is no summary.json.
+  const fs::path out = fs::temp_directory_path() / "gransph_guard";
+  fs::remove_all(out);
+  const auto r = sh(bin() + " run " + src() + "/tests/data/unstable_ring.toml --threads 2 --out " + out.string());
+  CAPTURE(r.out);
+  CHECK(r.code == 3);
+  for (const char* part : {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity",
+                           "last good state (step 90"})
+    CHECK(r.out.find(part) != std::string::npos);
+  CHECK(fs::exists(out / "failure.txt"));
+  CHECK(slurp(out / "failure.txt").find("particle 18 of body 'ring'") != std::string::npos);
+  CHECK(!fs::exists(out / "summary.json"));
+  CHECK(fs::exists(out / "frames" / "frame_000001.vtp"));
+  CHECK(slurp(out / "unstable_ring.pvd").find("timestep=\"3.15") != std::string::npos);
+  fs::remove_all(out);
+}
