@@ -27,15 +27,16 @@ namespace {
 
 int check(const std::string& path, const std::vector<std::string>& sets) {
   const io::Case c = io::read_case(path, sets);
-  long n = 0;
-  for (const auto& b : c.bodies) {
-    const auto pts = solver::body_points(c, b);
-    std::printf("body %-16s material %-12s dx %.3e m  %zu particles\n", b.name.c_str(), b.material.c_str(), b.dx,
-                pts.size());
-    n += static_cast<long>(pts.size());
+  // The whole set-up a run does (particles, overlaps, surfaces, loads, faces), writing nothing.
+  const solver::Simulation sim(c);
+  const auto& p = sim.particles();
+  for (std::size_t k = 0; k < c.bodies.size(); ++k) {
+    const auto& b = c.bodies[k];
+    std::printf("body %-16s material %-12s dx %.3e m  %ld particles\n", b.name.c_str(), b.material.c_str(), b.dx,
+                static_cast<long>(p.bodies[k].size()));
   }
-  std::printf("%s: valid (%zu materials, %zu bodies, %ld particles, end time %.4e s)\n", path.c_str(),
-              c.materials.size(), c.bodies.size(), n, c.simulation.end_time);
+  std::printf("%s: valid (%zu materials, %zu bodies, %ld particles, end time %.4e s, first step %.3e s)\n", path.c_str(),
+              c.materials.size(), c.bodies.size(), static_cast<long>(p.n_real), c.simulation.end_time, sim.next_dt());
   return 0;
 }
 

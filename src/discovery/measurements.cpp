@@ -95,7 +95,8 @@ Dataset read_measurements(const std::string& path, const std::vector<std::string
     }
     if (!s.t.empty() && !(v[0] > s.t.back()))
       fail(no, "t", "times of channel '" + s.channel + "' must increase (line " + std::to_string(s.lines.back()) +
-                        " has t = " + std::to_string(s.t.back()) + ")");
+                        " has t = " + [&] { std::ostringstream o; o << std::setprecision(12) << s.t.back(); return o.str(); }() +
+                        " s)");
     s.t.push_back(v[0]);
     s.y.push_back(v[1]);
     s.sigma.push_back(v[2]);

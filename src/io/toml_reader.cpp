@@ -1,5 +1,6 @@
 #include "gransph/io/toml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -29,10 +30,35 @@ void TableReader::fail(const std::string& key, const std::string& what) const {
 
 bool TableReader::has(const std::string& key) const { return v_.as_table().count(key) != 0; }
 
+namespace {
+/// Levenshtein distance (small strings: the keys of one table).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
 const toml::value& TableReader::raw(const std::string& key) {
   if (!has(key)) {
     const std::string t = path_.empty() ? std::string("the top level") : "table [" + path_ + "]";
-    throw InputError(where(v_) + ": key '" + key_path(key) + "': missing (required in " + t + ")");
+    // A key of the table that is one or two letters off is most likely this one misspelt.
+    std::string hint;
+    for (const auto& [k, val] : v_.as_table())
+      if (!used_.count(k) && edit_distance(k, key) <= 2) {
+        hint = "; the table has '" + k + "' at " + where(val) + ": a misspelling of '" + key + "'?";
+        break;
+      }
+    throw InputError(where(v_) + ": key '" + key_path(key) + "': missing (required in " + t + ")" + hint);
   }
   used_.insert(key);
   return v_.as_table().at(key);
@@ -166,7 +192,9 @@ toml::value parse_file(const std::string& path) {
   try {
     return toml::parse(path);
   } catch (const toml::syntax_error& e) {
-    throw InputError(std::string("syntax error in ") + path + ":\n" + e.what());
+    // file:line first, like every other input error; toml11's own report (with the line's
+    // text and a caret) follows.
+    throw InputError(path + ":" + std::to_string(e.location().line()) + ": syntax error\n" + e.what());
   } catch (const std::runtime_error& e) {
     throw InputError(std::string("cannot read case file ") + path + ": " + e.what());
   }

@@ -1,4 +1,5 @@
 #include "gransph/materials/anand_gu.hpp"
+#include "gransph/materials/require.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -55,8 +56,7 @@ const std::vector<Candidate>& candidates() {
 
 AnandGu::AnandGu(const Params& p, double initial_eta) : p_(p), eta0_(initial_eta) {
   validate(p);
-  if (!(initial_eta > 0 && initial_eta < 1))
-    throw std::invalid_argument("initial_relative_density = " + std::to_string(initial_eta) + " must be in (0, 1)");
+  require_param(initial_eta > 0 && initial_eta < 1, "initial_relative_density", initial_eta, "in (0, 1)");
 }
 
 AnandGu::State AnandGu::initial_state() const {

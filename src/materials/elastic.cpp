@@ -6,21 +6,16 @@
 
 #include "gransph/core/tensor.hpp"
 #include "gransph/materials/objective.hpp"
+#include "gransph/materials/require.hpp"
 
 namespace gransph::materials {
 
-namespace {
-void require(bool ok, const char* name, double value, const char* range) {
-  if (!ok)
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) + " must be " + range);
-}
-}  // namespace
 
 Elastic::Elastic(const Params& p) : p_(p) {
-  require(std::isfinite(p.density) && p.density > 0, "density", p.density, "> 0 (kg/m^3)");
-  require(std::isfinite(p.youngs_modulus) && p.youngs_modulus > 0, "youngs_modulus", p.youngs_modulus,
+  require_param(std::isfinite(p.density) && p.density > 0, "density", p.density, "> 0 (kg/m^3)");
+  require_param(std::isfinite(p.youngs_modulus) && p.youngs_modulus > 0, "youngs_modulus", p.youngs_modulus,
           "> 0 (Pa)");
-  require(std::isfinite(p.poisson_ratio) && p.poisson_ratio > -1.0 && p.poisson_ratio < 0.5,
+  require_param(std::isfinite(p.poisson_ratio) && p.poisson_ratio > -1.0 && p.poisson_ratio < 0.5,
           "poisson_ratio", p.poisson_ratio, "in (-1, 0.5)");
   K_ = p.youngs_modulus / (3.0 * (1.0 - 2.0 * p.poisson_ratio));
   G_ = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));

@@ -6,32 +6,28 @@
 
 #include "gransph/core/tensor.hpp"
 #include "gransph/materials/objective.hpp"
+#include "gransph/materials/require.hpp"
 
 namespace gransph::materials {
 
-namespace {
-void require(bool ok, const char* name, double value, const char* range) {
-  if (!ok) throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) + " must be " + range);
-}
-}  // namespace
 
 ZerilliArmstrong::ZerilliArmstrong(const Params& p) : p_(p) {
-  require(std::isfinite(p.density) && p.density > 0, "density", p.density, "> 0 (kg/m^3)");
-  require(std::isfinite(p.youngs_modulus) && p.youngs_modulus > 0, "youngs_modulus", p.youngs_modulus, "> 0 (Pa)");
-  require(p.poisson_ratio > -1 && p.poisson_ratio < 0.5, "poisson_ratio", p.poisson_ratio, "in (-1, 0.5)");
-  require(p.c1 >= 0, "c1", p.c1, ">= 0 (Pa)");
-  require(p.c2 >= 0, "c2", p.c2, ">= 0 (Pa)");
-  require(p.c3 >= 0, "c3", p.c3, ">= 0 (1/K)");
-  require(p.c4 >= 0, "c4", p.c4, ">= 0 (1/K)");
-  require(p.c5 >= 0, "c5", p.c5, ">= 0 (Pa)");
-  require(p.c1 + p.c5 > 0, "c1", p.c1, "> 0 together with c5 (the initial yield stress)");
-  require(p.reference_strain_rate > 0, "reference_strain_rate", p.reference_strain_rate, "> 0 (1/s)");
-  require(p.taylor_quinney >= 0 && p.taylor_quinney <= 1, "taylor_quinney", p.taylor_quinney, "in [0, 1]");
-  require(p.specific_heat > 0, "specific_heat", p.specific_heat, "> 0 (J/(kg K))");
-  require(p.initial_temperature > 0, "initial_temperature", p.initial_temperature, "> 0 (K)");
-  require(p.eos.rho0 > 0, "eos_density", p.eos.rho0, "> 0 (kg/m^3)");
-  require(p.eos.c > 0, "sound_speed", p.eos.c, "> 0 (m/s)");
-  require(p.eos.gamma0 >= 0, "gruneisen_gamma0", p.eos.gamma0, ">= 0");
+  require_param(std::isfinite(p.density) && p.density > 0, "density", p.density, "> 0 (kg/m^3)");
+  require_param(std::isfinite(p.youngs_modulus) && p.youngs_modulus > 0, "youngs_modulus", p.youngs_modulus, "> 0 (Pa)");
+  require_param(p.poisson_ratio > -1 && p.poisson_ratio < 0.5, "poisson_ratio", p.poisson_ratio, "in (-1, 0.5)");
+  require_param(p.c1 >= 0, "c1", p.c1, ">= 0 (Pa)");
+  require_param(p.c2 >= 0, "c2", p.c2, ">= 0 (Pa)");
+  require_param(p.c3 >= 0, "c3", p.c3, ">= 0 (1/K)");
+  require_param(p.c4 >= 0, "c4", p.c4, ">= 0 (1/K)");
+  require_param(p.c5 >= 0, "c5", p.c5, ">= 0 (Pa)");
+  require_param(p.c1 + p.c5 > 0, "c1", p.c1, "> 0 together with c5 (the initial yield stress)");
+  require_param(p.reference_strain_rate > 0, "reference_strain_rate", p.reference_strain_rate, "> 0 (1/s)");
+  require_param(p.taylor_quinney >= 0 && p.taylor_quinney <= 1, "taylor_quinney", p.taylor_quinney, "in [0, 1]");
+  require_param(p.specific_heat > 0, "specific_heat", p.specific_heat, "> 0 (J/(kg K))");
+  require_param(p.initial_temperature > 0, "initial_temperature", p.initial_temperature, "> 0 (K)");
+  require_param(p.eos.rho0 > 0, "eos_density", p.eos.rho0, "> 0 (kg/m^3)");
+  require_param(p.eos.c > 0, "sound_speed", p.eos.c, "> 0 (m/s)");
+  require_param(p.eos.gamma0 >= 0, "gruneisen_gamma0", p.eos.gamma0, ">= 0");
   G_ = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -72,9 +73,40 @@ std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::Bo
   return pts;
 }
 
+namespace {
+
+/// Bodies overlap where particles of two of them lie closer than half the finer one's spacing
+/// (touching bodies sit a spacing apart): the case is refused, naming both and the place.
+void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
+  if (p.bodies.size() < 2) return;
+  double dx_min = std::numeric_limits<double>::infinity();
+  for (const auto& b : p.bodies) dx_min = std::min(dx_min, b.dx);
+  particles::ParticleSet q;  // the positions alone, one group: the search then spans the bodies
+  const auto n = static_cast<std::size_t>(p.n_real);
+  q.x.assign(p.x.begin(), p.x.begin() + p.n_real);
+  q.h.assign(n, 0.0);
+  q.group.assign(n, 0);
+  q.n_real = p.n_real;
+  const auto nl = neighbors::build_kdtree(q, {0.0, 0.5 * dx_min, 0.0});
+  for (Index i = 0; i < p.n_real; ++i)
+    for (const std::int32_t j : nl.of(i)) {
+      const auto& a = p.bodies[static_cast<std::size_t>(p.body[i])];
+      const auto& b = p.bodies[static_cast<std::size_t>(p.body[j])];
+      if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::min(a.dx, b.dx)) continue;
+      std::ostringstream m;
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' overlap: particles at (" << p.x[i][0] << ", "
+        << p.x[i][1] << ") and (" << p.x[j][0] << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm()
+        << " m apart, less than half a spacing (bodies may touch, not overlap)";
+      throw InputError(m.str());
+    }
+}
+
+}  // namespace
+
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
+  check_overlap(p_, case_);
   skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
   rebuild_neighbors();
   force_.resize(p_.n_real);

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -180,4 +181,44 @@ TEST_CASE("guard_non_finite") {
   CHECK(fs::exists(out / "frames" / "frame_000001.vtp"));
   CHECK(slurp(out / "unstable_ring.pvd").find("timestep=\"3.15") != std::string::npos);
   fs::remove_all(out);
+}
+
+TEST_CASE("bad_inputs") {
+  // Every row of tests/data/bad/manifest.tsv: the command exits with its code, its error holds
+  // the row's text (file:line and key, or file:line and column), and the output path it was
+  // given does not exist afterwards.
+  const fs::path dir = fs::path(src()) / "tests" / "data" / "bad";
+  std::ifstream f(dir / "manifest.tsv");
+  REQUIRE(f);
+  int rows = 0;
+  std::set<std::string> inputs;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> col;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, '\t');) col.push_back(c);
+    REQUIRE(col.size() == 4);
+    const std::string &cmd = col[0], &input = col[1], &message = col[3];
+    const int code = std::stoi(col[2]);
+    const fs::path out = fs::temp_directory_path() / ("gransph_bad_" + std::to_string(rows));
+    fs::remove_all(out);
+    std::string args;
+    fs::path written = out;
+    if (cmd == "run") args = "run " + input + " --out " + out.string();
+    else if (cmd == "discover") args = "discover --experiment " + input + " --out " + out.string();
+    else if (cmd == "point") args = "point " + input + " --out " + out.string() + ".csv", written = out.string() + ".csv";
+    else if (cmd == "out") args = "run " + src() + "/cases/verification/rings.toml --out " + input, written = dir / input;
+    else FAIL("unknown command in manifest: ", cmd);
+    const auto r = sh("cd " + dir.string() + " && " + bin() + " " + args);
+    CAPTURE(line);
+    CAPTURE(r.out);
+    CHECK(r.code == code);
+    CHECK(r.out.find(message) != std::string::npos);
+    CHECK(!fs::exists(written));
+    inputs.insert(input);
+    ++rows;
+  }
+  MESSAGE(rows, " malformed inputs checked");
+  CHECK(rows >= 30);
+  CHECK(inputs.size() == static_cast<std::size_t>(rows));  // each input once
 }
