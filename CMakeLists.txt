@@ -13,6 +13,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(GRANSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(GRANSPH_TESTS "Build the tests" ON)
+option(GRANSPH_FUZZ "Build the libFuzzer target of the case reader (clang; tools/fuzz)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
@@ -26,6 +27,11 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GRANSPH_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(GRANSPH_FUZZ)
+  # Coverage instrumentation everywhere, the fuzzer's main only in the target below.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(GRANSPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -44,6 +50,13 @@ target_link_libraries(gransph_lib PUBLIC Eigen3::Eigen nanoflann::nanoflann Open
 
 add_executable(gransph src/app/main.cpp)
 target_link_libraries(gransph PRIVATE gransph_lib CLI11::CLI11)
+
+if(GRANSPH_FUZZ)
+  add_executable(fuzz_case_reader tests/fuzz/fuzz_case_reader.cpp)
+  target_link_libraries(fuzz_case_reader PRIVATE gransph_lib)
+  target_link_options(fuzz_case_reader PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_case_reader PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 if(GRANSPH_TESTS)
   enable_testing()

@@ -205,9 +205,11 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
   b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
                                                                           : particles::Lattice::square;
   if (b.lattice == particles::Lattice::polar) {
-    const auto ph = t.choice("row_phase", {"aligned", "golden", "scattered"}, "aligned");
-    b.row_phase = ph == "golden" ? particles::RowPhase::golden
-                  : ph == "scattered" ? particles::RowPhase::scattered : particles::RowPhase::aligned;
+    const auto ph = t.choice("row_phase", {"aligned", "golden", "scattered", "mirrored"}, "aligned");
+    b.row_phase = ph == "golden"      ? particles::RowPhase::golden
+                  : ph == "scattered" ? particles::RowPhase::scattered
+                  : ph == "mirrored"  ? particles::RowPhase::mirrored
+                                      : particles::RowPhase::aligned;
     b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1));
     if (b.lattice_symmetry < 1) t.fail("lattice_symmetry", "must be >= 1");
   }

@@ -85,18 +85,22 @@ std::vector<LatticePoint> fill_round_polar(const Round& g, double dx, const Pola
 
 }  // namespace
 
+namespace {
+/// splitmix64 of k: a fixed, platform-independent sequence of 64-bit words.
+std::uint64_t mix(Index k) {
+  std::uint64_t z = static_cast<std::uint64_t>(k) + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+}  // namespace
+
 double row_phase(RowPhase phase, Index k) {
   switch (phase) {
     case RowPhase::aligned: return 0.5;
     case RowPhase::golden: return std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0);
-    case RowPhase::scattered: {
-      // splitmix64 of k: a fixed, platform-independent sequence.
-      std::uint64_t z = static_cast<std::uint64_t>(k) + 0x9E3779B97F4A7C15ull;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      z ^= z >> 31;
-      return static_cast<double>(z >> 11) * 0x1.0p-53;
-    }
+    case RowPhase::scattered: return static_cast<double>(mix(k) >> 11) * 0x1.0p-53;
+    case RowPhase::mirrored: return (mix(k) >> 63) != 0 ? 0.5 : 0.0;
   }
   return 0.5;
 }

@@ -68,7 +68,9 @@ std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::Bo
   // full ring is N copies of its 360/N deg sector's lattice (in a sector: N / copies groups).
   const int groups = std::max(1, spec.lattice_symmetry / std::max(1, sector.copies));
   auto pts = particles::fill(shape, spec.dx, spec.lattice, {spec.row_phase, groups});
-  if (sector.copies > 1)
+  // An annulus's sector points lie in the wedge by construction (a row starting on the face,
+  // row_phase = "mirrored", may round to just outside it: the wrap brings it back).
+  if (sector.copies > 1 && !std::holds_alternative<particles::Annulus>(spec.shape))
     std::erase_if(pts, [&](const particles::LatticePoint& q) { return sector.turns(q.x) != 0; });
   return pts;
 }

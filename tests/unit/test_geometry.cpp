@@ -47,8 +47,8 @@ TEST_CASE("polar lattice: areas sum to the exact area of annuli, sectors and dis
   }
 }
 
-TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered offsets lean neither way") {
-  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered})
+TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered offsets lean neither way, mirrored are 0 or 1/2") {
+  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered, RowPhase::mirrored})
     for (Index k = 0; k < 200; ++k) {
       const double f = row_phase(ph, k);
       CHECK(f >= 0.0);
@@ -76,11 +76,20 @@ TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered off
   }
   CHECK(std::abs(lean / N) < 0.07);
   CHECK(std::abs(mean / N - 0.5) < 0.03);
+  // Mirrored: every start is 0 or 1/2 (the lattice is its own mirror image about the start
+  // angle), each in about half the rows (1000 +- 100 of 2000: 4.5 sigma).
+  int halves = 0;
+  for (Index k = 0; k < N; ++k) {
+    const double f = row_phase(RowPhase::mirrored, k);
+    CHECK((f == 0.0 || f == 0.5));
+    halves += f == 0.5;
+  }
+  CHECK(std::abs(halves - N / 2) < 100);
 }
 
 TEST_CASE("polar lattice with groups = 12: the full ring is twelve rotated copies of its 30 deg sector") {
   const double pi = std::numbers::pi;
-  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered}) {
+  for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered, RowPhase::mirrored}) {
     const auto ring = fill(Annulus{Vec(0, 0), 1e-3, 2e-3}, 0.1e-3, Lattice::polar, {ph, 12});
     const auto wedge = fill(AnnularSector{Vec(0, 0), 1e-3, 2e-3, 0.0, pi / 6}, 0.1e-3, Lattice::polar, {ph, 1});
     REQUIRE(ring.size() == 12 * wedge.size());
@@ -89,13 +98,17 @@ TEST_CASE("polar lattice with groups = 12: the full ring is twelve rotated copie
     for (const auto& q : ring) {
       double t = std::atan2(q.x[1], q.x[0]);
       if (t < 0) t += 2 * pi;
-      const double turn = std::floor(t / (pi / 6)) * (pi / 6);
-      const Vec back(std::cos(-turn) * q.x[0] - std::sin(-turn) * q.x[1], std::sin(-turn) * q.x[0] + std::cos(-turn) * q.x[1]);
+      // Turned back by its wedge's turn (or the next: a point on a face belongs to either).
       double best = 1.0;
-      for (const auto& w : wedge) best = std::min(best, (w.x - back).norm());
+      for (const double k : {std::floor(t / (pi / 6)), std::floor(t / (pi / 6)) + 1.0}) {
+        const double turn = k * (pi / 6);
+        const Vec back(std::cos(-turn) * q.x[0] - std::sin(-turn) * q.x[1],
+                       std::sin(-turn) * q.x[0] + std::cos(-turn) * q.x[1]);
+        for (const auto& w : wedge) best = std::min(best, (w.x - back).norm());
+      }
       worst = std::max(worst, best);
     }
-    CHECK(worst < 1e-15);
+    CHECK(worst < 1e-15);  // m
     CHECK(total_area(ring) == doctest::Approx(area(Annulus{Vec(0, 0), 1e-3, 2e-3})).epsilon(1e-12));
   }
 }

@@ -24,13 +24,18 @@ using Shape = std::variant<Rectangle, Disc, Annulus, AnnularSector>;
 enum class Lattice { square, polar };
 
 /// Where each row of a polar lattice starts, in units of its angular step dtheta from the start
-/// angle. aligned: 1/2 in every row, so every row starts at the same angle and the lattice is
-/// mirror symmetric (no net torque from the SPH stress forces) but carries radial lines where
-/// rows line up (a moire that seeds shear bands). golden: frac(1/2 + k/phi) in row k (the rows'
-/// offsets never repeat, no lines; every row is shifted the same way from the one below, so a
-/// wedge of a few points per row is chiral: anisotropic stress gives a net torque). scattered:
-/// a fixed hash of k (no lines, the offsets' signs random: the chirality averages out).
-enum class RowPhase { aligned, golden, scattered };
+/// angle (README "Particle lattices"):
+/// - aligned: 1/2 in every row. Mirror symmetric (no net torque from the SPH stress forces),
+///   but every row starts at the same angle: a radial column of particles lined up there and
+///   wherever the rows' steps come back into step (a moire that seeds shear bands).
+/// - golden: frac(1/2 + k/phi) in row k. No two rows line up; but every row is shifted the same
+///   way from the one below, so a wedge of a few points per row is chiral (anisotropic stress
+///   then gives a net torque, and bands of one sense are favoured).
+/// - scattered: a fixed hash of k in [0, 1). No lines; offsets of random sign, so the
+///   chirality averages out (not exactly: a realisation has some).
+/// - mirrored: 0 or 1/2 by a fixed hash of k. Exactly mirror symmetric (offsets 0 or 1/2, no
+///   torque, no sense favoured) and no column of lined-up rows.
+enum class RowPhase { aligned, golden, scattered, mirrored };
 
 struct PolarRows {
   RowPhase phase = RowPhase::aligned;
