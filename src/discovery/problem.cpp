@@ -85,18 +85,10 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
 }
 
 double Problem::case_value(const std::string& name) const {
-  const toml::value root = io::parse_file(e_.case_path);
-  const toml::value& m = root.at("material");
-  if (m.contains(name)) return toml::get<double>(m.at(name));
-  if (m.contains("file")) {
-    const auto path = (std::filesystem::path(e_.case_path).parent_path() / m.at("file").as_string().str).string();
-    const toml::value f = io::parse_file(path);
-    if (f.contains(name)) {
-      const toml::value& x = f.at(name);
-      return x.is_integer() ? static_cast<double>(x.as_integer()) : x.as_floating();
-    }
-  }
-  throw InputError(e_.case_path + ": the material has no parameter '" + name + "'");
+  const auto m = io::point_material_numbers(e_.case_path);
+  const auto it = m.find(name);
+  if (it == m.end()) throw InputError(e_.case_path + ": the material has no numeric parameter '" + name + "'");
+  return it->second;
 }
 
 std::vector<std::string> Problem::overrides(const Values& v) const {

@@ -127,19 +127,24 @@ auto read_named(TableReader& top, const std::string& key, const std::string& wha
   return out;
 }
 
+/// A material table that names a `file`: the file's table with the keys given beside `file`
+/// put in (parameter studies, --set); each of them must be a key of the file.
+toml::value merged_material_file(TableReader& t, const std::string& case_path) {
+  const auto path = (std::filesystem::path(case_path).parent_path() / t.string("file")).string();
+  if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
+  toml::value root = parse_file(path);
+  for (const auto& [key, value] : t.value().as_table()) {
+    if (key == "name" || key == "file") continue;
+    if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
+    root.as_table()[key] = t.raw(key);
+  }
+  return root;
+}
+
 materials::Material read_material(TableReader t, const std::string& case_path) {
   const std::string name = t.string("name");
   if (t.has("file")) {
-    const auto path = (std::filesystem::path(case_path).parent_path() / t.string("file")).string();
-    if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
-    toml::value root = parse_file(path);
-    // Keys given beside `file` replace the file's values (parameter studies, --set); each must
-    // be a key of the file.
-    for (const auto& [key, value] : t.value().as_table()) {
-      if (key == "name" || key == "file") continue;
-      if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
-      root.as_table()[key] = t.raw(key);
-    }
+    const toml::value root = merged_material_file(t, case_path);
     t.finish();
     TableReader m(root, "");
     const std::string model = m.choice("model", kModels);
@@ -381,6 +386,19 @@ materials::PathSegment read_segment(TableReader t) {
 }
 
 }  // namespace
+
+std::map<std::string, double> point_material_numbers(const std::string& path) {
+  const toml::value root = parse_file(path);
+  TableReader top(root, "");
+  TableReader t = top.table("material");
+  const toml::value m = t.has("file") ? merged_material_file(t, path) : t.value();
+  std::map<std::string, double> out;
+  for (const auto& [k, x] : m.as_table())
+    if (x.is_floating()) out[k] = x.as_floating();
+    else if (x.is_integer()) out[k] = static_cast<double>(x.as_integer());
+  return out;
+}
+
 
 PointCase read_point_case(const std::string& path, const std::vector<std::string>& overrides) {
   toml::value root = parse_file(path);

@@ -1,6 +1,7 @@
 #pragma once
 // A case file describes one run (README: "Case-file reference"). It is read and validated once,
 // here; every later stage trusts the resulting `Case`.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,10 @@ struct Case {
 
 /// Read and validate a case file, with command-line overrides ("dotted.key=value") applied first.
 /// Throws InputError naming file, line and key.
+/// The numeric parameters of the [material] table of the point case at path, its `file` merged
+/// in (keys beside `file` win): the values its law is built from.
+std::map<std::string, double> point_material_numbers(const std::string& path);
+
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// A material-point case (`gransph point`): one material, the driver settings, the initial state
