@@ -92,9 +92,9 @@ TEST_CASE("sector_spinning_ring") {
   //    wedge, README "Particle lattices") the two runs' angular momenta agree within 1e-9 of
   //    its size (round-off in a different summation order) and the mid-wall hoop stress's
   //    mean and spread within 1e-6, while the lattice's own torque moves both by ~1e-4.
-  // 2. On the mirror-symmetric aligned lattice there is no torque: the sector keeps its angular
-  //    momentum within 1e-6; so does the full ring with its own (not tiled) golden lattice, whose
-  //    row offsets vary round the circle.
+  // 2. On the mirror-symmetric aligned and mirrored lattices there is no torque: the sector
+  //    keeps its angular momentum within 1e-6; so does the full ring with its own (not tiled)
+  //    golden lattice, whose row offsets vary round the circle.
   const auto path = source("cases/verification/pressurised_ring.toml");
   const std::vector<std::string> spin = {"spacing=0.1e-3", "simulation.end_time=1.05e-5",
                                          "pressure_loads.outside.pressure=[0.0, 0.0]",
@@ -106,11 +106,11 @@ TEST_CASE("sector_spinning_ring") {
   };
   const std::string golden = "bodies.ring.row_phase=\"golden\"", ring = "periodic_sector.angle_deg=360";
   solver::Simulation sector(with({golden})), tiled(with({golden, ring, "bodies.ring.lattice_symmetry=12"}));
-  solver::Simulation aligned(with({})), full(with({golden, ring}));
+  solver::Simulation aligned(with({})), full(with({golden, ring})), mirrored(with({"bodies.ring.row_phase=\"mirrored\""}));
   REQUIRE(tiled.particles().n_real == 12 * sector.particles().n_real);
   std::vector<double> L0;
-  for (auto* s : {&sector, &tiled, &aligned, &full}) L0.push_back(s->angular_momentum());
-  for (auto* s : {&sector, &tiled, &aligned, &full}) run_to_end(*s);
+  for (auto* s : {&sector, &tiled, &aligned, &full, &mirrored}) L0.push_back(s->angular_momentum());
+  for (auto* s : {&sector, &tiled, &aligned, &full, &mirrored}) run_to_end(*s);
   const auto hs = hoop_stats(sector, 1.45e-3, 1.55e-3), ht = hoop_stats(tiled, 1.45e-3, 1.55e-3);
   const double Ls = sector.angular_momentum(), Lt = tiled.angular_momentum();
   MESSAGE("golden sector: angular momentum drift ", (Ls - L0[0]) / L0[0], ", tiled ring ", (Lt - L0[1]) / L0[1],
@@ -121,8 +121,10 @@ TEST_CASE("sector_spinning_ring") {
   CHECK(hs.spread == doctest::Approx(ht.spread).epsilon(1e-6));
   CHECK(std::abs(hs.mean) < 7800.0 * 1e10 * 4e-6);
   const double da = (aligned.angular_momentum() - L0[2]) / L0[2], df = (full.angular_momentum() - L0[3]) / L0[3];
-  MESSAGE("aligned sector: angular momentum drift ", da, "; golden full ring ", df);
+  const double dm = (mirrored.angular_momentum() - L0[4]) / L0[4];
+  MESSAGE("aligned sector: angular momentum drift ", da, "; mirrored sector ", dm, "; golden full ring ", df);
   CHECK(std::abs(da) < 1e-6);
+  CHECK(std::abs(dm) < 1e-6);
   CHECK(std::abs(df) < 1e-6);
 }
 
