@@ -2,35 +2,15 @@
 // run into it is refused without --force, a bad case file fails with file:line and key.
 #include <doctest/doctest.h>
 
-#include <array>
-#include <cstdio>
+#include "shell.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result sh(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(f != nullptr);
-  while (fgets(buf.data(), buf.size(), f)) out += buf.data();
-  const int status = pclose(f);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string bin() { return GRANSPH_BINARY; }
-std::string src() { return GRANSPH_SOURCE_DIR; }
-
-}  // namespace
+using namespace gransph::testing;
 
 TEST_CASE("cli_run") {
   const fs::path out = fs::temp_directory_path() / "gransph_cli_run";

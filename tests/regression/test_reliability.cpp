@@ -5,11 +5,12 @@
 // nothing.
 #include <doctest/doctest.h>
 
+#include "shell.hpp"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -25,15 +26,14 @@
 namespace fs = std::filesystem;
 using namespace gransph;
 
-namespace {
+using namespace gransph::testing;
 
-std::string src() { return GRANSPH_SOURCE_DIR; }
-std::string bin() { return GRANSPH_BINARY; }
+namespace {
 
 std::string slurp(const fs::path& p) { return io::read_file(p.string()); }
 
 /// Every file of run a is byte-identical in run b (checkpoint, histories, probes, frames, .pvd);
-/// summary.json (wall times) and setup.toml aside. Returns the number of files compared.
+/// summary.json (wall times) aside. Returns the number of files compared.
 int compare_runs(const fs::path& a, const fs::path& b) {
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(a)) {
@@ -46,21 +46,6 @@ int compare_runs(const fs::path& a, const fs::path& b) {
     ++n;
   }
   return n;
-}
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result sh(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(f != nullptr);
-  while (fgets(buf.data(), buf.size(), f)) out += buf.data();
-  const int status = pclose(f);
-  return {WEXITSTATUS(status), out};
 }
 
 }  // namespace
