@@ -189,8 +189,9 @@ io::BinaryReader open_checkpoint(const std::string& path, CheckpointHeader& h) {
 /// One run in one directory: its output streams, its output schedule and its checkpoints.
 class Runner {
  public:
-  Runner(const io::Case& c, const RunOptions& o, fs::path dir)
-      : c_(c), o_(o), dir_(std::move(dir)), sim_(c), pvd_((dir_ / (c.name + ".pvd")).string()),
+  /// case_hash: FNV-1a of the case file's text, recorded in every checkpoint.
+  Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::uint64_t case_hash)
+      : c_(c), o_(o), dir_(std::move(dir)), case_hash_(case_hash), sim_(c), pvd_((dir_ / (c.name + ".pvd")).string()),
         progress_(c.simulation.end_time, c.outputs.progress_interval) {}
 
   /// A fresh run: the directory emptied, setup.toml, the opening rows and frame.
@@ -267,14 +268,15 @@ class Runner {
         while (next_checkpoint_ <= sim_.time() * (1.0 + 1e-12)) next_checkpoint_ += out.checkpoint_interval;
       due = due || (out.checkpoint_wall_interval > 0 &&
                     std::chrono::duration<double>(now - last_checkpoint).count() >= out.checkpoint_wall_interval);
-      if (due) {
-        write_checkpoint(checkpoint_bytes());
-        last_checkpoint = now;
-      }
-      if (sim_.steps() % kSnapshotEvery == 0) snapshot_ = checkpoint_bytes();
       const bool stop_here = o_.stop_at_step >= 0 && sim_.steps() >= o_.stop_at_step;
-      if (g_signal != 0 || stop_here) {
-        write_checkpoint(checkpoint_bytes());
+      const bool stop = g_signal != 0 || stop_here;
+      // One serialisation serves the snapshot, a due checkpoint and the one a stop writes.
+      if (due || stop || sim_.steps() % kSnapshotEvery == 0) {
+        snapshot_ = checkpoint_bytes();
+        if (due || stop) write_checkpoint(snapshot_);
+        if (due) last_checkpoint = now;
+      }
+      if (stop) {
         progress_.update(sim_.time(), sim_.steps(), true);
         throw Interrupted(g_signal != 0 ? static_cast<int>(g_signal) : 0,
                           "step " + std::to_string(sim_.steps()) + ", t = " + num(sim_.time()) +
@@ -421,7 +423,7 @@ class Runner {
       write_checkpoint(snapshot_);
       CheckpointHeader h;
       io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
-      Runner good(c_, o_, dir_);
+      Runner good(c_, o_, dir_, case_hash_);
       good.read_run_state(r);
       good.sim_.restore(r);
       // Its frame joins the series unless a later (good) frame is already there.
@@ -442,6 +444,7 @@ class Runner {
   const io::Case& c_;
   const RunOptions& o_;
   fs::path dir_;
+  std::uint64_t case_hash_;
   Simulation sim_;
   io::PvdSeries pvd_;
   Progress progress_;
@@ -455,8 +458,6 @@ class Runner {
   long history_step_ = -1;  ///< the step of the last history row
   double next_frame_ = 0, next_hist_ = 0, next_checkpoint_ = 0;
   std::string snapshot_;    ///< checkpoint bytes of the last good state
- public:
-  std::uint64_t case_hash_ = 0;
 };
 
 /// summary.json, written last: its presence marks a finished run.
@@ -510,8 +511,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   // The case's particles, bodies, surfaces and loads are built before anything is written: a
   // case that cannot be set up leaves no directory behind.
-  Runner r(c, o, dir);
-  r.case_hash_ = file_hash(c.path);
+  Runner r(c, o, dir, file_hash(c.path));
   r.start();
   return finish(r, dir, c, o, t_start);
 }
@@ -532,8 +532,7 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
   const io::Case c = io::read_case(h.case_path, h.overrides);
   o.overrides = h.overrides;
   o.restart = true;
-  Runner r(c, o, dir);
-  r.case_hash_ = h.case_hash;
+  Runner r(c, o, dir, h.case_hash);
   r.resume(reader);
   return finish(r, dir, c, o, t_start);
 }
