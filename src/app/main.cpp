@@ -214,6 +214,9 @@ int main(int argc, char** argv) {
   dis->add_option("--experiment", exp_path, "Experiment TOML (case, data, channels, windows)")->required()->check(CLI::ExistingFile);
   dis->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
   dis->add_option("--out", disc_out, "Report directory (default: output/discover/<experiment name>)");
+  int model_threads = 0;
+  dis->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+      ->check(CLI::PositiveNumber);
 
   std::string syn_out;
   std::vector<std::string> truth;
@@ -224,6 +227,8 @@ int main(int argc, char** argv) {
   syn->add_option("--truth", truth, "A law parameter of the hidden model: name=value (repeatable)");
   syn->add_option("--seed", seed, "Noise seed (default 1)");
   syn->add_option("--out", syn_out, "CSV file to write")->required();
+  syn->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+      ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -232,6 +237,7 @@ int main(int argc, char** argv) {
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
     if (dis->parsed() || syn->parsed()) {
+      if (model_threads > 0) omp_set_num_threads(model_threads);
       const discovery::Problem prob = discovery::load_problem(exp_path);
       if (syn->parsed()) {
         discovery::Values v;
@@ -251,7 +257,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(candidates_list);
       for (std::string item; std::getline(ss, item, ',');)
         if (!item.empty()) cands.push_back(item);
-      const auto r = discovery::discover(prob, cands);
+      const auto r = discovery::discover(prob, cands, stderr);
       const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
       discovery::write_report(prob, r, dir);
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());

@@ -47,9 +47,10 @@ Eigen::MatrixXd unit_jacobian(const Problem& p, const std::vector<FitParameter>&
                               const Values& fixed) {
   const auto n = static_cast<Eigen::Index>(p.points());
   Eigen::MatrixXd J(n, static_cast<Eigen::Index>(free.size()));
-  // Small against the parameters' sigma on the unit scale (~1e-4 for a sharp effect), large
-  // against the return mapping's tolerance (1e-12).
-  const double h = 1e-6;
+  // The experiment's derivative_step: small against the parameters' sigma on the unit scale
+  // (~1e-4 for a sharp effect), large against the model's round-off (point tier: the return
+  // mapping's tolerance 1e-12, step 1e-6; SPH: thousands of explicit steps, step 1e-4).
+  const double h = p.experiment().derivative_step;
   for (std::size_t k = 0; k < free.size(); ++k) {
     auto up = z, dn = z;
     up[k] = std::min(1.0, z[k] + h);
@@ -94,7 +95,8 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
       nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(dim));
       opt.set_lower_bounds(0.0);
       opt.set_upper_bounds(1.0);
-      opt.set_xtol_abs(1e-7);
+      // Converged to a tenth of the derivative step (1e-7 point, 1e-5 SPH); Gauss-Newton polishes.
+      opt.set_xtol_abs(0.1 * p.experiment().derivative_step);
       opt.set_ftol_abs(1e-8);
       opt.set_maxeval(static_cast<int>(150 * m + 50));
       opt.set_initial_step(0.05);

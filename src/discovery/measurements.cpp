@@ -134,8 +134,24 @@ Experiment read_experiment(const std::string& path) {
   auto ex = top.table("experiment");
   e.case_path = resolve(ex.string("case"));
   e.data_path = resolve(ex.string("data"));
-  e.tier = ex.choice("tier", {"point"}, "point");
+  e.tier = ex.choice("tier", {"point", "sph"}, "point");
   e.material = ex.string("material", "");
+  if (e.tier == "sph" && e.material.empty()) ex.fail("material", "the sph tier needs the material that carries the effects");
+  auto strings = [](io::TableReader& t, const std::string& key) {
+    std::vector<std::string> out;
+    if (!t.has(key)) return out;
+    const auto& v = t.raw(key);
+    if (!v.is_array()) t.fail(key, "must be an array of \"dotted.key=value\" strings");
+    for (const auto& x : v.as_array()) {
+      if (!x.is_string() || x.as_string().str.find('=') == std::string::npos)
+        t.fail(key, "must be an array of \"dotted.key=value\" strings");
+      out.push_back(x.as_string().str);
+    }
+    return out;
+  };
+  e.overrides = strings(ex, "set");
+  e.derivative_step = ex.positive("derivative_step", e.tier == "sph" ? 1e-4 : 1e-6);
+  if (!(e.derivative_step < 0.1)) ex.fail("derivative_step", "must be < 0.1 (a step on the unit scale of a range)");
   e.starts = static_cast<int>(ex.integer("starts", 3));
   if (e.starts < 1) ex.fail("starts", "must be >= 1");
   e.max_iterations = static_cast<int>(ex.integer("max_iterations", 4));
@@ -176,6 +192,13 @@ Experiment read_experiment(const std::string& path) {
       if (f.scale == Scale::log && !(f.lower > 0)) b.fail("lower", "must be > 0 on a log scale");
       e.baseline.push_back(f);
       b.finish();
+    }
+  if (top.has("loadings"))
+    for (auto& l : top.array_of_tables("loadings")) {
+      Loading x{l.string("name"), strings(l, "set")};
+      if (x.overrides.empty()) l.fail("set", "a loading needs at least one override");
+      e.loadings.push_back(x);
+      l.finish();
     }
   top.finish();
   return e;

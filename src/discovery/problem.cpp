@@ -1,5 +1,6 @@
 #include "gransph/discovery/problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,23 +9,46 @@
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/io/toml_reader.hpp"
+#include "gransph/materials/point_driver.hpp"
 #include "gransph/solver/point_run.hpp"
+#include "gransph/solver/run.hpp"
 
 namespace gransph::discovery {
 
 namespace {
 
-/// Linear interpolation of column `q` of a point table at time t (inside its time span).
-double interpolate(const solver::PointTable& tab, std::size_t q, double t) {
-  const auto& rows = tab.rows;
-  std::size_t lo = 0, hi = rows.size() - 1;
-  while (hi - lo > 1) {
-    const std::size_t mid = (lo + hi) / 2;
-    (rows[mid][0] <= t ? lo : hi) = mid;
-  }
-  const double t0 = rows[lo][0], t1 = rows[hi][0];
-  const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
-  return (1.0 - a) * rows[lo][q] + a * rows[hi][q];
+using Segments = std::vector<materials::PathSegment>;
+
+/// The point tier's default loadings: the last segment held, repeated ten times faster, reversed.
+const std::vector<std::pair<std::string, Segments (*)(Segments)>>& point_loadings() {
+  static const std::vector<std::pair<std::string, Segments (*)(Segments)>> all = {
+      {"hold: the last segment held for its own duration (relaxation)",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate = 0.0;
+         h.L = Mat3::Zero();
+         s.push_back(h);
+         return s;
+       }},
+      {"rate jump: the last segment repeated at 10 times its rate",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate *= 10.0;
+         h.L *= 10.0;
+         h.duration /= 10.0;
+         s.push_back(h);
+         return s;
+       }},
+      {"reversal: the last segment run backwards (unloading)",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate = -h.rate;
+         h.L = -h.L;
+         s.push_back(h);
+         return s;
+       }},
+  };
+  return all;
 }
 
 std::string format_value(double x) {
@@ -40,11 +64,23 @@ std::string format_value(double x) {
 }  // namespace
 
 Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
-  const auto pc = io::read_point_case(e_.case_path);
-  law_ = pc.material.model_name();
-  if (!e_.material.empty() && e_.material != pc.material.name)
-    throw InputError(e_.path + ": key 'experiment.material': the case's material is '" + pc.material.name +
-                     "', not '" + e_.material + "'");
+  if (e_.tier == "point") {
+    const auto pc = io::read_point_case(e_.case_path, e_.overrides);
+    law_ = pc.material.model_name();
+    if (!e_.material.empty() && e_.material != pc.material.name)
+      throw InputError(e_.path + ": key 'experiment.material': the case's material is '" + pc.material.name +
+                       "', not '" + e_.material + "'");
+  } else {
+    const auto c = io::read_case(e_.case_path, e_.overrides);
+    const auto it = std::find_if(c.materials.begin(), c.materials.end(),
+                                 [&](const materials::Material& m) { return m.name == e_.material; });
+    if (it == c.materials.end())
+      throw InputError(e_.path + ": key 'experiment.material': the case has no material '" + e_.material + "'");
+    law_ = it->model_name();
+  }
+  for (const auto& l : e_.loadings) loading_names_.push_back(l.name);
+  if (e_.loadings.empty() && e_.tier == "point")
+    for (const auto& l : point_loadings()) loading_names_.push_back(l.first);
   Eigen::Index off = 0;
   for (std::size_t c = 0; c < d_.channels.size(); ++c) {
     const Series& s = d_.channels[c];
@@ -85,22 +121,35 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
 }
 
 double Problem::case_value(const std::string& name) const {
-  const auto m = io::point_material_numbers(e_.case_path);
+  const auto m = io::material_numbers(e_.case_path, e_.material);
   const auto it = m.find(name);
   if (it == m.end()) throw InputError(e_.case_path + ": the material has no numeric parameter '" + name + "'");
   return it->second;
 }
 
 std::vector<std::string> Problem::overrides(const Values& v) const {
-  std::vector<std::string> o;
-  for (const auto& [k, x] : v) o.push_back("material." + k + "=" + format_value(x));
+  std::vector<std::string> o = e_.overrides;
+  const std::string prefix = e_.tier == "point" ? "material." : "materials." + e_.material + ".";
+  for (const auto& [k, x] : v) o.push_back(prefix + k + "=" + format_value(x));
   return o;
 }
 
-std::vector<std::vector<double>> Problem::predict(const Values& v) const {
+solver::Table Problem::table(const Values& v, int k) const {
   ++evaluations_;
-  const auto pc = io::read_point_case(e_.case_path, overrides(v));
-  const auto tab = solver::point_table(pc);
+  auto o = overrides(v);
+  const bool as_overrides = k >= 0 && !e_.loadings.empty(), as_transform = k >= 0 && e_.loadings.empty();
+  if (as_overrides) {
+    const auto& extra = e_.loadings[static_cast<std::size_t>(k)].overrides;
+    o.insert(o.end(), extra.begin(), extra.end());
+  }
+  if (e_.tier == "sph") return solver::face_table(io::read_case(e_.case_path, o));
+  auto pc = io::read_point_case(e_.case_path, o);
+  if (as_transform) pc.segments = point_loadings()[static_cast<std::size_t>(k)].second(pc.segments);
+  return solver::point_table(pc);
+}
+
+std::vector<std::vector<double>> Problem::predict(const Values& v) const {
+  const auto tab = table(v, -1);
   std::vector<std::vector<double>> out;
   for (std::size_t c = 0; c < d_.channels.size(); ++c) {
     const Series& s = d_.channels[c];
@@ -111,19 +160,15 @@ std::vector<std::vector<double>> Problem::predict(const Values& v) const {
                        std::to_string(tab.rows.back()[0]) + "] s");
     std::vector<double> y;
     y.reserve(s.t.size());
-    for (const double t : s.t) y.push_back(interpolate(tab, q, t));
+    for (const double t : s.t) y.push_back(tab.at(q, t));
     out.push_back(std::move(y));
   }
   return out;
 }
 
-std::vector<std::pair<std::vector<double>, std::vector<double>>> Problem::predict_path(
-    const Values& v,
-    const std::function<std::vector<materials::PathSegment>(std::vector<materials::PathSegment>)>& transform) const {
-  ++evaluations_;
-  auto pc = io::read_point_case(e_.case_path, overrides(v));
-  pc.segments = transform(pc.segments);
-  const auto tab = solver::point_table(pc);
+std::vector<std::pair<std::vector<double>, std::vector<double>>> Problem::predict_loading(const Values& v,
+                                                                                          std::size_t k) const {
+  const auto tab = table(v, static_cast<int>(k));
   std::vector<std::pair<std::vector<double>, std::vector<double>>> out;
   for (std::size_t c = 0; c < d_.channels.size(); ++c) {
     const std::size_t q = tab.column(e_.channels[c].quantity);

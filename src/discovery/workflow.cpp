@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -150,42 +151,9 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, dou
   return d;
 }
 
-/// Loadings that would separate two fitted alternatives (the point tier's path, extended).
-std::vector<std::pair<std::string, std::function<std::vector<materials::PathSegment>(std::vector<materials::PathSegment>)>>>
-loadings() {
-  using Segs = std::vector<materials::PathSegment>;
-  return {
-      {"hold: the last segment held for its own duration (relaxation)",
-       [](Segs s) {
-         auto h = s.back();
-         h.rate = 0.0;
-         h.L = Mat3::Zero();
-         s.push_back(h);
-         return s;
-       }},
-      {"rate jump: the last segment repeated at 10 times its rate",
-       [](Segs s) {
-         auto h = s.back();
-         h.rate *= 10.0;
-         h.L *= 10.0;
-         h.duration /= 10.0;
-         s.push_back(h);
-         return s;
-       }},
-      {"reversal: the last segment run backwards (unloading)",
-       [](Segs s) {
-         auto h = s.back();
-         h.rate = -h.rate;
-         h.L = -h.L;
-         s.push_back(h);
-         return s;
-       }},
-  };
-}
-
 }  // namespace
 
-Report discover(const Problem& p, std::vector<std::string> candidates) {
+Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE* log) {
   const auto t0 = std::chrono::steady_clock::now();
   const Experiment& ex = p.experiment();
   const long e0 = p.evaluations();
@@ -215,10 +183,20 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
     Iteration step;
     step.before = cur;
     step.detection = detect(p, cur, ex.significance);
+    auto say = [&](const std::string& what) {
+      if (!log) return;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(log, "discover: iteration %d: %s (%ld model evaluations, %.0f s)\n", it, what.c_str(),
+                   p.evaluations() - e0, s);
+      std::fflush(log);
+    };
+    say("chi2/dof " + std::to_string(step.detection.chi2_per_dof()) +
+        (step.detection.consistent ? ", consistent with noise" : ", not consistent with noise"));
     auto finish = [&](const std::string& outcome, const std::string& why) {
       step.outcome = why;
       r.iterations.push_back(step);
       r.outcome = outcome;
+      say(why);
     };
     if (step.detection.consistent) {
       finish("consistent", "the misfit is consistent with noise: stop");
@@ -261,8 +239,8 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
       const Decision& rival = step.tried[1];
       r.ambiguous = {best.effect, rival.effect};
       double sep = -1;
-      for (const auto& [name, transform] : loadings()) {
-        const auto a = p.predict_path(best.fit.all, transform), b = p.predict_path(rival.fit.all, transform);
+      for (std::size_t k = 0; k < p.loading_names().size(); ++k) {
+        const auto a = p.predict_loading(best.fit.all, k), b = p.predict_loading(rival.fit.all, k);
         double m = 0;
         for (std::size_t c = 0; c < a.size(); ++c) {
           auto sig = p.data().channels[c].sigma;
@@ -273,7 +251,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
         }
         if (m > sep) {
           sep = m;
-          r.separating_loading = name;
+          r.separating_loading = p.loading_names()[k];
         }
       }
       r.separation = sep;
@@ -284,6 +262,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
     }
     step.added = best.effect;
     step.outcome = "added " + best.effect;
+    say(step.outcome);
     r.added.push_back(best.effect);
     cur = best.fit;
     r.iterations.push_back(step);
@@ -293,6 +272,21 @@ Report discover(const Problem& p, std::vector<std::string> candidates) {
   r.evaluations = p.evaluations() - e0;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+Recovery recovery(const Report& r, const Values& truth) {
+  Recovery out;
+  for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
+    const auto it = truth.find(r.final.parameters[k].name);
+    if (it == truth.end()) continue;  // a baseline parameter the truth does not name
+    const double t = it->second;
+    out.parameters = out.parameters && std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * std::abs(t));
+  }
+  const double nu = r.final_detection.dof;
+  out.chi2 = std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu);
+  const double e0 = r.initial.chi2 - nu, e1 = r.final.chi2 - nu;
+  out.excess = e0 > 0 && e1 <= 0.2 * e0;
+  return out;
 }
 
 namespace {
@@ -392,9 +386,14 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
     for (const auto& a : r.added) m << " `" << a << "`";
   }
   m << ". " << r.evaluations << " model evaluations, " << r.wall_time << " s.\n\n";
-  if (!r.ambiguous.empty())
-    m << "Ambiguous pair: `" << r.ambiguous[0] << "` and `" << r.ambiguous[1] << "`. The loading that would separate them: "
-      << r.separating_loading << " (their predictions differ there by up to " << r.separation << " sigma).\n\n";
+  if (!r.ambiguous.empty()) {
+    m << "Ambiguous pair: `" << r.ambiguous[0] << "` and `" << r.ambiguous[1] << "`. ";
+    if (r.separating_loading.empty())
+      m << "The experiment names no [[loadings]] to try for one that would separate them.\n\n";
+    else
+      m << "The loading that would separate them: " << r.separating_loading
+        << " (their predictions differ there by up to " << r.separation << " sigma).\n\n";
+  }
   m << "| | chi2/dof | p | runs p | Ljung-Box p | flagged windows |\n|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& label, const Detection& d) {
     std::string fl;

@@ -387,10 +387,16 @@ materials::PathSegment read_segment(TableReader t) {
 
 }  // namespace
 
-std::map<std::string, double> point_material_numbers(const std::string& path) {
+std::map<std::string, double> material_numbers(const std::string& path, const std::string& name) {
   const toml::value root = parse_file(path);
   TableReader top(root, "");
-  TableReader t = top.table("material");
+  auto table = [&]() -> TableReader {
+    if (top.has("material")) return top.table("material");
+    for (auto& t : top.array_of_tables("materials"))
+      if (t.string("name") == name) return std::move(t);
+    top.fail("materials", "no material named '" + name + "'");
+  };
+  TableReader t = table();
   const toml::value m = t.has("file") ? merged_material_file(t, path) : t.value();
   std::map<std::string, double> out;
   for (const auto& [k, x] : m.as_table())

@@ -14,15 +14,7 @@
 
 namespace gransph::solver {
 
-std::size_t PointTable::column(const std::string& name) const {
-  const auto it = std::find(columns.begin(), columns.end(), name);
-  if (it != columns.end()) return static_cast<std::size_t>(it - columns.begin());
-  std::string known;
-  for (const auto& n : columns) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("no point-driver column '" + name + "' (columns: " + known + ")");
-}
-
-PointTable point_table(const io::PointCase& c) {
+Table point_table(const io::PointCase& c) {
   static constexpr std::array<std::string_view, 7> granular{"eta", "mu", "gamma1", "gamma2", "phi1", "phi2", "active_set"};
   return std::visit(
       [&](const auto& law) {
@@ -36,7 +28,7 @@ PointTable point_table(const io::PointCase& c) {
         const double e0 = law.stored_energy(s0) / c.density;
         const auto rows = materials::drive(law, s0, c.density, e0, c.segments, c.settings);
 
-        PointTable t;
+        Table t;
         t.columns = {"time", "sxx", "syy", "szz", "sxy", "pressure", "tau_bar"};
         for (const auto g : granular) t.columns.emplace_back(g);
         t.columns.emplace_back("density");
@@ -67,7 +59,7 @@ PointTable point_table(const io::PointCase& c) {
 }
 
 long run_point(const io::PointCase& c, const std::string& csv_path) {
-  const PointTable t = point_table(c);
+  const Table t = point_table(c);
   std::ostringstream out;
   for (std::size_t k = 0; k < t.columns.size(); ++k) out << (k ? "," : "") << t.columns[k];
   out << '\n' << std::setprecision(12);

@@ -1,12 +1,14 @@
-// The discrepancy workflow's statistics at the material point (issue 6, section 5): for each
-// candidate effect hidden alone in synthetic data, over seeds, how often the right name and
+// The discrepancy workflow's statistics (issue 6, section 5) on one experiment: for each of its
+// candidate effects hidden alone in synthetic data, over seeds, how often the right name and
 // nothing else is added, the parameter recovered within max(3 sigma, 10%), the final chi2/dof
 // within 1 +- 3 sqrt(2/nu) and at least 80% of the excess misfit removed; and for data with
 // nothing hidden, how often nothing is added; for changes outside the registry, how often the
 // answer is "unexplained". Prints one row per effect (tools/discovery_study).
-//   discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]
+//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]
+// Seeds run in parallel (one model run per thread).
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -18,27 +20,44 @@ using namespace gransph::discovery;
 
 namespace {
 
-/// The hidden values: each effect at a typical value of the paper's Table 3.
-const std::vector<std::pair<std::string, double>> kTruth = {
-    {"rate_dependence", 1e-10}, {"friction_evolution", 300.0}, {"dilatancy", 1.0},
-    {"cohesion", 30e6},        {"density_elasticity", 3.6619}, {"cap_hardening", 5.0}};
+/// The hidden values: each effect at a typical value of the paper's Table 3 (rate dependence:
+/// a T_R whose overstress shows at the experiment's strain rates; cohesion: c(1) of the text
+/// for the plate impact, 30 MPa at the point).
+double truth_value(const std::string& effect, const std::string& tier) {
+  if (effect == "rate_dependence") return tier == "sph" ? 1e-9 : 1e-10;
+  if (effect == "friction_evolution") return 300.0;
+  if (effect == "dilatancy") return 1.0;
+  if (effect == "cohesion") return tier == "sph" ? 10e6 : 30e6;
+  if (effect == "density_elasticity") return 3.6619;
+  if (effect == "cap_hardening") return 5.0;
+  if (effect == "thermal_softening") return 2.8e-3;
+  if (effect == "rate_sensitivity") return 1.15e-4;
+  return 0.0;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: discovery_study SOURCE_DIR [SEEDS] [NULL_SEEDS] [EFFECT]\n");
+    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]\n");
     return 2;
   }
-  const std::string exp = std::string(argv[1]) + "/cases/discovery/al2o3_point_experiment.toml";
+  const std::string exp = argv[1];
   const int seeds = argc > 2 ? std::stoi(argv[2]) : 20, null_seeds = argc > 3 ? std::stoi(argv[3]) : 100;
   const std::string only = argc > 4 ? argv[4] : "";
+  // The experiment's candidates (default: every effect of its law), all off: the analysis's start.
+  const Problem reference = load_problem(exp);
+  const std::string tier = reference.experiment().tier;
+  std::vector<std::string> pool = reference.experiment().candidates;
+  if (pool.empty())
+    for (const auto& e : effects())
+      if (e.law == reference.law()) pool.push_back(e.name);
   Values off;
-  for (const auto& e : effects())
-    if (e.law == "anand_gu") off[e.parameters.front().fit.name] = e.parameters.front().off;
+  for (const auto& n : pool) off[effect(n).parameters.front().fit.name] = effect(n).parameters.front().off;
   std::printf("| hidden effect | value | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, value] : kTruth) {
+  for (const auto& name : pool) {
+    const double value = truth_value(name, tier);
     if (!only.empty() && only != name) continue;
     const std::string param = effect(name).parameters.front().fit.name;
     int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
@@ -52,19 +71,17 @@ int main(int argc, char** argv) {
       const Report r = discover(p);
       wall += r.wall_time;
       right += r.added.size() == 1 && r.added[0] == name;
-      for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
-        if (r.final.parameters[k].name == param)
-          param_ok += std::abs(r.final.values[k] - value) <= std::max(3 * r.final.sigma[k], 0.1 * value);
-      const double nu = r.final_detection.dof;
-      chi_ok += std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu);
-      const double e0 = r.initial.chi2 - nu, e1 = r.final.chi2 - nu;
-      excess_ok += e0 > 0 && e1 <= 0.2 * e0;
+      const Recovery ok = recovery(r, truth);
+      const auto& fitted = r.final.parameters;
+      param_ok += ok.parameters && std::any_of(fitted.begin(), fitted.end(), [&](const FitParameter& f) { return f.name == param; });
+      chi_ok += ok.chi2;
+      excess_ok += ok.excess;
     }
     std::printf("| %s | %s = %g | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(), param.c_str(), value, seeds, right,
                 param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
   }
-  if (only.empty() || only == "outside") {
+  if (only == "outside" || (only.empty() && tier == "point")) {
     // Changes the registry has no term for: the answer must be "unexplained".
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};

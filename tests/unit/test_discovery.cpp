@@ -2,9 +2,11 @@
 // refusals, the effects' neutrality when off, the fit, and one hidden effect found.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <vector>
 
 #include "gransph/core/error.hpp"
 #include "gransph/discovery/workflow.hpp"
@@ -213,17 +215,14 @@ Report hidden(const Values& hidden_values, unsigned long seed) {
   return discover(p);
 }
 
-/// The recovery criteria of issue 6: every fitted value within max(3 sigma, 10%) of the truth,
-/// the final chi2/dof within 1 +- 3 sqrt(2/nu), at least 80% of the excess misfit removed.
+/// The recovery criteria of issue 6 (discovery::recovery), each checked apart.
 void check_recovery(const Report& r, const Values& truth) {
-  for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
-    const double t = truth.at(r.final.parameters[k].name);
-    CAPTURE(r.final.parameters[k].name);
-    CHECK(std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * t));
-  }
-  const double nu = r.final_detection.dof;
-  CHECK(std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu));
-  CHECK(r.final.chi2 - nu <= 0.2 * (r.initial.chi2 - nu));
+  const Recovery ok = recovery(r, truth);
+  for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
+    MESSAGE(r.final.parameters[k].name, " = ", r.final.values[k], " +- ", r.final.sigma[k]);
+  CHECK(ok.parameters);
+  CHECK(ok.chi2);
+  CHECK(ok.excess);
 }
 
 }  // namespace
@@ -268,4 +267,70 @@ TEST_CASE("an effect outside the library is reported as unexplained") {
   CHECK(r.outcome == "unexplained");
   CHECK(r.added.empty());
   CHECK(!r.final_detection.consistent);
+}
+
+namespace {
+
+/// discover() on synthetic data of another experiment of cases/discovery/.
+Report hidden_in(const std::string& experiment, const Values& hidden_values, unsigned long seed) {
+  const Problem p0 = load_problem(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + experiment);
+  Values truth = all_off();
+  for (const auto& [k, v] : hidden_values) truth[k] = v;
+  const Problem p(p0.experiment(), synthesize(p0, truth, seed));
+  return discover(p);
+}
+
+/// Issue 6: under monotonic loading a confounded pair is reported as ambiguous (the right one of
+/// the pair), or the right one is named by a clear margin: every other try's chi2 at least 9
+/// (three sigma) above it. Never the wrong one.
+void check_confounded(const Report& r, const std::string& right) {
+  CAPTURE(r.outcome);
+  if (r.outcome == "ambiguous") {
+    CHECK(std::find(r.ambiguous.begin(), r.ambiguous.end(), right) != r.ambiguous.end());
+    CHECK(r.added.empty());
+    return;
+  }
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == right);
+  const auto& tried = r.iterations.front().tried;
+  REQUIRE(!tried.empty());
+  CHECK(tried.front().effect == right);
+  for (std::size_t k = 1; k < tried.size(); ++k) {
+    CAPTURE(tried[k].effect);
+    CHECK(tried[k].fit.chi2 - tried.front().fit.chi2 > 9.0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a confounded pair: rate dependence and cohesion under monotonic shear, then with a rate jump") {
+  // al2o3_monotonic_experiment.toml measures only the shear stress of a shear at one rate: a
+  // Duvaut-Lions overstress and a cohesion both raise it by a near-constant amount. Their
+  // scores' directions (projected whitened model changes) are collinear to |cos| > 0.99 there.
+  for (const auto& [effect_name, truth] :
+       std::vector<std::pair<std::string, Values>>{{"rate_dependence", {{"relaxation_time", 1.5e-11}}},
+                                                   {"cohesion", {{"cohesion_a", 20e6}}}}) {
+    CAPTURE(effect_name);
+    const Report mono = hidden_in("al2o3_monotonic_experiment.toml", truth, 21);
+    const auto& scores = mono.iterations.front().scores;
+    std::size_t a = scores.size(), b = scores.size();
+    for (std::size_t k = 0; k < scores.size(); ++k) {
+      if (scores[k].effect == "rate_dependence") a = k;
+      if (scores[k].effect == "cohesion") b = k;
+    }
+    REQUIRE(a < scores.size());
+    REQUIRE(b < scores.size());
+    CHECK(mono.iterations.front().collinearity[a][b] > 0.99);
+    check_confounded(mono, effect_name);
+    // With the tenfold rate jump at the end of the shear (al2o3_point_experiment.toml, every
+    // channel): the right one named, the truth recovered.
+    const Report jump = hidden_in("al2o3_point_experiment.toml", truth, 21);
+    REQUIRE(jump.added.size() == 1);
+    CHECK(jump.added[0] == effect_name);
+    check_recovery(jump, [&] {
+      Values t = all_off();
+      for (const auto& [k, v] : truth) t[k] = v;
+      return t;
+    }());
+  }
 }

@@ -45,7 +45,16 @@ struct FitParameter {
 
 struct ChannelSpec {
   std::string name;      ///< the CSV's channel
-  std::string quantity;  ///< point tier: a column of the point driver ("sxy", "pressure", ...)
+  /// The model column it compares with: point tier, a column of the point driver ("sxy",
+  /// "pressure", ...); SPH tier, an impedance face's reading ("rear_anvil.shear_velocity").
+  std::string quantity;
+};
+
+/// A loading other than the experiment's, given as case overrides: the workflow runs the
+/// alternatives of an ambiguous pair on each and reports the one that separates them best.
+struct Loading {
+  std::string name;                    ///< what it is, e.g. "flyer at 290 m/s"
+  std::vector<std::string> overrides;  ///< "dotted.key=value", as --set
 };
 
 struct Window {
@@ -58,8 +67,15 @@ struct Experiment {
   std::string path;       ///< the experiment TOML
   std::string case_path;  ///< the case it simulates (relative paths resolved against `path`)
   std::string data_path;  ///< the measurement CSV
-  std::string tier = "point";      ///< "point": a material-point case (gransph point)
-  std::string material;   ///< the material whose law carries the candidate effects
+  /// "point": a material-point case (gransph point); "sph": an SPH case (gransph run) read at
+  /// its impedance faces (solver::face_table).
+  std::string tier = "point";
+  std::string material;   ///< the material whose law carries the candidate effects (SPH: required)
+  std::vector<std::string> overrides;  ///< `set`: applied to the case on every evaluation
+  std::vector<Loading> loadings;       ///< default (point tier): hold, rate jump, reversal
+  /// Finite-difference step of the sensitivities on the unit scale of a parameter's range
+  /// (default 1e-6 point, 1e-4 SPH: the SPH model's round-off is larger).
+  double derivative_step = 1e-6;
   std::vector<ChannelSpec> channels;
   std::vector<Window> windows;
   std::vector<FitParameter> baseline;    ///< always fitted

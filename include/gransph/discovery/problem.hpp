@@ -2,15 +2,15 @@
 // The misfit between an experiment's data and its simulation (issue 6): the model evaluated
 // for named values of the law's parameters, the residuals whitened by the data's covariance,
 // and the time windows they are tested in. Point tier: the experiment's material-point case,
-// driven by the same update the SPH loop calls.
+// driven by the same update the SPH loop calls. SPH tier: the experiment's SPH case run in
+// memory and read at its impedance faces (a plate impact's probes).
 #include <Eigen/Dense>
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "gransph/discovery/measurements.hpp"
-#include "gransph/materials/point_driver.hpp"
+#include "gransph/solver/table.hpp"
 
 namespace gransph::discovery {
 
@@ -31,10 +31,13 @@ class Problem {
 
   /// The model at the data's times, per channel (one model evaluation).
   std::vector<std::vector<double>> predict(const Values& v) const;
-  /// The model along a modified path (segments transformed), per channel: (times, values).
-  std::vector<std::pair<std::vector<double>, std::vector<double>>> predict_path(
-      const Values& v, const std::function<std::vector<materials::PathSegment>(
-                           std::vector<materials::PathSegment>)>& transform) const;
+  /// The loadings other than the experiment's that can separate two alternatives: the
+  /// experiment's [[loadings]], or for the point tier by default a hold, a tenfold rate jump and
+  /// a reversal of the last segment.
+  const std::vector<std::string>& loading_names() const { return loading_names_; }
+  /// The model under loading k, per channel: (every output time, value).
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> predict_loading(const Values& v,
+                                                                                   std::size_t k) const;
   /// Whitened residuals w = L^-1 (y - model), channels concatenated (C = L L^T per channel).
   Eigen::VectorXd whitened(const Values& v) const;
   Eigen::VectorXd whiten(const std::vector<std::vector<double>>& model) const;
@@ -52,8 +55,11 @@ class Problem {
   const std::vector<Eigen::Index>& offsets() const { return offsets_; }
 
  private:
+  /// The model's table for values v under loading k (-1: the experiment's own).
+  solver::Table table(const Values& v, int k) const;
   std::vector<std::string> overrides(const Values& v) const;
   Experiment e_;
+  std::vector<std::string> loading_names_;
   Dataset d_;
   std::string law_;
   std::vector<Eigen::MatrixXd> chol_;  ///< lower Cholesky factor per correlated channel (empty: diagonal)

@@ -2,6 +2,7 @@
 // `gransph discover`: find where simulation and measurement disagree, name the missing effect,
 // add it, and show the gap shrink (issue 6). README "Discrepancy workflow" states every test,
 // threshold and formula used here.
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -79,8 +80,17 @@ struct Report {
 
 /// The loop (README): fit the baseline, detect, score the candidates, add the best if the
 /// likelihood-ratio test and BIC both favour it, until the misfit is noise, nothing passes, or
-/// the budget is spent.
-Report discover(const Problem& p, std::vector<std::string> candidates = {});
+/// the budget is spent. A line per step goes to `log` when one is given.
+Report discover(const Problem& p, std::vector<std::string> candidates = {}, std::FILE* log = nullptr);
+
+/// How well a report on synthetic data recovered the truth it was made with (issue 6, section 5):
+/// every fitted parameter `truth` names within max(3 sigma, 10%) of its true value, the final chi2/dof within
+/// 1 +- 3 sqrt(2/nu), and at least 80% of the starting excess misfit (chi2 - nu) removed.
+struct Recovery {
+  bool parameters = true, chi2 = false, excess = false;
+  bool all() const { return parameters && chi2 && excess; }
+};
+Recovery recovery(const Report& r, const Values& truth);
 
 /// bands-style outputs in `dir`: report.json, report.md, overlay.csv (data, initial and final model).
 void write_report(const Problem& p, const Report& r, const std::string& dir);

@@ -68,12 +68,13 @@ struct Case {
   OutputSettings outputs;
 };
 
+/// The numeric parameters of a material of the case at path, its `file` merged in (keys beside
+/// `file` win): the values its law is built from. A point case's [material] (`name` empty or
+/// its name), or the [[materials]] entry of that name of an SPH case.
+std::map<std::string, double> material_numbers(const std::string& path, const std::string& name);
+
 /// Read and validate a case file, with command-line overrides ("dotted.key=value") applied first.
 /// Throws InputError naming file, line and key.
-/// The numeric parameters of the [material] table of the point case at path, its `file` merged
-/// in (keys beside `file` win): the values its law is built from.
-std::map<std::string, double> point_material_numbers(const std::string& path);
-
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// A material-point case (`gransph point`): one material, the driver settings, the initial state

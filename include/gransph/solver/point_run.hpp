@@ -4,19 +4,12 @@
 #include <vector>
 
 #include "gransph/io/case_file.hpp"
+#include "gransph/solver/table.hpp"
 
 namespace gransph::solver {
 
-/// The driver's output as a table: column names (as in the CSV below) and one row per output.
-struct PointTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  /// The index of a column; throws InputError naming the known columns if there is none.
-  std::size_t column(const std::string& name) const;
-};
-
-/// Drive the case's law along its path (no file written).
-PointTable point_table(const io::PointCase& c);
+/// Drive the case's law along its path (no file written): the columns of the CSV below.
+Table point_table(const io::PointCase& c);
 
 /// Drive the case's law along its path and write `csv_path` (header row; columns time, sxx, syy,
 /// szz, sxy, pressure (compression positive), tau_bar = sqrt(S:S/2), eta, mu, gamma1, gamma2,

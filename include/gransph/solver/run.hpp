@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gransph/io/case_file.hpp"
+#include "gransph/solver/table.hpp"
 
 namespace gransph::solver {
 
@@ -53,5 +54,12 @@ RunSummary run_case(const io::Case& c, const RunOptions& o);
 /// (the same case file, unchanged, and its overrides are read back from the checkpoint; any
 /// thread count). Histories, probes and the frame series are cut back to the checkpoint's.
 RunSummary restart_run(const std::string& run_dir, RunOptions o);
+
+/// Run the case to its end time in memory (no file written, no progress line): the readings of
+/// every impedance face after every step, columns "time" then, per face, "<face>.normal_stress",
+/// "<face>.shear_stress", "<face>.normal_velocity", "<face>.shear_velocity" (the probes' CSV
+/// columns, Simulation::face_reading; a first row at t = 0). The model of the discrepancy
+/// workflow's SPH tier. Throws NumericalError as a run would.
+Table face_table(const io::Case& c);
 
 }  // namespace gransph::solver
