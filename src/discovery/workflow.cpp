@@ -153,10 +153,8 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, dou
 
 }  // namespace
 
-Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE* log) {
-  const auto t0 = std::chrono::steady_clock::now();
+std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::string> candidates) {
   const Experiment& ex = p.experiment();
-  const long e0 = p.evaluations();
   if (candidates.empty()) candidates = ex.candidates;
   if (candidates.empty())
     for (const auto& e : effects())
@@ -170,10 +168,23 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       throw InputError("candidate '" + c + "': only one-parameter effects are scored");
     pool.push_back(&e);
   }
-  // Every candidate starts off: the analysis never reads the truth.
+  return pool;
+}
+
+Values off_values(const std::vector<const Effect*>& pool) {
   Values off;
   for (const auto* e : pool)
     for (const auto& q : e->parameters) off[q.fit.name] = q.off;
+  return off;
+}
+
+Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE* log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Experiment& ex = p.experiment();
+  const long e0 = p.evaluations();
+  const std::vector<const Effect*> pool = candidate_pool(p, std::move(candidates));
+  // Every candidate starts off: the analysis never reads the truth.
+  const Values off = off_values(pool);
   std::vector<double> start;
   for (const auto& b : ex.baseline) start.push_back(p.case_value(b.name));
   Report r;

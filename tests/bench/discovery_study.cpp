@@ -48,15 +48,12 @@ int main(int argc, char** argv) {
   // The experiment's candidates (default: every effect of its law), all off: the analysis's start.
   const Problem reference = load_problem(exp);
   const std::string tier = reference.experiment().tier;
-  std::vector<std::string> pool = reference.experiment().candidates;
-  if (pool.empty())
-    for (const auto& e : effects())
-      if (e.law == reference.law()) pool.push_back(e.name);
-  Values off;
-  for (const auto& n : pool) off[effect(n).parameters.front().fit.name] = effect(n).parameters.front().off;
+  const auto pool = candidate_pool(reference);
+  const Values off = off_values(pool);
   std::printf("| hidden effect | value | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& name : pool) {
+  for (const auto* candidate : pool) {
+    const std::string& name = candidate->name;
     const double value = truth_value(name, tier);
     if (!only.empty() && only != name) continue;
     const std::string param = effect(name).parameters.front().fit.name;
@@ -81,7 +78,7 @@ int main(int argc, char** argv) {
                 param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
   }
-  if (only == "outside" || (only.empty() && tier == "point")) {
+  if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == "point")) {
     // Changes the registry has no term for: the answer must be "unexplained".
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};

@@ -70,8 +70,7 @@ TEST_CASE("discover_sph_hidden_effect") {
   // 1 +- 3 sqrt(2/nu), >= 80% of the excess misfit removed. (tools/discovery_study sph runs
   // every candidate over 3 seeds.)
   const Problem p0 = load_problem(kExperiment);
-  Values truth;
-  for (const auto& n : p0.experiment().candidates) truth[effect(n).parameters.front().fit.name] = 0.0;
+  Values truth = off_values(candidate_pool(p0));
   truth["h_mu"] = 300.0;
   const Problem p(p0.experiment(), synthesize(p0, truth, 11));
   const Report r = discover(p, {}, stderr);

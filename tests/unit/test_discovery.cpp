@@ -274,7 +274,7 @@ namespace {
 /// discover() on synthetic data of another experiment of cases/discovery/.
 Report hidden_in(const std::string& experiment, const Values& hidden_values, unsigned long seed) {
   const Problem p0 = load_problem(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + experiment);
-  Values truth = all_off();
+  Values truth = off_values(candidate_pool(p0));
   for (const auto& [k, v] : hidden_values) truth[k] = v;
   const Problem p(p0.experiment(), synthesize(p0, truth, seed));
   return discover(p);
@@ -332,5 +332,22 @@ TEST_CASE("a confounded pair: rate dependence and cohesion under monotonic shear
       for (const auto& [k, v] : truth) t[k] = v;
       return t;
     }());
+  }
+}
+
+TEST_CASE("one hidden effect in copper at the material point: named, fitted, the gap closed") {
+  // copper_point_experiment.toml: thermal softening (C3 of Table 5) hidden, then rate
+  // sensitivity (C4 of Table 5); the analysis starts with both off.
+  for (const auto& [name, truth] : std::vector<std::pair<std::string, Values>>{
+           {"thermal_softening", {{"c3", 0.0028}}}, {"rate_sensitivity", {{"c4", 1.15e-4}}}}) {
+    CAPTURE(name);
+    const Report r = hidden_in("copper_point_experiment.toml", truth, 5);
+    CAPTURE(r.outcome);
+    REQUIRE(r.added.size() == 1);
+    CHECK(r.added[0] == name);
+    CHECK(r.outcome == "consistent");
+    Values t{{"c3", 0.0}, {"c4", 0.0}};
+    for (const auto& [k, v] : truth) t[k] = v;
+    check_recovery(r, t);
   }
 }

@@ -78,6 +78,13 @@ struct Report {
   double wall_time = 0.0;                 ///< s
 };
 
+/// The candidates of an analysis: `candidates`, else the experiment's, else every effect of the
+/// case's law; each checked to belong to that law.
+std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::string> candidates = {});
+/// Their parameters at the off values: the model an analysis starts from (and synthetic data's
+/// baseline before an effect is hidden in it).
+Values off_values(const std::vector<const Effect*>& pool);
+
 /// The loop (README): fit the baseline, detect, score the candidates, add the best if the
 /// likelihood-ratio test and BIC both favour it, until the misfit is noise, nothing passes, or
 /// the budget is spent. A line per step goes to `log` when one is given.
