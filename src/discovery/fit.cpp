@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlopt.hpp>
 
 #include "gransph/core/error.hpp"
@@ -80,9 +81,14 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
            const Values& fixed, int starts) {
   const long e0 = p.evaluations();
   const std::size_t m = free.size();
+  // A model run that fails there (NumericalError: an SPH run going unstable at an extreme of a
+  // range) is an infinitely bad fit: the search moves away from it.
   auto chi2_at = [&](const std::vector<double>& z) {
-    const Eigen::VectorXd w = p.whitened(with(fixed, free, z));
-    return w.squaredNorm();
+    try {
+      return p.whitened(with(fixed, free, z)).squaredNorm();
+    } catch (const NumericalError&) {
+      return std::numeric_limits<double>::infinity();
+    }
   };
   std::vector<double> best_z;
   for (std::size_t k = 0; k < m; ++k) best_z.push_back(to_unit(free[k], start[k]));

@@ -85,7 +85,12 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   for (const double z : kProbes) {
     Values v = f.all;
     v[par.fit.name] = from_unit(par.fit, z);
-    const Eigen::VectorXd d = f.w - p.whitened(v);  // whitened model change
+    Eigen::VectorXd d;
+    try {
+      d = f.w - p.whitened(v);  // whitened model change
+    } catch (const NumericalError&) {
+      continue;  // the model fails at this probe (an SPH run unstable there): no evidence from it
+    }
     const Eigen::VectorXd Pd = project(d);
     const double dd = Pd.squaredNorm(), dw = Pd.dot(f.w);
     const double lm = dd > 0 && dw > 0 ? dw * dw / dd : 0.0;
@@ -94,6 +99,10 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
       s.probe = v[par.fit.name];
       s.direction = dd > 0 ? Eigen::VectorXd(Pd / std::sqrt(dd)) : Eigen::VectorXd(Pd);
     }
+  }
+  if (s.direction.size() == 0) {  // every probe failed: no score
+    s.direction = Eigen::VectorXd::Zero(f.w.size());
+    s.probe = par.off;
   }
   s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
   const double excess = f.chi2 - static_cast<double>(f.w.size() - f.parameters.size());

@@ -24,7 +24,7 @@ namespace {
 /// a T_R whose overstress shows at the experiment's strain rates; cohesion: c(1) of the text
 /// for the plate impact, 30 MPa at the point).
 double truth_value(const std::string& effect, const std::string& tier) {
-  if (effect == "rate_dependence") return tier == "sph" ? 1e-9 : 1e-10;
+  if (effect == "rate_dependence") return tier == "sph" ? 3e-10 : 1e-10;
   if (effect == "friction_evolution") return 300.0;
   if (effect == "dilatancy") return 1.0;
   if (effect == "cohesion") return tier == "sph" ? 10e6 : 30e6;

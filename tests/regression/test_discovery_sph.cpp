@@ -2,6 +2,7 @@
 // cases/discovery/ss9402_experiment.toml as the model. The in-memory readings are the run's own
 // probes, and one effect hidden in synthetic data is named, fitted and the gap closed.
 #include <doctest/doctest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,24 +65,28 @@ TEST_CASE("face_table_matches_probes") {
 }
 
 TEST_CASE("discover_sph_hidden_effect") {
-  // Friction evolution (h_mu = 300, Table 3) hidden in the plate impact's rear-anvil velocities
-  // (seed 11); the analysis starts with every candidate off and never reads the truth. Issue 6's
-  // criteria: the right name alone, h_mu within max(3 sigma, 10%), chi2/dof within
-  // 1 +- 3 sqrt(2/nu), >= 80% of the excess misfit removed. (tools/discovery_study sph runs
-  // every candidate over 3 seeds.)
+  // Rate dependence (T_R = 3e-10 s, not one of the score's probes 6.3e-11, 1e-9, 1.6e-8 s)
+  // hidden in the plate impact's rear-anvil velocities (seed 11); the analysis starts with every
+  // candidate off and never reads the truth. Issue 6's criteria: the right name alone, T_R
+  // within max(3 sigma, 10%), chi2/dof within 1 +- 3 sqrt(2/nu), >= 80% of the excess misfit
+  // removed. (tools/discovery_study sph runs every candidate over 3 seeds: README.)
+  // One thread: the 70-particle cell gains nothing from two, and a barrier every pass costs.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
   const Problem p0 = load_problem(kExperiment);
   Values truth = off_values(candidate_pool(p0));
-  truth["h_mu"] = 300.0;
+  truth["relaxation_time"] = 3e-10;
   const Problem p(p0.experiment(), synthesize(p0, truth, 11));
   const Report r = discover(p, {}, stderr);
   CAPTURE(r.outcome);
   MESSAGE(r.evaluations, " model evaluations in ", r.wall_time, " s");
   REQUIRE(r.added.size() == 1);
-  CHECK(r.added[0] == "friction_evolution");
+  CHECK(r.added[0] == "rate_dependence");
   CHECK(r.outcome == "consistent");
   const Recovery ok = recovery(r, truth);
-  MESSAGE("h_mu = ", r.final.values.back(), " +- ", r.final.sigma.back());
+  MESSAGE("T_R = ", r.final.values.back(), " +- ", r.final.sigma.back(), " s");
   CHECK(ok.parameters);
   CHECK(ok.chi2);
   CHECK(ok.excess);
+  omp_set_num_threads(threads);
 }
