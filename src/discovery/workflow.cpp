@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
@@ -82,14 +83,23 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   s.effect = e.name;
   const auto& par = e.parameters.front();
   const Projector project(f.J);
+  double best_chi2 = std::numeric_limits<double>::infinity();
   for (const double z : kProbes) {
     Values v = f.all;
     v[par.fit.name] = from_unit(par.fit, z);
-    Eigen::VectorXd d;
+    Eigen::VectorXd d, w;
     try {
-      d = f.w - p.whitened(v);  // whitened model change
+      w = p.whitened(v);
     } catch (const NumericalError&) {
       continue;  // the model fails at this probe (an SPH run unstable there): no evidence from it
+    }
+    d = f.w - w;  // whitened model change
+    // The refit starts at the probe that fits best: on a response that is not monotonic in the
+    // parameter (the SPH plate impact's T_R) the probe of the largest score can lie across a
+    // ridge from the minimum.
+    if (w.squaredNorm() < best_chi2) {
+      best_chi2 = w.squaredNorm();
+      s.start = v[par.fit.name];
     }
     const Eigen::VectorXd Pd = project(d);
     const double dd = Pd.squaredNorm(), dw = Pd.dot(f.w);
@@ -102,7 +112,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   }
   if (s.direction.size() == 0) {  // every probe failed: no score
     s.direction = Eigen::VectorXd::Zero(f.w.size());
-    s.probe = par.off;
+    s.probe = s.start = par.off;
   }
   s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
   const double excess = f.chi2 - static_cast<double>(f.w.size() - f.parameters.size());
@@ -245,7 +255,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     // The best and every rival whose score is within a factor 2 of it: refit each.
     for (std::size_t k = 0; k < ns; ++k)
       if (k == 0 || (step.scores[k].p_value < ex.significance && step.scores[k].lm > 0.5 * step.scores[0].lm))
-        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].probe, ex.starts,
+        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].start, ex.starts,
                                         ex.significance));
     std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) { return a.fit.chi2 < b.fit.chi2; });
     const Decision& best = step.tried.front();
@@ -378,6 +388,7 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
       const auto& s = it.scores[k];
       j << (k ? ", " : "") << "{\"effect\": " << json_string(s.effect) << ", \"lm\": " << json_number(s.lm)
         << ", \"p_value\": " << json_number(s.p_value) << ", \"probe\": " << json_number(s.probe)
+        << ", \"refit_start\": " << json_number(s.start)
         << ", \"explained_share\": " << json_number(s.explained) << ", \"collinearity\": [";
       for (std::size_t q = 0; q < it.scores.size(); ++q) j << (q ? ", " : "") << json_number(it.collinearity[k][q]);
       j << "]}";
