@@ -21,8 +21,7 @@ Table face_table(const io::Case& c) {
     t.rows.push_back(std::move(row));
   };
   record();
-  const double end = c.simulation.end_time;
-  while (sim.time() < end * (1.0 - 1e-12) && (c.simulation.max_steps < 0 || sim.steps() < c.simulation.max_steps)) {
+  while (!sim.finished()) {
     sim.step();
     record();
   }

@@ -236,13 +236,11 @@ class Runner {
     const SignalGuard signals;
     const auto t_loop = std::chrono::steady_clock::now();
     auto last_checkpoint = t_loop;
-    const double end = c_.simulation.end_time;
     const long steps0 = sim_.steps();
     bool last_frame_written = true;
     double dt = 0.0;
     snapshot_ = checkpoint_bytes();
-    while (sim_.time() < end * (1.0 - 1e-12) &&
-           (c_.simulation.max_steps < 0 || sim_.steps() < c_.simulation.max_steps)) {
+    while (!sim_.finished()) {
       try {
         dt = sim_.step();
       } catch (const NumericalError& e) {

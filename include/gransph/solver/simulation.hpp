@@ -40,6 +40,11 @@ class Simulation {
   double step();
 
   double time() const { return t_; }
+  /// The case's end: its end_time reached (to 1e-12 of it) or its max_steps taken.
+  bool finished() const {
+    const auto& s = case_.simulation;
+    return !(t_ < s.end_time * (1.0 - 1e-12)) || (s.max_steps >= 0 && step_ >= s.max_steps);
+  }
   long steps() const { return step_; }
   long rebuilds() const { return rebuilds_; }
   /// Wall time spent in the material laws' updates so far, s.
