@@ -206,13 +206,18 @@ TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
 
 namespace {
 
-/// discover() on synthetic data: the all-off model with `hidden` set, noise of seed `seed`.
-Report hidden(const Values& hidden_values, unsigned long seed) {
-  const Problem p0 = point_problem();
-  Values truth = all_off();
+/// discover() on synthetic data of an experiment of cases/discovery/: its candidates off, `hidden` set, noise of seed `seed`.
+Report hidden_in(const std::string& experiment, const Values& hidden_values, unsigned long seed) {
+  const Problem p0 = load_problem(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + experiment);
+  Values truth = off_values(candidate_pool(p0));
   for (const auto& [k, v] : hidden_values) truth[k] = v;
   const Problem p(p0.experiment(), synthesize(p0, truth, seed));
   return discover(p);
+}
+
+/// The same on the point experiment (al2o3_point_experiment.toml, every Anand-Gu effect a candidate).
+Report hidden(const Values& hidden_values, unsigned long seed) {
+  return hidden_in("al2o3_point_experiment.toml", hidden_values, seed);
 }
 
 /// The recovery criteria of issue 6 (discovery::recovery), each checked apart.
@@ -270,15 +275,6 @@ TEST_CASE("an effect outside the library is reported as unexplained") {
 }
 
 namespace {
-
-/// discover() on synthetic data of another experiment of cases/discovery/.
-Report hidden_in(const std::string& experiment, const Values& hidden_values, unsigned long seed) {
-  const Problem p0 = load_problem(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + experiment);
-  Values truth = off_values(candidate_pool(p0));
-  for (const auto& [k, v] : hidden_values) truth[k] = v;
-  const Problem p(p0.experiment(), synthesize(p0, truth, seed));
-  return discover(p);
-}
 
 /// Issue 6: under monotonic loading a confounded pair is reported as ambiguous (the right one of
 /// the pair), or the right one is named by a clear margin: every other try's chi2 at least 9
