@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gransph/core/error.hpp"
+#include "gransph/core/principal.hpp"
 #include "gransph/core/tensor.hpp"
 #include "gransph/materials/objective.hpp"
 
@@ -113,22 +114,30 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
   const Arr3 dev_t{trial[0] - mean_t, trial[1] - mean_t, trial[2] - mean_t};
   const double tau_t = std::sqrt(0.5 * (dev_t[0] * dev_t[0] + dev_t[1] * dev_t[1] + dev_t[2] * dev_t[2]));
   const double yn = std::log(eta_n);
-  double x = 0.0, y = yn;
+  // Newton on (u, ln eta) with u = 1/(1 + K x) instead of x: the residuals are the
+  // same, but g1 is linear in u and tau-bar a bounded Mobius function of it, where in x both are
+  // hyperbolas and Newton from x = 0 only doubled 1 + K x per iteration on the returns that need
+  // K x >> 1 (the powder column: 7 iterations a return). With r = G/(M^2 K) and A = p-bar_trial - p_c/2:
+  //   a = A u,  tau-bar = tau-bar_trial u / (r + (1 - r) u),  g1 = ln eta - ln eta_n - (1 - u) A / K.
+  const double r = mod.G / (M * M * mod.K);
+  double u = 1.0, y = yn;
   struct Eval {
-    double g1, g2, a, tau, R, pc;
+    double g1, g2, A, a, tau, R, pc, eta;
   };
-  auto eval = [&](double xx, double yy) {
+  auto eval = [&](double uu, double yy) {
     Eval e;
-    e.pc = cap_pressure(p, std::exp(yy));
-    e.a = (pbar_t - 0.5 * e.pc) / (1.0 + mod.K * xx);
-    e.tau = tau_t / (1.0 + mod.G * xx / (M * M));
+    e.eta = std::exp(yy);
+    e.pc = cap_pressure(p, e.eta);
+    e.A = pbar_t - 0.5 * e.pc;
+    e.a = e.A * uu;
+    e.tau = tau_t * uu / (r + (1.0 - r) * uu);
     e.R = std::sqrt(e.a * e.a + e.tau * e.tau / (M * M));
-    e.g1 = yy - yn - xx * e.a;
+    e.g1 = yy - yn - (1.0 - uu) * e.A / mod.K;
     e.g2 = (e.R - 0.5 * e.pc) / S;
     return e;
   };
   auto norm = [](const Eval& e) { return std::max(std::abs(e.g1), std::abs(e.g2)); };
-  Eval e = eval(x, y);
+  Eval e = eval(u, y);
   bool converged = false;
   for (int it = 0; it < 60; ++it) {
     if (!std::isfinite(e.g1) || !std::isfinite(e.g2)) return std::nullopt;
@@ -136,29 +145,31 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
       converged = true;
       break;
     }
-    const double eta = std::exp(y), dpc_dy = cap_pressure_slope(p, eta) * eta;
-    const double da_dx = -mod.K * e.a / (1.0 + mod.K * x), da_dy = -0.5 * dpc_dy / (1.0 + mod.K * x);
-    const double dtau_dx = -e.tau * (mod.G / (M * M)) / (1.0 + mod.G * x / (M * M));
+    const double dpc_dy = e.pc * cap_pressure_log_slope(p, e.eta) * e.eta, dA_dy = -0.5 * dpc_dy;
+    const double den = r + (1.0 - r) * u, dtau_du = tau_t * r / (den * den);
     const double R = std::max(e.R, 1e-300);
-    const double j11 = -e.a - x * da_dx, j12 = 1.0 - x * da_dy;
-    const double j21 = (e.a * da_dx + e.tau * dtau_dx / (M * M)) / (R * S), j22 = (e.a * da_dy / R - 0.5 * dpc_dy) / S;
+    const double j11 = e.A / mod.K, j12 = 1.0 - (1.0 - u) * dA_dy / mod.K;
+    const double j21 = (e.a * e.A + e.tau * dtau_du / (M * M)) / (R * S), j22 = (e.a * u * dA_dy / R - 0.5 * dpc_dy) / S;
     const double det = j11 * j22 - j12 * j21;
     if (!(std::abs(det) > 0)) return std::nullopt;
-    const double dx = (-e.g1 * j22 + j12 * e.g2) / det, dy = (-j11 * e.g2 + j21 * e.g1) / det;
+    const double du = (-e.g1 * j22 + j12 * e.g2) / det, dy = (-j11 * e.g2 + j21 * e.g1) / det;
+    // Keep u > 0 (finite x): at most 9/10 of the way to 0. (u > 1, x < 0, is a negative
+    // multiplier, which admissible() rejects.)
     double step = 1.0;
-    Eval en = eval(x + dx, y + dy);
+    if (u + du <= 0.0) step = 0.9 * u / -du;
+    Eval en = eval(u + step * du, y + step * dy);
     for (int ls = 0; ls < 8 && !(norm(en) <= norm(e)); ++ls) {
       step *= 0.5;
-      en = eval(x + step * dx, y + step * dy);
+      en = eval(u + step * du, y + step * dy);
     }
-    x += step * dx;
+    u += step * du;
     y += step * dy;
     e = en;
   }
   if (!converged) return std::nullopt;
-  const double shrink = 1.0 / (1.0 + mod.G * x / (M * M)), pbar = e.a + 0.5 * e.pc;
+  const double x = (1.0 / u - 1.0) / mod.K, shrink = u / (r + (1.0 - r) * u), pbar = e.a + 0.5 * e.pc;
   AnandGu::Return out{{-pbar + shrink * dev_t[0], -pbar + shrink * dev_t[1], -pbar + shrink * dev_t[2]},
-                      mu_n, std::exp(y), 0.0, x * e.R, AnandGu::cap};
+                      mu_n, e.eta, 0.0, x * e.R, AnandGu::cap};
   if (!(e.a > 0) || !admissible(p, out, x, true, S, scope)) return std::nullopt;
   return out;
 }
@@ -378,10 +389,10 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   return std::nullopt;
 }
 
-}  // namespace
-
-AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
-  const auto mod = elastic_moduli(p_, eta_n);
+/// return_map with the moduli at eta_n given (update() has them from the trial).
+AnandGu::Return return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
+                            int hint) {
+  using enum AnandGu::Active;
   // The last step's set first (loading paths keep their set for many steps): any admissible set
   // is a solution, so the order only saves work; then the fixed order. A point that needed the
   // split last step (below) tries the cap alone and then the split: at the cone-cap corner the
@@ -407,16 +418,21 @@ AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n
   throw NumericalError(m.str());
 }
 
+}  // namespace
+
+AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
+  return return_with(p_, elastic_moduli(p_, eta_n), trial, mu_n, eta_n, hint);
+}
+
 
 AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
   State s = s0;
   const auto mod = elastic_moduli(p_, s0.eta);
   const Mat3 rotated = rotate_hughes_winget(s0.stress, W, dt);
   const Mat3 trial = rotated + dt * (mod.lambda * D.trace() * Mat3::Identity() + 2.0 * mod.G * D);  // eq. 1
-  Eigen::SelfAdjointEigenSolver<Mat3> es(trial);
-  // Descending order: s1 >= s2 >= s3.
-  const Arr3 ts{es.eigenvalues()[2], es.eigenvalues()[1], es.eigenvalues()[0]};
-  const Eigen::Matrix3d V = es.eigenvectors().rowwise().reverse();
+  const Principal pt = principal(trial);  // s1 >= s2 >= s3
+  const Arr3& ts = pt.values;
+  const Mat3& V = pt.vectors;
   const auto c = cohesion(p_, s0.eta);
   const double S = stress_scale(p_, ts);
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
@@ -436,7 +452,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
     s.phi2 = f2;
     return s;
   } else {
-    const Return ret = return_map(ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+    const Return ret = return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
     const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
     // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
     // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.
@@ -454,8 +470,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   }
   s.stress = 0.5 * (s.stress + s.stress.transpose());
   s.plastic_volume = std::log(eta0_ / s.eta);
-  Eigen::SelfAdjointEigenSolver<Mat3> fin(s.stress, Eigen::EigenvaluesOnly);
-  const Arr3 fs{fin.eigenvalues()[2], fin.eigenvalues()[1], fin.eigenvalues()[0]};
+  const Arr3 fs = principal_values(s.stress);
   s.phi1 = distortion(p_, fs, s.mu, cohesion(p_, s.eta), Corner::none).phi1;
   s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
   return s;

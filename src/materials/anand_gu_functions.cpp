@@ -60,11 +60,15 @@ double cap_pressure(const Params& p, double eta) {  // eq. 23, unbounded as eta 
   return p.cap_b * power(eta, p.cap_n) * (eta - p.eta_m) / (1.0 - eta);
 }
 
-double cap_pressure_slope(const Params& p, double eta) {
+double cap_pressure_log_slope(const Params& p, double eta) {  // d ln p_c / d eta of eq. 23
   if (eta <= p.eta_m) return 0.0;
   if (eta >= 1.0) return std::numeric_limits<double>::infinity();
-  // d ln p_c / d eta = n/eta + 1/(eta - eta_m) + 1/(1 - eta)
-  return cap_pressure(p, eta) * (p.cap_n / eta + 1.0 / (eta - p.eta_m) + 1.0 / (1.0 - eta));
+  return p.cap_n / eta + 1.0 / (eta - p.eta_m) + 1.0 / (1.0 - eta);
+}
+
+double cap_pressure_slope(const Params& p, double eta) {
+  if (eta <= p.eta_m) return 0.0;
+  return cap_pressure(p, eta) * cap_pressure_log_slope(p, eta);
 }
 
 double saturation_friction(const Params& p, double eta) {  // eq. 11
@@ -94,7 +98,7 @@ std::array<double, 2> friction_hardening_slopes(const Params& p, double mu, doub
 }
 
 double shear_strength(const Params& p, double sigma, double mu, double c) {  // eq. 4
-  return c + p.s_star * std::tanh(mu * sigma / p.s_star);
+  return c + p.s_star * tanh_sech2(mu * sigma / p.s_star).t;
 }
 
 double tension_limit(const Params& p, double mu, double c) {  // eq. 26 (atanh reading)
@@ -107,33 +111,40 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
   // Solved by Newton on g(sigma) = sigma + mid + (d/2) sin(atan(mu~(sigma))), whose slope is
   // 1 - O(mu^2 d / s*): close to 1 for the stresses of interest (a unit slope is used if not).
-  // With t = tanh(x), x = mu sigma/s*: sech^2 = 1 - t^2 (one transcendental per iterate).
+  // With x = mu sigma/s*, tanh(x) and sech^2(x) come from one exp per iterate (tanh_sech2).
   double sigma = -mid;
-  for (int it = 0; it < 60; ++it) {
+  TanhSech2 th{};
+  bool converged = false;
+  for (int it = 0; it < 60 && !converged; ++it) {
     // g = sigma + mid + (d/2) mt/sqrt(1 + mt^2), mt = mu sech^2(x);
     // g' = 1 + (d/2) (1 + mt^2)^(-3/2) dmt/dsigma, dmt/dsigma = -2 (mu^2/s*) sech^2(x) tanh(x).
-    const double t = std::tanh(mu * sigma / p.s_star);
-    const double sech2 = 1.0 - t * t;
-    const double mt = mu * sech2;
+    th = tanh_sech2(mu * sigma / p.s_star);
+    const double mt = mu * th.sech2;
     const double root = std::sqrt(1.0 + mt * mt);
     const double gs = sigma + mid + 0.5 * d * mt / root;
-    const double dmt = -2.0 * mu * mu / p.s_star * sech2 * t;
+    const double dmt = -2.0 * mu * mu / p.s_star * th.sech2 * th.t;
     const double slope = 1.0 + 0.5 * d * dmt / (root * root * root);
     const double next = sigma - gs / (slope > 0.1 ? slope : 1.0);
     if (std::abs(next - sigma) <= 1e-14 * (std::abs(sigma) + p.s_star)) {
-      sigma = next;
-      break;
+      // The last correction is below 1e-14: tanh and sech^2 at `next` to first order in it
+      // (exact to round-off) instead of one more exp.
+      const double dx = mu * (next - sigma) / p.s_star;
+      th = {th.t + th.sech2 * dx, th.sech2 * (1.0 - 2.0 * th.t * dx)};
+      converged = true;
     }
     sigma = next;
   }
-  const double t = std::tanh(mu * sigma / p.s_star);
-  const double mt = mu * (1.0 - t * t);
+  if (!converged) th = tanh_sech2(mu * sigma / p.s_star);
+  const double t = th.t;
+  const double mt = mu * th.sech2;
   // The critical plane xi = pi/4 + phi/2, phi = atan(mu~) (eq. 7), enters only through
   // sin(2 xi) = cos(phi), sin^2(xi) = (1 + sin(phi))/2 and cos^2(xi) = (1 - sin(phi))/2.
   const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi;
   Distortion out;
   out.sigma = sigma;
   out.mu_tilde = mt;
+  out.tanh_x = t;
+  out.sech2_x = th.sech2;
   out.tau = 0.5 * cos_phi * d;                                 // eq. 5
   out.phi1 = out.tau - (c + p.s_star * t);                     // eq. 4: s(sigma) = c + s* tanh(mu sigma/s*)
   const double a = 0.5 * cos_phi, sn2 = 0.5 * (1.0 + sin_phi), cs2 = 0.5 * (1.0 - sin_phi);
@@ -157,7 +168,7 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
 PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c) {
   const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none);
   const double sigma = d.sigma, mt = d.mu_tilde, dd = s_a - s_b;
-  const double t = std::tanh(mu * sigma / p.s_star), sech2 = 1.0 - t * t, x = mu * sigma / p.s_star;
+  const double t = d.tanh_x, sech2 = d.sech2_x, x = mu * sigma / p.s_star;
   const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi, cos3 = cos_phi * cos_phi * cos_phi;
   // sigma's equation g = sigma + (s_a + s_b)/2 + (d/2) sin(phi(mu~(sigma, mu))) = 0.
   const double m_s = -2.0 * mu * mu / p.s_star * sech2 * t;  // d mu~/d sigma at fixed mu
@@ -227,7 +238,7 @@ Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extend
           : 0.0;
       out.dM2_ds[i][j] = (A * A + B[i] * B[j] + b * dB - out.M2[i] * out.M2[j]) / R;
     }
-  const double dpc = cap_pressure_slope(p, eta), da = clipped ? 0.0 : -0.5 * dpc;
+  const double dpc = eta > p.eta_m ? pc * cap_pressure_log_slope(p, eta) : 0.0, da = clipped ? 0.0 : -0.5 * dpc;
   for (std::size_t i = 0; i < 3; ++i) out.dM2_deta[i] = da * (A - out.M2[i] * a / R) / R;
   out.dphi2_deta = a * da / R - 0.5 * dpc;
   return out;

@@ -5,6 +5,7 @@
 // yield functions with their flow tensors in the principal frame. Pure functions of validated
 // parameters; the return mapping (issue 3) builds on them. Stresses tension positive, Pa.
 #include <array>
+#include <cmath>
 #include <string_view>
 
 namespace gransph::materials::anand_gu {
@@ -46,12 +47,24 @@ Moduli elastic_moduli(const Params& p, double eta);
 double cohesion(const Params& p, double eta);                  ///< c(eta), eq. 8, Pa
 double cap_pressure(const Params& p, double eta);              ///< p_c(eta), eq. 23, Pa
 double cap_pressure_slope(const Params& p, double eta);        ///< d p_c / d eta, eq. 23, Pa
+double cap_pressure_log_slope(const Params& p, double eta);    ///< d ln p_c / d eta, eq. 23 (0 for eta <= eta_m)
 double saturation_friction(const Params& p, double eta);       ///< mu_s(eta), eq. 11
 double friction_hardening(const Params& p, double mu, double eta);  ///< h(mu), eq. 10
 double dilatancy(const Params& p, double mu);                  ///< beta = h_beta (mu - mu_cv), eq. 14
 double cohesion_slope(const Params& p, double eta);            ///< dc/deta, eq. 8, Pa
 /// dh/dmu and dh/deta of eq. 10 (with mu_s(eta) of eq. 11).
 std::array<double, 2> friction_hardening_slopes(const Params& p, double mu, double eta);
+/// tanh(x) and sech^2(x) = 1 - tanh^2(x) from one exp (glibc's tanh costs about three):
+/// e = exp(-2|x|), tanh = sgn(x) (1 - e)/(1 + e), sech^2 = 4e/(1 + e)^2. Absolute error of a
+/// few ulp of 1 (the relative error of tanh grows as 1e-16/|x| near 0, harmless where it is
+/// multiplied by s* and added to stresses).
+struct TanhSech2 {
+  double t, sech2;
+};
+inline TanhSech2 tanh_sech2(double x) {
+  const double e = std::exp(-2.0 * std::abs(x)), inv = 1.0 / (1.0 + e), t = (1.0 - e) * inv;
+  return {x < 0 ? -t : t, 4.0 * e * inv * inv};
+}
 /// s(sigma) = c + s* tanh(mu sigma / s*), eq. 4; sigma the plane's normal stress, compression positive.
 double shear_strength(const Params& p, double sigma, double mu, double c);
 /// p0 = -(s*/mu) atanh(c/s*), eq. 26 as read in MODEL_NOTES (the root of s(sigma) = 0): the mean
@@ -67,6 +80,7 @@ enum class Corner { none, lower_edge, upper_edge };  ///< (i) s1>s2>s3; (ii) s2 
 /// tau = (1/2) cos(phi) (s1 - s3); phi1 = tau - s(sigma).
 struct Distortion {
   double phi1, tau, sigma, mu_tilde;  ///< sigma: the critical plane's normal stress, compression positive
+  double tanh_x, sech2_x;             ///< tanh and sech^2 of mu sigma / s* at the solution
   std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
 };
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);
