@@ -105,36 +105,57 @@ double tension_limit(const Params& p, double mu, double c) {  // eq. 26 (atanh r
   return -(p.s_star / mu) * std::atanh(c / p.s_star);
 }
 
-Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner) {
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
+                      double start) {
   const double s1 = s[0], s3 = s[2];
   const double d = s1 - s3, mid = 0.5 * (s1 + s3);
   // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
   // Solved by Newton on g(sigma) = sigma + mid + (d/2) sin(atan(mu~(sigma))), whose slope is
-  // 1 - O(mu^2 d / s*): close to 1 for the stresses of interest (a unit slope is used if not).
+  // 1 - O(mu^2 d / s*), safeguarded by bisection: |sin(phi)| < 1 brackets the root in
+  // [-mid - d/2, -mid + d/2], and a Newton step that leaves the bracket (or a slope <= 0.1, as
+  // at mu ~ 1 and GPa stresses, where plain Newton cycled) is replaced by the midpoint.
   // With x = mu sigma/s*, tanh(x) and sech^2(x) come from one exp per iterate (tanh_sech2).
-  double sigma = -mid;
+  const double scale = std::abs(mid) + 0.5 * d + p.s_star;
+  double lo = -mid - 0.5 * d, hi = -mid + 0.5 * d;
+  double sigma = std::isfinite(start) && start > lo && start < hi ? start : -mid;
   TanhSech2 th{};
   bool converged = false;
-  for (int it = 0; it < 60 && !converged; ++it) {
+  for (int it = 0; it < 200 && !converged; ++it) {
     // g = sigma + mid + (d/2) mt/sqrt(1 + mt^2), mt = mu sech^2(x);
     // g' = 1 + (d/2) (1 + mt^2)^(-3/2) dmt/dsigma, dmt/dsigma = -2 (mu^2/s*) sech^2(x) tanh(x).
     th = tanh_sech2(mu * sigma / p.s_star);
     const double mt = mu * th.sech2;
     const double root = std::sqrt(1.0 + mt * mt);
     const double gs = sigma + mid + 0.5 * d * mt / root;
+    if (gs == 0.0) {  // (d = 0 ends here)
+      converged = true;
+      break;
+    }
+    (gs > 0 ? hi : lo) = sigma;
     const double dmt = -2.0 * mu * mu / p.s_star * th.sech2 * th.t;
     const double slope = 1.0 + 0.5 * d * dmt / (root * root * root);
-    const double next = sigma - gs / (slope > 0.1 ? slope : 1.0);
-    if (std::abs(next - sigma) <= 1e-14 * (std::abs(sigma) + p.s_star)) {
-      // The last correction is below 1e-14: tanh and sech^2 at `next` to first order in it
-      // (exact to round-off) instead of one more exp.
-      const double dx = mu * (next - sigma) / p.s_star;
-      th = {th.t + th.sech2 * dx, th.sech2 * (1.0 - 2.0 * th.t * dx)};
+    const double newton = slope > 0.1 ? sigma - gs / slope : lo - 1.0;
+    // Newton's error after a step delta is about |g''/(2 g')| delta^2 <= 1e-7 delta^2 / Pa (|g''| <=
+    // 2 d mu^3 (1 + mu) / s*^2, at d = 2 GPa and mu = 1; g' > 0.5); a step below 1e-8 of the scale
+    // leaves an error below 1e-14 of it: `newton` is the root to the tolerance of a confirming
+    // iteration, without it (at a smaller slope the step itself must be below 1e-14). tanh and
+    // sech^2 there by their Taylor series to second order in the step (exact to round-off)
+    // instead of one more exp.
+    if (std::abs(newton - sigma) <= (slope > 0.5 ? 1e-8 : 1e-14) * scale) {
+      const double h = mu * (newton - sigma) / p.s_star, t = th.t, s2 = th.sech2;
+      th = {t + s2 * h * (1.0 - t * h), s2 * (1.0 - 2.0 * t * h + (3.0 * t * t - 1.0) * h * h)};
+      sigma = newton;
       converged = true;
+      break;
     }
-    sigma = next;
+    if (!(newton > lo && newton < hi)) {  // bisection
+      sigma = 0.5 * (lo + hi);
+      if (hi - lo <= 1e-14 * scale) break;
+      continue;
+    }
+    sigma = newton;
   }
-  if (!converged) th = tanh_sech2(mu * sigma / p.s_star);
+  if (!converged) th = tanh_sech2(mu * sigma / p.s_star);  // a bisection's end (or 200 iterations)
   const double t = th.t;
   const double mt = mu * th.sech2;
   // The critical plane xi = pi/4 + phi/2, phi = atan(mu~) (eq. 7), enters only through

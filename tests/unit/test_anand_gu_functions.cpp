@@ -76,6 +76,36 @@ TEST_CASE("distortion yield: the critical plane maximises tau - s(sigma) over th
   }
 }
 
+TEST_CASE("critical plane: sigma solves its equation to 1e-14 of |sigma| + s*, mu up to 1, from the default start and a nearby one") {
+  // g(sigma) = sigma + (s1 + s3)/2 + ((s1 - s3)/2) sin(atan(mu~(sigma))) = 0 (eqs. 6-7), evaluated
+  // with std::tanh (not the solver's one-exp form) in long double.
+  const Params p;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3e9, 5e8);
+  auto g = [&](const std::array<double, 3>& s, double mu, long double sg) {
+    const long double t = std::tanh(static_cast<long double>(mu) * sg / p.s_star), mt = mu * (1 - t * t);
+    return sg + 0.5L * (s[0] + s[2]) + 0.5L * (s[0] - s[2]) * mt / std::sqrt(1 + mt * mt);
+  };
+  for (int k = 0; k < 2000; ++k) {
+    std::array<double, 3> s{u(rng), u(rng), u(rng)};
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double mu = 0.02 + 0.98 * (k % 11) / 10.0;
+    const auto d = distortion(p, s, mu, 5e6, Corner::none);
+    const double tol = 1e-14 * (std::abs(d.sigma) + p.s_star);
+    CHECK(std::abs(static_cast<double>(g(s, mu, d.sigma))) <= tol);
+    CHECK(std::abs(d.tanh_x - std::tanh(mu * d.sigma / p.s_star)) <= 4e-16);
+    // From the solution of a stress 1e-4 away (the warm start of the Duvaut-Lions end state).
+    const std::array<double, 3> s2{s[0] * (1 + 1e-4), s[1], s[2] * (1 - 1e-4)};
+    const auto d2 = distortion(p, s2, mu, 5e6, Corner::none, d.sigma);
+    CHECK(std::abs(static_cast<double>(g(s2, mu, d2.sigma))) <= 1e-14 * (std::abs(d2.sigma) + p.s_star));
+  }
+  for (const double x : {-20.0, -1.0, -1e-3, -1e-9, 0.0, 1e-12, 1e-5, 0.3, 2.0, 40.0}) {
+    const auto th = tanh_sech2(x);
+    CHECK(std::abs(th.t - std::tanh(x)) <= 4e-16);
+    CHECK(std::abs(th.sech2 - 1.0 / (std::cosh(x) * std::cosh(x))) <= 4e-16);
+  }
+}
+
 TEST_CASE("distortion gradient is P + mu~ N (envelope theorem), against finite differences") {
   const Params p;
   const std::array<double, 3> s{-2e8, -6e8, -1.5e9};

@@ -13,6 +13,7 @@
 // (>= 0: Koiter), the friction mu (eqs. 9-11, implicit) and ln eta (eq. 25, implicit); the first
 // admissible set in a fixed order is taken, and failure throws with the state that caused it.
 #include <array>
+#include <limits>
 #include <string_view>
 
 #include "gransph/core/types.hpp"
@@ -65,6 +66,9 @@ struct AnandGu {
     std::array<double, 3> s;
     double mu, eta, dgamma1, dgamma2;
     Active active;
+    /// The main plane's critical normal stress at s, where the admissibility check computed it
+    /// (NaN where it did not): a start for Newton at a nearby stress.
+    double plane_sigma = std::numeric_limits<double>::quiet_NaN();
   };
   /// `hint`: the active set of the previous step, tried first.
   Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n, int hint = -1) const;
