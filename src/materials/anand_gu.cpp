@@ -77,13 +77,11 @@ enum class Scope { all, cone, cap };
 /// phi1 on the main plane and phi2. The planes (1,2) and (2,3) need no check: their Mohr circles
 /// lie inside that of (1,3) and s(sigma) rises with sigma, so their phi1 never exceeds the main
 /// plane's (unit test "the main plane (1,3) bounds the others").
-/// With the main plane's critical normal stress (a start for the next evaluation nearby).
 struct Yield {
-  double phi1, phi2, plane_sigma;
+  double phi1, phi2;
 };
 Yield all_F(const Params& p, const Arr3& s, double mu, double eta) {
-  const Distortion d = distortion(p, s, mu, cohesion(p, eta), Corner::none);
-  return {d.phi1, cap(p, s, eta).phi2, d.sigma};
+  return {distortion(p, s, mu, cohesion(p, eta), Corner::none).phi1, cap(p, s, eta).phi2};
 }
 
 bool admissible_F(const Yield& F, Scope scope, double ftol) {
@@ -96,17 +94,14 @@ double stress_scale(const Params& p, const Arr3& trial) {
 }
 
 /// Koiter (multiplier >= 0), eta in (0, 1), an active cap on its defined branch p-bar > p_c/2
-/// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state (whose
-/// critical-plane normal stress is kept in r.plane_sigma).
-bool admissible(const Params& p, AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope) {
+/// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state.
+bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S,
+                Scope scope) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
   ok = ok && r.s[0] >= r.s[1] - tol && r.s[1] >= r.s[2] - tol;
-  if (!ok) return false;
-  const Yield F = all_F(p, r.s, r.mu, r.eta);
-  r.plane_sigma = F.plane_sigma;
-  return admissible_F(F, scope, tol);
+  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta), scope, tol);
 }
 
 /// The cap alone (eqs. 22-25), reduced to two scalars. The associated flow keeps the trial
@@ -446,46 +441,39 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
   // cheap tests first: the distortion needs an inner Newton solve).
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
-  double f1 = 0.0;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             (f1 = distortion(p_, ts, s0.mu, c, Corner::none).phi1) <= 1e-9 * S;
-  double plane_sigma = std::numeric_limits<double>::quiet_NaN();
+                             distortion(p_, ts, s0.mu, c, Corner::none).phi1 <= 1e-9 * S;
   if (elastic_trial) {
-    // The end state is the trial: its yield functions are the ones just evaluated (eta, mu, the
-    // plastic volume and the principal stresses unchanged), so the step ends here without a
-    // second eigen-solve.
+    // The end state is the trial (eta, mu, the plastic volume and the principal stresses unchanged).
     s.stress = 0.5 * (trial + trial.transpose());
     s.active = elastic;
-    s.phi1 = f1;
-    s.phi2 = f2;
     return s;
-  } else {
-    const Return ret = return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
-    plane_sigma = ret.plane_sigma;
-    const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
-    // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
-    // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.
-    const double TR = p_.relaxation_time;
-    // For dt/T_R > 40, expm1 is -1 to the last bit: skip its slow large-argument path.
-    const double one_minus_e = TR > 0 && dt < 40.0 * TR ? -std::expm1(-dt / TR) : 1.0;
-    const double e = 1.0 - one_minus_e;
-    const double relax = TR > 0 ? one_minus_e * TR / dt : 0.0;
-    s.stress = e * rotated + one_minus_e * Tbar + relax * (trial - rotated);
-    s.mu = e * s0.mu + one_minus_e * ret.mu;
-    s.eta = e * s0.eta + one_minus_e * ret.eta;
-    s.gamma1 = s0.gamma1 + one_minus_e * ret.dgamma1;
-    s.gamma2 = s0.gamma2 + one_minus_e * ret.dgamma2;
-    s.active = ret.active;
   }
+  const Return ret = return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  const Mat3 Tbar = V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose();
+  // Duvaut-Lions (eqs. 27-29, MODEL_NOTES): e = exp(-dt/T_R);
+  // T = e T_n + (1-e) Tbar + (1-e)(T_R/dt)(T_trial - T_n);  q = e q_n + (1-e) qbar.
+  const double TR = p_.relaxation_time;
+  // For dt/T_R > 40, expm1 is -1 to the last bit: skip its slow large-argument path.
+  const double one_minus_e = TR > 0 && dt < 40.0 * TR ? -std::expm1(-dt / TR) : 1.0;
+  const double e = 1.0 - one_minus_e;
+  const double relax = TR > 0 ? one_minus_e * TR / dt : 0.0;
+  s.stress = e * rotated + one_minus_e * Tbar + relax * (trial - rotated);
   s.stress = 0.5 * (s.stress + s.stress.transpose());
+  s.mu = e * s0.mu + one_minus_e * ret.mu;
+  s.eta = e * s0.eta + one_minus_e * ret.eta;
+  s.gamma1 = s0.gamma1 + one_minus_e * ret.dgamma1;
+  s.gamma2 = s0.gamma2 + one_minus_e * ret.dgamma2;
+  s.active = ret.active;
   s.plastic_volume = std::log(eta0_ / s.eta);
-  const Arr3 fs = principal_values(s.stress);
-  // Newton for the critical plane from the return's (the end state is the return's stress plus
-  // the Duvaut-Lions overstress, small where T_R << dt): one iteration instead of three.
-  s.phi1 = distortion(p_, fs, s.mu, cohesion(p_, s.eta), Corner::none, plane_sigma).phi1;
-  s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
   return s;
+}
+
+void AnandGu::derive(State& s) const {
+  const Arr3 fs = principal_values(s.stress);
+  s.phi1 = distortion(p_, fs, s.mu, cohesion(p_, s.eta), Corner::none).phi1;
+  s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
 }
 
 double AnandGu::bulk_sound_speed(const State& s, double rho) const {

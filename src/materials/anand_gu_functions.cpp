@@ -105,8 +105,7 @@ double tension_limit(const Params& p, double mu, double c) {  // eq. 26 (atanh r
   return -(p.s_star / mu) * std::atanh(c / p.s_star);
 }
 
-Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
-                      double start) {
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner) {
   const double s1 = s[0], s3 = s[2];
   const double d = s1 - s3, mid = 0.5 * (s1 + s3);
   // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
@@ -117,7 +116,7 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   // With x = mu sigma/s*, tanh(x) and sech^2(x) come from one exp per iterate (tanh_sech2).
   const double scale = std::abs(mid) + 0.5 * d + p.s_star;
   double lo = -mid - 0.5 * d, hi = -mid + 0.5 * d;
-  double sigma = std::isfinite(start) && start > lo && start < hi ? start : -mid;
+  double sigma = -mid;
   TanhSech2 th{};
   bool converged = false;
   for (int it = 0; it < 200 && !converged; ++it) {

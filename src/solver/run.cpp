@@ -346,12 +346,14 @@ class Runner {
     }
   }
 
-  void write_frame() { write_frame_of(sim_.particles(), sim_.time()); }
-  void write_frame_of(const particles::ParticleSet& p, double t) {
+  void write_frame() { write_frame_of(sim_); }
+  void write_frame_of(solver::Simulation& sim) {
     if (!o_.write_frames) return;
+    sim.derive_outputs();
+    const double t = sim.time();
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%06d.vtp", frames_);
-    io::write_vtp((dir_ / name).string(), p);
+    io::write_vtp((dir_ / name).string(), sim.particles());
     pvd_.add(t, name);
     ++frames_;
   }
@@ -426,7 +428,7 @@ class Runner {
       good.sim_.restore(r);
       // Its frame joins the series unless a later (good) frame is already there.
       const bool newer = pvd_.frames().empty() || good.sim_.time() > pvd_.frames().back().first;
-      if (newer) write_frame_of(good.sim_.particles(), good.sim_.time());
+      if (newer) write_frame_of(good.sim_);
       std::ostringstream m;
       m << what << "; the last good state (step " << good.sim_.steps() << ", t = " << num(good.sim_.time())
         << " s) is written as " << (o_.write_frames && newer ? "the series' last frame and " : "")

@@ -7,6 +7,7 @@
 #include <limits>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
@@ -326,6 +327,17 @@ void Simulation::prepare() {
     pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
     if (contact) modulus_[p_.n_real + k] = modulus_[p_.ghost_source[k]];
   }
+}
+
+void Simulation::derive_outputs() {
+  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+    if constexpr (requires(typename std::decay_t<decltype(law)>::State st) { law.derive(st); })
+      for (Index i = b; i < e; ++i) {
+        auto st = materials::load_state(law, p_, i);
+        law.derive(st);
+        materials::store_state(law, p_, i, st);
+      }
+  });
 }
 
 double Simulation::next_dt() const {

@@ -76,7 +76,7 @@ TEST_CASE("distortion yield: the critical plane maximises tau - s(sigma) over th
   }
 }
 
-TEST_CASE("critical plane: sigma solves its equation to 1e-14 of |sigma| + s*, mu up to 1, from the default start and a nearby one") {
+TEST_CASE("critical plane: sigma solves its equation to 1e-14 of |sigma| + s*, for mu up to 1 and GPa stresses") {
   // g(sigma) = sigma + (s1 + s3)/2 + ((s1 - s3)/2) sin(atan(mu~(sigma))) = 0 (eqs. 6-7), evaluated
   // with std::tanh (not the solver's one-exp form) in long double.
   const Params p;
@@ -94,10 +94,6 @@ TEST_CASE("critical plane: sigma solves its equation to 1e-14 of |sigma| + s*, m
     const double tol = 1e-14 * (std::abs(d.sigma) + p.s_star);
     CHECK(std::abs(static_cast<double>(g(s, mu, d.sigma))) <= tol);
     CHECK(std::abs(d.tanh_x - std::tanh(mu * d.sigma / p.s_star)) <= 4e-16);
-    // From the solution of a stress 1e-4 away (the warm start of the Duvaut-Lions end state).
-    const std::array<double, 3> s2{s[0] * (1 + 1e-4), s[1], s[2] * (1 - 1e-4)};
-    const auto d2 = distortion(p, s2, mu, 5e6, Corner::none, d.sigma);
-    CHECK(std::abs(static_cast<double>(g(s2, mu, d2.sigma))) <= 1e-14 * (std::abs(d2.sigma) + p.s_star));
   }
   for (const double x : {-20.0, -1.0, -1e-3, -1e-9, 0.0, 1e-12, 1e-5, 0.3, 2.0, 40.0}) {
     const auto th = tanh_sech2(x);

@@ -13,7 +13,6 @@
 // (>= 0: Koiter), the friction mu (eqs. 9-11, implicit) and ln eta (eq. 25, implicit); the first
 // admissible set in a fixed order is taken, and failure throws with the state that caused it.
 #include <array>
-#include <limits>
 #include <string_view>
 
 #include "gransph/core/types.hpp"
@@ -39,7 +38,9 @@ struct AnandGu {
     double gamma2 = 0.0;         ///< accumulated multiplier of the consolidation mechanism
     double plastic_volume = 0.0; ///< accumulated plastic volumetric strain, ln(eta0/eta)
     double active = 0.0;         ///< Active of the last step
-    double phi1 = 0.0, phi2 = 0.0;  ///< yield functions at the end of the step, Pa (phi2 = -inf: cap inactive)
+    /// Output only (no update reads them): the yield functions at the stress, Pa (phi2 = -inf:
+    /// cap inactive), filled by derive() where outputs are written, not by update().
+    double phi1 = 0.0, phi2 = 0.0;
   };
 
   static constexpr std::array<std::string_view, 8> state_names{"eta", "mu", "gamma1", "gamma2", "plastic_volume",
@@ -59,6 +60,9 @@ struct AnandGu {
   /// Hughes-Winget rotation, elastic trial with the moduli at eta_n (eq. 3), rate-independent
   /// return (above), Duvaut-Lions blend (eqs. 27-29, MODEL_NOTES's corrected discrete form).
   State update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+  /// The output-only fields at the state's stress, mu and eta: phi1 (eqs. 4-7), phi2 (eq. 22).
+  /// (Computed for every step they cost a fifth of the update; outputs call this instead.)
+  void derive(State& s) const;
 
   /// The rate-independent return from a trial state in principal values (sorted s1 >= s2 >= s3);
   /// exposed for tests. Returns the principal stresses, mu, eta, the multipliers and the set.
@@ -66,9 +70,6 @@ struct AnandGu {
     std::array<double, 3> s;
     double mu, eta, dgamma1, dgamma2;
     Active active;
-    /// The main plane's critical normal stress at s, where the admissibility check computed it
-    /// (NaN where it did not): a start for Newton at a nearby stress.
-    double plane_sigma = std::numeric_limits<double>::quiet_NaN();
   };
   /// `hint`: the active set of the previous step, tried first.
   Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n, int hint = -1) const;

@@ -6,7 +6,6 @@
 // parameters; the return mapping (issue 3) builds on them. Stresses tension positive, Pa.
 #include <array>
 #include <cmath>
-#include <limits>
 #include <string_view>
 
 namespace gransph::materials::anand_gu {
@@ -84,9 +83,7 @@ struct Distortion {
   double tanh_x, sech2_x;             ///< tanh and sech^2 of mu sigma / s* at the solution
   std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
 };
-/// `start`: where Newton for sigma starts (a solution at a nearby stress); NaN: -(s1 + s3)/2.
-Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
-                      double start = std::numeric_limits<double>::quiet_NaN());
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);
 
 /// One distortion plane (a, b), s_a >= s_b, with the non-associated flow of eqs. 12-17 and the
 /// derivatives a return map's Jacobian needs (case (i) forms; the planes of the edge sets use

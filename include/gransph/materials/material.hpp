@@ -31,6 +31,7 @@ struct Material {
 
 }  // namespace gransph::materials
 
+#include "gransph/materials/outputs.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph::materials {

@@ -13,6 +13,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/core/tensor.hpp"
 #include "gransph/core/types.hpp"
+#include "gransph/materials/outputs.hpp"
 
 namespace gransph::materials {
 
@@ -69,8 +70,11 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
   long step = 0;
   auto record = [&]() {
     PointRow r{t, s.stress, rho, e, {}};
-    if constexpr (requires { Law::state_names; })
-      for (const double v : Law::pack(s)) r.state.push_back(v);
+    if constexpr (requires { Law::state_names; }) {
+      typename Law::State out = s;
+      derive_outputs(law, out);
+      for (const double v : Law::pack(out)) r.state.push_back(v);
+    }
     rows.push_back(r);
   };
   auto inputs = [&](typename Law::State& st) {

@@ -80,6 +80,9 @@ class Simulation {
   };
   FaceReading face_reading(std::size_t face) const;
   std::size_t face_particle_count(std::size_t face) const { return faces_[face].ids.size(); }
+  /// Fill the laws' output-only state fields (materials/outputs.hpp) at the current state; the
+  /// step does not keep them current. Frame writers call this first.
+  void derive_outputs();
   /// The time step the next call to step() will use.
   double next_dt() const;
 
