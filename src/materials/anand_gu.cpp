@@ -177,20 +177,20 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
   return out;
 }
 
-/// Solve one active set by Newton's method from the trial (start values mu_n, eta_n; elastic
-/// moduli `mod`, fixed through the step); the result if it is admissible in `scope`. At most
-/// 3 + 3 + 2 unknowns: fixed-capacity storage, no allocation.
-std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
-                                       double eta_n, const Candidate& cand, Scope scope) {
-  if (cand.active == AnandGu::cap) return cap_return(p_, mod, trial, mu_n, eta_n, scope);
+/// Solve one active set of K surfaces by Newton's method from the trial (start values mu_n,
+/// eta_n; elastic moduli `mod`, fixed through the step); the result if it is admissible in
+/// `scope`. 3 + K + 2 unknowns: fixed-size matrices (Eigen unrolls their LU; the dynamic-size
+/// LU was a tenth of the cylinder run).
+template <int K>
+std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+                                         double eta_n, const Candidate& cand, Scope scope) {
   const double S = stress_scale(p_, trial);
-  constexpr int kMax = 8;
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-  const int k = static_cast<int>(cand.surfaces.size());
-  const int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
+  constexpr int k = K;
+  constexpr int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
+  using Vector = Eigen::Matrix<double, n, 1>;
+  using Matrix = Eigen::Matrix<double, n, n>;
   // Unknowns scaled: x = [s/S, dgamma, mu, ln eta].
-  Vector x(n);
+  Vector x;
   for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
   for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
   x[3 + k] = mu_n;
@@ -204,7 +204,7 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
   Cap capv{};
   double hardening = 0.0;
   auto residual = [&](const Vector& y) {
-    Vector r(n);
+    Vector r;
     const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
     const double mu = y[3 + k], eta = std::exp(y[4 + k]);
     const double c = cohesion(p_, eta);
@@ -214,7 +214,9 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
       const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
       SurfaceEval e;
       if (!sf.is_cap) {
-        const PlaneFlow& f = planes[static_cast<std::size_t>(j)] = plane_flow(p_, s[sf.a], s[sf.b], mu, c);
+        // Newton for the critical plane from the last evaluation's (a nearby stress).
+        PlaneFlow& f = planes[static_cast<std::size_t>(j)];
+        f = plane_flow(p_, s[sf.a], s[sf.b], mu, c, f.sigma);
         e.F = f.phi1;
         e.M = {0, 0, 0};
         e.M[sf.a] = f.M_a;
@@ -294,30 +296,31 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
     Jm(4 + k, 3 + k) = dFmu.sum();
     Jm(4 + k, 4 + k) = 1.0 + dFeta.sum();
   };
+  auto inf_norm = [](const Vector& v) { return v.cwiseAbs().maxCoeff(); };
   Vector r = residual(x);
   bool converged = false;
-  Matrix J(n, n);
+  Matrix J;
   for (int it = 0; it < 30 && !bad; ++it) {
-    if (r.lpNorm<Eigen::Infinity>() < 1e-12) {
+    if (inf_norm(r) < 1e-12) {
       converged = true;
       break;
     }
     // Newton from the trial converges in a few iterations when the set has a solution; a set
     // still far from one after 12 has none near (measured: the failing tries of the plate
     // impact spent ~200 residual evaluations each).
-    if (it == 12 && r.lpNorm<Eigen::Infinity>() > 1e-6) break;
+    if (it == 12 && inf_norm(r) > 1e-6) break;
     jacobian(x, J);
     const Vector dx = J.partialPivLu().solve(-r);
     double step = 1.0;
     Vector xn = x + dx, rn = residual(xn);
-    for (int ls = 0; ls < 8 && rn.lpNorm<Eigen::Infinity>() > r.lpNorm<Eigen::Infinity>(); ++ls) {
+    for (int ls = 0; ls < 8 && inf_norm(rn) > inf_norm(r); ++ls) {
       step *= 0.5;
       xn = x + step * dx;
       rn = residual(xn);
     }
     // No descent along Newton's direction even at 1/256 of the step: this set has no solution
     // near here (another set will); stop rather than iterate on.
-    if (!(rn.lpNorm<Eigen::Infinity>() < r.lpNorm<Eigen::Infinity>())) break;
+    if (!(inf_norm(rn) < inf_norm(r))) break;
     x = xn;
     r = rn;
   }
@@ -333,6 +336,17 @@ std::optional<AnandGu::Return> try_set(const Params& p_, const Moduli& mod, cons
   }
   if (!admissible(p_, out, dgamma_min, cap_active, S, scope)) return std::nullopt;
   return out;
+}
+
+/// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
+std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n,
+                                       double eta_n, const Candidate& cand, Scope scope) {
+  if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
+  switch (cand.surfaces.size()) {
+    case 1: return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope);
+    case 2: return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope);
+    default: return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope);
+  }
 }
 
 /// The apex of the distortion cone (tension limit, eq. 26): s1 = s2 = s3 = -p0(mu, c(eta)), the

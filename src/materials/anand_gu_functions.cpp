@@ -105,7 +105,8 @@ double tension_limit(const Params& p, double mu, double c) {  // eq. 26 (atanh r
   return -(p.s_star / mu) * std::atanh(c / p.s_star);
 }
 
-Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner) {
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
+                      double start) {
   const double s1 = s[0], s3 = s[2];
   const double d = s1 - s3, mid = 0.5 * (s1 + s3);
   // sigma = -mid - (d/2) sin(phi(sigma)): the maximiser of tau - s over the plane angle (eq. 7).
@@ -116,7 +117,7 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   // With x = mu sigma/s*, tanh(x) and sech^2(x) come from one exp per iterate (tanh_sech2).
   const double scale = std::abs(mid) + 0.5 * d + p.s_star;
   double lo = -mid - 0.5 * d, hi = -mid + 0.5 * d;
-  double sigma = -mid;
+  double sigma = std::isfinite(start) && start > lo && start < hi ? start : -mid;
   TanhSech2 th{};
   bool converged = false;
   for (int it = 0; it < 200 && !converged; ++it) {
@@ -124,15 +125,15 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
     // g' = 1 + (d/2) (1 + mt^2)^(-3/2) dmt/dsigma, dmt/dsigma = -2 (mu^2/s*) sech^2(x) tanh(x).
     th = tanh_sech2(mu * sigma / p.s_star);
     const double mt = mu * th.sech2;
-    const double root = std::sqrt(1.0 + mt * mt);
-    const double gs = sigma + mid + 0.5 * d * mt / root;
+    const double inv_root = 1.0 / std::sqrt(1.0 + mt * mt);
+    const double gs = sigma + mid + 0.5 * d * mt * inv_root;
     if (gs == 0.0) {  // (d = 0 ends here)
       converged = true;
       break;
     }
     (gs > 0 ? hi : lo) = sigma;
     const double dmt = -2.0 * mu * mu / p.s_star * th.sech2 * th.t;
-    const double slope = 1.0 + 0.5 * d * dmt / (root * root * root);
+    const double slope = 1.0 + 0.5 * d * dmt * (inv_root * inv_root * inv_root);
     const double newton = slope > 0.1 ? sigma - gs / slope : lo - 1.0;
     // Newton's error after a step delta is about |g''/(2 g')| delta^2 <= 1e-7 delta^2 / Pa (|g''| <=
     // 2 d mu^3 (1 + mu) / s*^2, at d = 2 GPa and mu = 1; g' > 0.5); a step below 1e-8 of the scale
@@ -185,8 +186,8 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   return out;
 }
 
-PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c) {
-  const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none);
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c, double start) {
+  const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none, start);
   const double sigma = d.sigma, mt = d.mu_tilde, dd = s_a - s_b;
   const double t = d.tanh_x, sech2 = d.sech2_x, x = mu * sigma / p.s_star;
   const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi, cos3 = cos_phi * cos_phi * cos_phi;
@@ -199,6 +200,7 @@ PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double 
   const double dmt_da = m_s * ds_da, dmt_db = m_s * ds_db, dmt_dmu = m_s * ds_dmu + m_mu;
   PlaneFlow f;
   f.phi1 = d.phi1;
+  f.sigma = sigma;
   const double a = 0.5 * cos_phi, sn2 = 0.5 * (1.0 + sin_phi), cs2 = 0.5 * (1.0 - sin_phi);
   f.dphi_da = a + mt * sn2;
   f.dphi_db = -a + mt * cs2;

@@ -6,6 +6,7 @@
 // parameters; the return mapping (issue 3) builds on them. Stresses tension positive, Pa.
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 namespace gransph::materials::anand_gu {
@@ -83,7 +84,9 @@ struct Distortion {
   double tanh_x, sech2_x;             ///< tanh and sech^2 of mu sigma / s* at the solution
   std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
 };
-Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner);
+/// `start`: where Newton for sigma starts (the solution at a nearby stress); NaN: -(s1 + s3)/2.
+Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
+                      double start = std::numeric_limits<double>::quiet_NaN());
 
 /// One distortion plane (a, b), s_a >= s_b, with the non-associated flow of eqs. 12-17 and the
 /// derivatives a return map's Jacobian needs (case (i) forms; the planes of the edge sets use
@@ -94,11 +97,14 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
 /// from implicit differentiation of sigma's equation (see distortion()).
 struct PlaneFlow {
   double phi1;
+  double sigma = std::numeric_limits<double>::quiet_NaN();  ///< the critical plane's normal stress
   double M_a, M_b;            ///< flow components on a and b
   double dphi_da, dphi_db, dphi_dmu;
   double dMa_da, dMa_db, dMa_dmu, dMb_da, dMb_db, dMb_dmu;
 };
-PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c);
+/// `start` as for distortion().
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c,
+                     double start = std::numeric_limits<double>::quiet_NaN());
 /// The consolidation cap (eq. 22) with p-bar = -tr/3, tau-bar = sqrt(S:S/2): phi2 and its gradient
 /// M2 = d phi2 / d sigma_i in the principal frame (associated flow, eq. 24). The mechanism exists
 /// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0, unless `extended`: then
