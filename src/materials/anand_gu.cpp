@@ -74,14 +74,21 @@ namespace {
 /// the distortion planes or only the cap.
 enum class Scope { all, cone, cap };
 
+/// phi1 for a test phi1 <= tol: the cheap bound where it already passes, the Newton solve
+/// otherwise (in compaction the bound settles most tests).
+double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol) {
+  const double bound = distortion_bound(p, s, mu, c);
+  return bound <= tol ? bound : distortion(p, s, mu, c, Corner::none).phi1;
+}
+
 /// phi1 on the main plane and phi2. The planes (1,2) and (2,3) need no check: their Mohr circles
 /// lie inside that of (1,3) and s(sigma) rises with sigma, so their phi1 never exceeds the main
 /// plane's (unit test "the main plane (1,3) bounds the others").
 struct Yield {
-  double phi1, phi2;
+  double phi1, phi2;  ///< phi1 as phi1_for_test(tol)
 };
-Yield all_F(const Params& p, const Arr3& s, double mu, double eta) {
-  return {distortion(p, s, mu, cohesion(p, eta), Corner::none).phi1, cap(p, s, eta).phi2};
+Yield all_F(const Params& p, const Arr3& s, double mu, double eta, double tol) {
+  return {phi1_for_test(p, s, mu, cohesion(p, eta), tol), cap(p, s, eta).phi2};
 }
 
 bool admissible_F(const Yield& F, Scope scope, double ftol) {
@@ -101,7 +108,7 @@ bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bo
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
   ok = ok && r.s[0] >= r.s[1] - tol && r.s[1] >= r.s[2] - tol;
-  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta), scope, tol);
+  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta, tol), scope, tol);
 }
 
 /// The cap alone (eqs. 22-25), reduced to two scalars. The associated flow keeps the trial
@@ -368,7 +375,7 @@ std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, 
   // the apex compacts, which only a contractive flow (beta < 0, mu < mu_cv; eqs. 13-14) can do.
   if (mean_trial < apex_mean - ftol && dilatancy(p_, mu_n) >= 0) return std::nullopt;
   const Arr3 s{apex_mean, apex_mean, apex_mean};
-  if (!admissible_F(all_F(p_, s, mu_n, eta), scope, ftol)) return std::nullopt;
+  if (!admissible_F(all_F(p_, s, mu_n, eta, ftol), scope, ftol)) return std::nullopt;
   return AnandGu::Return{s, mu_n, eta, 0.0, 0.0, AnandGu::apex};
 }
 
@@ -383,7 +390,7 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   const double ftol = 1e-9 * stress_scale(p_, trial);
   Return cur{trial, mu_n, eta_n, 0.0, 0.0, AnandGu::cap_cone_split};
   for (int it = 0; it < 200; ++it) {
-    const auto F = all_F(p_, cur.s, cur.mu, cur.eta);
+    const auto F = all_F(p_, cur.s, cur.mu, cur.eta, ftol);
     const double top = -tension_limit(p_, cur.mu, cohesion(p_, cur.eta));
     const bool cone_ok = admissible_F(F, Scope::cone, ftol) && (cur.s[0] + cur.s[1] + cur.s[2]) / 3.0 <= top + ftol;
     const bool cap_ok = admissible_F(F, Scope::cap, ftol);
@@ -397,7 +404,7 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
       if (!r) break;
       cur = {r->s, r->mu, r->eta, cur.dgamma1 + r->dgamma1, cur.dgamma2, AnandGu::cap_cone_split};
     }
-    if (!admissible_F(all_F(p_, cur.s, cur.mu, cur.eta), Scope::cap, ftol)) {
+    if (!admissible_F(all_F(p_, cur.s, cur.mu, cur.eta, ftol), Scope::cap, ftol)) {
       const auto r = try_set(p_, mod, cur.s, cur.mu, cur.eta, candidates()[1], Scope::cap);
       if (!r) break;
       cur = {r->s, r->mu, r->eta, cur.dgamma1, cur.dgamma2 + r->dgamma2, AnandGu::cap_cone_split};
@@ -457,7 +464,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             distortion(p_, ts, s0.mu, c, Corner::none).phi1 <= 1e-9 * S;
+                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S) <= 1e-9 * S;
   if (elastic_trial) {
     // The end state is the trial (eta, mu, the plastic volume and the principal stresses unchanged).
     s.stress = 0.5 * (trial + trial.transpose());

@@ -186,6 +186,15 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   return out;
 }
 
+double distortion_bound(const Params& p, const std::array<double, 3>& s, double mu, double c) {
+  if (!(s[0] <= 0.0) || !(mu > 0.0)) return std::numeric_limits<double>::infinity();
+  const double lo = -s[0], hi = -s[2], centre = 0.5 * (lo + hi), radius = 0.5 * (hi - lo);
+  const double s_lo = shear_strength(p, lo, mu, c);
+  if (!(radius > 0.0)) return -s_lo;  // a point circle: tau = 0
+  const double k = (shear_strength(p, hi, mu, c) - s_lo) / (hi - lo);
+  return radius * std::sqrt(1.0 + k * k) - (s_lo + k * (centre - lo));
+}
+
 PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c, double start) {
   const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none, start);
   const double sigma = d.sigma, mt = d.mu_tilde, dd = s_a - s_b;

@@ -102,6 +102,27 @@ TEST_CASE("critical plane: sigma solves its equation to 1e-14 of |sigma| + s*, f
   }
 }
 
+TEST_CASE("distortion bound: never below phi1; tight (1e-3 of the radius) where tanh is nearly linear") {
+  const Params p;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3e9, 0.0);
+  int applied = 0;
+  for (int k = 0; k < 5000; ++k) {
+    std::array<double, 3> s{u(rng), u(rng), u(rng)};
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double mu = 0.02 + 0.98 * (k % 11) / 10.0, c = 1e6 * (k % 5);
+    const double phi1 = distortion(p, s, mu, c, Corner::none).phi1, b = distortion_bound(p, s, mu, c);
+    CHECK(b >= phi1 - 1e-9 * (std::abs(s[2]) + p.s_star));
+    applied += std::isfinite(b);
+  }
+  CHECK(applied == 5000);
+  // Small stresses (mu sigma / s* <= 0.02): the chord is within a part in 1e3 of s(sigma).
+  const std::array<double, 3> s{-2e6, -5e6, -1e7};
+  const double R = 0.5 * (s[0] - s[2]);
+  CHECK(distortion_bound(p, s, 0.5, 1e6) == doctest::Approx(distortion(p, s, 0.5, 1e6, Corner::none).phi1).scale(R).epsilon(1e-3));
+  CHECK(std::isinf(distortion_bound(p, {1e6, -1e6, -2e7}, 0.5, 1e6)));  // a tensile principal stress
+}
+
 TEST_CASE("distortion gradient is P + mu~ N (envelope theorem), against finite differences") {
   const Params p;
   const std::array<double, 3> s{-2e8, -6e8, -1.5e9};

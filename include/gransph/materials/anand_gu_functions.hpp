@@ -88,6 +88,13 @@ struct Distortion {
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
                       double start = std::numeric_limits<double>::quiet_NaN());
 
+/// An upper bound of distortion()'s phi1 without its Newton solve, for a test phi1 <= tol that
+/// is usually far from tight. With every principal stress compressive (s1 <= 0) the planes of
+/// the (1,3) circle have sigma in [-s1, -s3] >= 0, where s(sigma) is concave (mu > 0) and so lies
+/// above its chord L; then phi1 = max (tau - s) <= max (tau - L) = R sqrt(1 + k^2) - L(C), C and R
+/// the circle's centre and radius, k the chord's slope. +infinity where it does not apply.
+double distortion_bound(const Params& p, const std::array<double, 3>& s, double mu, double c);
+
 /// One distortion plane (a, b), s_a >= s_b, with the non-associated flow of eqs. 12-17 and the
 /// derivatives a return map's Jacobian needs (case (i) forms; the planes of the edge sets use
 /// the same forms on their own pair). With the envelope theorem on eqs. 4-7,
