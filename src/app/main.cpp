@@ -1,7 +1,9 @@
-// gransph: the command-line program. Subcommands: run, check, point, render, profile, bands.
+// gransph: the command-line program. Subcommands: run, check, point, render, profile, bands,
+// discover, synthesize, detectability.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <csignal>
@@ -146,6 +148,60 @@ int bands(const BandArgs& a) {
   return 0;
 }
 
+/// "a,b,,c" -> {a, b, c}.
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// --truth name=value options.
+discovery::Values parse_values(const std::vector<std::string>& items) {
+  discovery::Values v;
+  for (const auto& t : items) {
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) throw InputError("--truth " + t + ": expected name=value");
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(t.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != t.size() - eq - 1 || !std::isfinite(x)) throw InputError("--truth " + t + ": not a finite number");
+    v[t.substr(0, eq)] = x;
+  }
+  return v;
+}
+
+/// `gransph detectability`: a Markdown table of each candidate (or each --truth value): the
+/// expected chi2 excess it adds and the chance the analysis flags the misfit.
+int detectability(const discovery::Problem& prob, const std::vector<std::string>& cands, const discovery::Values& truth,
+                  int draws) {
+  const auto pool = discovery::candidate_pool(prob, cands);
+  std::vector<std::pair<std::string, double>> rows;  // effect, value
+  for (const auto& [param, value] : truth) {
+    const auto e = std::find_if(pool.begin(), pool.end(), [&](const discovery::Effect* x) {
+      return x->parameters.front().fit.name == param;
+    });
+    if (e == pool.end()) throw InputError("--truth " + param + ": not the first parameter of a candidate of this analysis");
+    rows.emplace_back((*e)->name, value);
+  }
+  if (truth.empty())
+    for (const auto* e : pool)
+      for (const double z : {0.2, 0.5, 0.8, 1.0}) rows.emplace_back(e->name, discovery::from_unit(e->parameters.front().fit, z));
+  std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);
+  std::printf("| effect | parameter = value | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
+  for (const auto& [name, value] : rows) {
+    const auto d = discovery::detectability(prob, pool, name, value, draws);
+    std::printf("| %s | %s = %g | %.1f | %.3f |\n", name.c_str(), d.parameter.c_str(), value, d.lambda, d.power);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,34 +286,32 @@ int main(int argc, char** argv) {
   syn->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
       ->check(CLI::PositiveNumber);
 
+  int draws = 1000;
+  auto* det = app.add_subcommand("detectability",
+                                 "Which candidate effects an experiment can see: the chance its misfit is flagged, before any data");
+  det->add_option("--experiment", exp_path, "Experiment TOML")->required()->check(CLI::ExistingFile);
+  det->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
+  det->add_option("--truth", truth, "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 and 1 of its range)");
+  det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::PositiveNumber);
+  det->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
-    if (dis->parsed() || syn->parsed()) {
+    if (dis->parsed() || syn->parsed() || det->parsed()) {
       if (model_threads > 0) omp_set_num_threads(model_threads);
       const discovery::Problem prob = discovery::load_problem(exp_path);
+      if (det->parsed()) return detectability(prob, split_list(candidates_list), parse_values(truth), draws);
       if (syn->parsed()) {
-        discovery::Values v;
-        for (const auto& t : truth) {
-          const auto eq = t.find('=');
-          if (eq == std::string::npos) throw InputError("--truth " + t + ": expected name=value");
-          std::size_t used = 0;
-          const double x = std::stod(t.substr(eq + 1), &used);
-          if (used != t.size() - eq - 1 || !std::isfinite(x)) throw InputError("--truth " + t + ": not a finite number");
-          v[t.substr(0, eq)] = x;
-        }
-        discovery::write_measurements(syn_out, discovery::synthesize(prob, v, seed));
+        discovery::write_measurements(syn_out, discovery::synthesize(prob, parse_values(truth), seed));
         std::printf("%s: %zu points\n", syn_out.c_str(), prob.points());
         return 0;
       }
-      std::vector<std::string> cands;
-      std::stringstream ss(candidates_list);
-      for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) cands.push_back(item);
-      const auto r = discovery::discover(prob, cands, stderr);
+      const auto r = discovery::discover(prob, split_list(candidates_list), stderr);
       const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
       discovery::write_report(prob, r, dir);
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());

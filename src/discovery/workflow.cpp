@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
@@ -195,6 +196,36 @@ Values off_values(const std::vector<const Effect*>& pool) {
   for (const auto* e : pool)
     for (const auto& q : e->parameters) off[q.fit.name] = q.off;
   return off;
+}
+
+Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& name,
+                            double value, int draws, unsigned long seed) {
+  const Experiment& ex = p.experiment();
+  const Effect& eff = effect(name);
+  Detectability d{name, eff.parameters.front().fit.name, value};
+  const Values off = off_values(pool);
+  Values on = off;
+  on[d.parameter] = value;
+  std::vector<double> start;
+  for (const auto& b : ex.baseline) start.push_back(p.case_value(b.name));
+  const Fitted base = fit(p, ex.baseline, start, off, ex.starts);
+  // The data cancel in the difference: whitened (y - m_off) - (y - m_on) = whitened (m_on - m_off).
+  const Projector project(base.J);
+  const Eigen::VectorXd delta = project(p.whitened(off) - p.whitened(on));
+  d.lambda = delta.squaredNorm();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 1.0);
+  Fitted f = base;
+  int flagged = 0;
+  for (int k = 0; k < draws; ++k) {
+    Eigen::VectorXd e(delta.size());
+    for (Eigen::Index i = 0; i < e.size(); ++i) e[i] = z(rng);
+    f.w = delta + project(e);
+    f.chi2 = f.w.squaredNorm();
+    flagged += !detect(p, f, ex.significance).consistent;
+  }
+  d.power = static_cast<double>(flagged) / std::max(draws, 1);
+  return d;
 }
 
 Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE* log) {

@@ -21,13 +21,14 @@ using namespace gransph::discovery;
 namespace {
 
 /// The hidden values: each effect at a typical value of the paper's Table 3 (rate dependence:
-/// a T_R whose overstress shows at the experiment's strain rates; cohesion: c(1) of the text
-/// for the plate impact, 30 MPa at the point).
+/// a T_R whose overstress shows at the experiment's strain rates; cohesion: 30 MPa at the point,
+/// 50 MPa in the plate impact, where the text's c(1) = 10 MPa is flagged in only 24% of noise
+/// draws (`gransph detectability`) and 50 MPa in all).
 double truth_value(const std::string& effect, const std::string& tier) {
   if (effect == "rate_dependence") return tier == "sph" ? 3e-10 : 1e-10;
   if (effect == "friction_evolution") return 300.0;
   if (effect == "dilatancy") return 1.0;
-  if (effect == "cohesion") return tier == "sph" ? 10e6 : 30e6;
+  if (effect == "cohesion") return tier == "sph" ? 50e6 : 30e6;
   if (effect == "density_elasticity") return 3.6619;
   if (effect == "cap_hardening") return 5.0;
   if (effect == "thermal_softening") return 2.8e-3;
@@ -50,13 +51,15 @@ int main(int argc, char** argv) {
   const std::string tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
-  std::printf("| hidden effect | value | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
     const double value = truth_value(name, tier);
     if (!only.empty() && only != name) continue;
     const std::string param = effect(name).parameters.front().fit.name;
+    // What the experiment can see of it before any seed (gransph detectability).
+    const Detectability seen = detectability(reference, pool, name, value, 1000);
     int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
     double wall = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, wall)
@@ -74,8 +77,8 @@ int main(int argc, char** argv) {
       chi_ok += ok.chi2;
       excess_ok += ok.excess;
     }
-    std::printf("| %s | %s = %g | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(), param.c_str(), value, seeds, right,
-                param_ok, chi_ok, excess_ok, wall / seeds);
+    std::printf("| %s | %s = %g | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
+                param.c_str(), value, seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
   }
   if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == "point")) {

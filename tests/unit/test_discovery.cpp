@@ -347,3 +347,24 @@ TEST_CASE("one hidden effect in copper at the material point: named, fitted, the
     check_recovery(r, t);
   }
 }
+
+TEST_CASE("detectability: no change, no excess and the tests' size; a strong effect always flagged; dilatancy unseen") {
+  // At the material point (cases/discovery/al2o3_point_experiment.toml, 300 points,
+  // significance 0.01): the off value changes nothing (lambda = 0 exactly) and the misfit is
+  // flagged at about the family's size (<= 0.03 over 2000 draws; binomial sd 0.002 at 0.01);
+  // cohesion at 30 MPa (the study's hidden value, found in 20 of 20 seeds) is flagged always;
+  // dilatancy (0 of 20 seeds named: the study's "not detectable") adds a chi2 excess of a few.
+  const Problem p = point_problem();
+  const auto pool = candidate_pool(p);
+  const auto none = detectability(p, pool, "cohesion", 0.0, 2000);
+  CHECK(none.lambda == 0.0);
+  CHECK(none.power <= 0.03);
+  const auto strong = detectability(p, pool, "cohesion", 30e6, 200);
+  CHECK(strong.lambda > 1000.0);
+  CHECK(strong.power == 1.0);
+  const auto dil = detectability(p, pool, "dilatancy", 1.0, 2000);
+  CHECK(dil.lambda < 20.0);
+  CHECK(dil.power < 0.1);
+  // The same seed, the same answer.
+  CHECK(detectability(p, pool, "dilatancy", 1.0, 2000).power == dil.power);
+}

@@ -100,6 +100,21 @@ struct Recovery {
 };
 Recovery recovery(const Report& r, const Values& truth);
 
+/// What an experiment can see of an effect before any data are taken: the chance that the
+/// analysis's first step (detect() on the baseline fit) calls the misfit inconsistent with noise
+/// when the effect's parameter is at `value` (the pool's other candidates off) and the data carry
+/// the experiment's noise. The noise-free change of the whitened residuals (model at the value
+/// minus the model with every candidate off), taken off the baseline fit's sensitivities, plus
+/// `draws` standard normal vectors, each through detect(). Two model runs, no fit of the effect.
+struct Detectability {
+  std::string effect, parameter;
+  double value = 0.0;
+  double lambda = 0.0;  ///< |P delta|^2: the expected chi2 excess (noncentrality) it adds
+  double power = 0.0;   ///< share of the draws detect() flags
+};
+Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect,
+                            double value, int draws = 1000, unsigned long seed = 1);
+
 /// bands-style outputs in `dir`: report.json, report.md, overlay.csv (data, initial and final model).
 void write_report(const Problem& p, const Report& r, const std::string& dir);
 
