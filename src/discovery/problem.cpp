@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -120,8 +121,26 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
   evaluations_ = 0;
 }
 
+namespace {
+/// The override prefix of the experiment's material: "material." in a point case,
+/// "materials.<name>." in an SPH one.
+std::string material_prefix(const Experiment& e) {
+  return e.tier == "point" ? "material." : "materials." + e.material + ".";
+}
+}  // namespace
+
 double Problem::case_value(const std::string& name) const {
-  const auto m = io::material_numbers(e_.case_path, e_.material);
+  auto m = io::material_numbers(e_.case_path, e_.material);
+  // The experiment's own `set` overrides of the material come last, as on every model run.
+  const std::string prefix = material_prefix(e_);
+  for (const auto& o : e_.overrides) {
+    const auto eq = o.find('=');
+    if (o.rfind(prefix, 0) != 0 || eq == std::string::npos) continue;
+    char* end = nullptr;
+    const std::string value = o.substr(eq + 1);
+    const double x = std::strtod(value.c_str(), &end);
+    if (end != value.c_str() && *end == '\0') m[o.substr(prefix.size(), eq - prefix.size())] = x;
+  }
   const auto it = m.find(name);
   if (it == m.end()) throw InputError(e_.case_path + ": the material has no numeric parameter '" + name + "'");
   return it->second;
@@ -129,7 +148,7 @@ double Problem::case_value(const std::string& name) const {
 
 std::vector<std::string> Problem::overrides(const Values& v) const {
   std::vector<std::string> o = e_.overrides;
-  const std::string prefix = e_.tier == "point" ? "material." : "materials." + e_.material + ".";
+  const std::string prefix = material_prefix(e_);
   for (const auto& [k, x] : v) o.push_back(prefix + k + "=" + format_value(x));
   return o;
 }

@@ -368,3 +368,15 @@ TEST_CASE("detectability: no change, no excess and the tests' size; a strong eff
   // The same seed, the same answer.
   CHECK(detectability(p, pool, "dilatancy", 1.0, 2000).power == dil.power);
 }
+
+TEST_CASE("case_value reads the material as every model run sees it: the case, then the experiment's set") {
+  const Problem p0 = point_problem();
+  const double a = p0.case_value("cohesion_a");
+  Experiment e = p0.experiment();
+  e.overrides.push_back("material.cohesion_a=2.5e7");
+  e.overrides.push_back("segments.1.rate=2e6");  // not the material's: ignored here
+  const Problem p(e, p0.data());
+  CHECK(p.case_value("cohesion_a") == 2.5e7);
+  CHECK(p0.case_value("cohesion_a") == a);
+  CHECK(p.case_value("h_mu") == p0.case_value("h_mu"));
+}
