@@ -162,8 +162,16 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
   out.chi2 = out.w.squaredNorm();
   if (m > 0) {
     out.J = jacobian(p, free, out.values, fixed);
-    const Eigen::MatrixXd F = out.J.transpose() * out.J;
-    out.covariance = F.completeOrthogonalDecomposition().pseudoInverse();
+    // (J^T J)^-1 with J's columns equilibrated first: in natural units they differ by up to
+    // 1e17 (T_R in s against a cohesion in Pa), so J^T J's condition number reached 1e34 and the
+    // pseudo-inverse dropped the small parameter's direction (sigma 1e-33, correlation -1 with
+    // T_R: every two-effect fit with rate dependence was refused as compensation).
+    const Eigen::VectorXd norms = out.J.colwise().norm().transpose();
+    Eigen::VectorXd inv = Eigen::VectorXd::Zero(norms.size());
+    for (Eigen::Index k = 0; k < norms.size(); ++k) inv[k] = norms[k] > 0 ? 1.0 / norms[k] : 0.0;
+    const Eigen::MatrixXd Jn = out.J * inv.asDiagonal();
+    const Eigen::MatrixXd Fn = Jn.transpose() * Jn;
+    out.covariance = inv.asDiagonal() * Fn.completeOrthogonalDecomposition().pseudoInverse() * inv.asDiagonal();
     out.correlation = out.covariance;
     for (std::size_t k = 0; k < m; ++k) {
       const double s = std::sqrt(std::max(0.0, out.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));

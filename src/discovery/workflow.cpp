@@ -68,10 +68,14 @@ namespace {
 constexpr double kProbes[] = {0.2, 0.5, 0.8};
 
 /// P v = v - J J^+ v: v with the active parameters' sensitivities (the columns of J) taken out.
+/// The columns are normalised first (the same column space): in natural units their norms differ
+/// by up to 1e17, and the rank-revealing decomposition would drop the small ones.
 struct Projector {
-  const Eigen::MatrixXd& J;
+  Eigen::MatrixXd J;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
   explicit Projector(const Eigen::MatrixXd& j) : J(j) {
+    for (Eigen::Index k = 0; k < J.cols(); ++k)
+      if (const double n = J.col(k).norm(); n > 0) J.col(k) /= n;
     if (J.cols() > 0) cod.compute(J);
   }
   Eigen::VectorXd operator()(const Eigen::VectorXd& v) const {

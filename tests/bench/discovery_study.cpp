@@ -3,8 +3,9 @@
 // nothing else is added, the parameter recovered within max(3 sigma, 10%), the final chi2/dof
 // within 1 +- 3 sqrt(2/nu) and at least 80% of the excess misfit removed; and for data with
 // nothing hidden, how often nothing is added; for changes outside the registry, how often the
-// answer is "unexplained". Prints one row per effect (tools/discovery_study).
-//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]
+// answer is "unexplained"; for two effects hidden together, how often both and nothing else are
+// added. Prints one row per effect or pair (tools/discovery_study).
+//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null]
 // Seeds run in parallel (one model run per thread).
 #include <omp.h>
 
@@ -40,7 +41,7 @@ double truth_value(const std::string& effect, const std::string& tier) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|outside|null]\n");
+    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null]\n");
     return 2;
   }
   const std::string exp = argv[1];
@@ -80,6 +81,48 @@ int main(int argc, char** argv) {
     std::printf("| %s | %s = %g | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
                 param.c_str(), value, seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
+  }
+  if (only == "pairs" || (only.empty() && tier == "point")) {
+    // Two effects hidden together (issue 6: "both named, no third"), every pair of the
+    // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
+    std::vector<std::string> seen_names;
+    for (const auto* c : pool)
+      if (detectability(reference, pool, c->name, truth_value(c->name, tier), 1000).power >= 0.95)
+        seen_names.push_back(c->name);
+    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
+    for (std::size_t a = 0; a < seen_names.size(); ++a)
+      for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
+        const std::string& n1 = seen_names[a];
+        const std::string& n2 = seen_names[b];
+        int both = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
+        std::string other;
+#pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok)
+        for (int s = 1; s <= seeds; ++s) {
+          const Problem p0 = load_problem(exp);
+          Values truth = off;
+          truth[effect(n1).parameters.front().fit.name] = truth_value(n1, tier);
+          truth[effect(n2).parameters.front().fit.name] = truth_value(n2, tier);
+          const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(3000 + s)));
+          const Report r = discover(p);
+          const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
+                             std::count(r.added.begin(), r.added.end(), n2) == 1;
+          both += named;
+          const Recovery ok = recovery(r, truth);
+          param_ok += named && ok.parameters;
+          chi_ok += ok.chi2;
+          excess_ok += ok.excess;
+          if (!named) {
+            std::string got = r.outcome + ":";
+            for (const auto& x : r.added) got += " " + x;
+#pragma omp critical
+            if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
+          }
+        }
+        std::printf("| %s + %s | %d | %d | %d | %d | %d | %s |\n", n1.c_str(), n2.c_str(), seeds, both, param_ok, chi_ok,
+                    excess_ok, other.empty() ? "-" : other.c_str());
+        std::fflush(stdout);
+      }
   }
   if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == "point")) {
     // Changes the registry has no term for: the answer must be "unexplained".
