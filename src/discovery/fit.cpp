@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <nlopt.hpp>
 
@@ -52,12 +53,33 @@ Eigen::MatrixXd unit_jacobian(const Problem& p, const std::vector<FitParameter>&
   // (~1e-4 for a sharp effect), large against the model's round-off (point tier: the return
   // mapping's tolerance 1e-12, step 1e-6; SPH: thousands of explicit steps, step 1e-4).
   const double h = p.experiment().derivative_step;
+  // A model run that fails on one side (NumericalError: the law at an extreme of the ranges, met
+  // in the two-effect study) makes the difference one-sided from z; failing on both, it throws.
+  std::optional<Eigen::VectorXd> centre;
+  auto at = [&](const std::vector<double>& zz) -> std::optional<Eigen::VectorXd> {
+    try {
+      return p.whitened(with(fixed, free, zz));
+    } catch (const NumericalError&) {
+      return std::nullopt;
+    }
+  };
   for (std::size_t k = 0; k < free.size(); ++k) {
     auto up = z, dn = z;
     up[k] = std::min(1.0, z[k] + h);
     dn[k] = std::max(0.0, z[k] - h);
-    J.col(static_cast<Eigen::Index>(k)) =
-        (p.whitened(with(fixed, free, up)) - p.whitened(with(fixed, free, dn))) / (up[k] - dn[k]);
+    auto wu = at(up), wd = at(dn);
+    if (!wu || !wd) {
+      if (!centre) centre = p.whitened(with(fixed, free, z));
+      if (!wu && !wd) throw NumericalError("fit: the model fails on both sides of parameter " + free[k].name);
+      if (!wu) {
+        up = z;
+        wu = centre;
+      } else {
+        dn = z;
+        wd = centre;
+      }
+    }
+    J.col(static_cast<Eigen::Index>(k)) = (*wu - *wd) / (up[k] - dn[k]);
   }
   return J;
 }

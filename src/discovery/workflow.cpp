@@ -154,17 +154,17 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, dou
   }
   for (std::size_t k = 0; k < before.parameters.size(); ++k) {
     const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
-    if (std::abs(r) > 0.95) {
-      d.flags.push_back(e.name + ": correlation " + std::to_string(r) + " with " + free[k].name);
-      stands_in = true;
-    }
+    if (std::abs(r) > 0.95) d.flags.push_back(e.name + ": correlation " + std::to_string(r) + " with " + free[k].name);
     if (before.sigma[k] > 0 && std::abs(d.fit.values[k] - before.values[k]) > 3 * before.sigma[k])
       d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
                         std::to_string(std::abs(d.fit.values[k] - before.values[k]) / before.sigma[k]) + " sigma");
   }
-  // A new parameter at a bound or bound to an old one is compensation (the new term stands in
-  // for a misfit of the old ones), not evidence of the effect: not accepted. An old parameter
-  // that moves is reported but accepted: it was compensating for the missing term before.
+  // A new parameter at a bound is compensation (the new term stands in for a misfit of the old
+  // ones), not evidence of the effect: not accepted. A correlation above 0.95 with an old one and
+  // an old parameter that moves are reported but accepted: two effects hidden together can have
+  // collinear sensitivities at their joint fit (measured: T_R and E2 at the point, |r| = 0.97,
+  // chi2 72,300 -> 287 on 298 dof, both within 1% of the truth), and the old one was compensating
+  // for the missing term before. (Refusing on the correlation refused that pair in 20 of 20 seeds.)
   // And the term must remove at least half of the excess misfit (chi2 - dof) it was added for: a
   // term that only bends the model part of the way towards an effect outside the library (measured:
   // a hidden change of the cap's shape M drew rate dependence, 35% of the excess) is not that effect.
