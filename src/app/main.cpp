@@ -181,22 +181,34 @@ discovery::Values parse_values(const std::vector<std::string>& items) {
 int detectability(const discovery::Problem& prob, const std::vector<std::string>& cands, const discovery::Values& truth,
                   int draws) {
   const auto pool = discovery::candidate_pool(prob, cands);
-  std::vector<std::pair<std::string, double>> rows;  // effect, value
+  std::vector<std::pair<std::string, discovery::Values>> rows;  // effect, its switched parameters' values
   for (const auto& [param, value] : truth) {
     const auto e = std::find_if(pool.begin(), pool.end(), [&](const discovery::Effect* x) {
-      return x->parameters.front().fit.name == param;
+      return std::any_of(x->parameters.begin(), x->parameters.end(),
+                         [&](const discovery::EffectParameter& q) { return q.switched() && q.fit.name == param; });
     });
-    if (e == pool.end()) throw InputError("--truth " + param + ": not the first parameter of a candidate of this analysis");
-    rows.emplace_back((*e)->name, value);
+    if (e == pool.end()) throw InputError("--truth " + param + ": not a switched parameter of a candidate of this analysis");
+    rows.push_back({(*e)->name, {{param, value}}});
   }
   if (truth.empty())
     for (const auto* e : pool)
-      for (const double z : {0.2, 0.5, 0.8, 1.0}) rows.emplace_back(e->name, discovery::from_unit(e->parameters.front().fit, z));
+      for (const double z : {0.2, 0.5, 0.8, 1.0}) {
+        discovery::Values at;
+        for (const auto& q : e->parameters)
+          if (q.switched()) at[q.fit.name] = discovery::from_unit(q.fit, z);
+        rows.emplace_back(e->name, at);
+      }
   std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);
-  std::printf("| effect | parameter = value | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
-  for (const auto& [name, value] : rows) {
-    const auto d = discovery::detectability(prob, pool, name, value, draws);
-    std::printf("| %s | %s = %g | %.1f | %.3f |\n", name.c_str(), d.parameter.c_str(), value, d.lambda, d.power);
+  std::printf("| effect | parameters | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
+  for (const auto& [name, at] : rows) {
+    const auto d = discovery::detectability(prob, pool, name, at, draws);
+    std::string values;
+    for (const auto& [k, x] : at) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s%s = %g", values.empty() ? "" : ", ", k.c_str(), x);
+      values += buf;
+    }
+    std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), values.c_str(), d.lambda, d.power);
     std::fflush(stdout);
   }
   return 0;

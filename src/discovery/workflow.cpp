@@ -83,6 +83,19 @@ struct Projector {
   }
 };
 
+/// The effect's parameters at the probe z: every switched one at z of its range, companions at
+/// their values in `current` (else the case's).
+Values at_probe(const Problem& p, const Effect& e, const Values& current, double z) {
+  Values v;
+  for (const auto& q : e.parameters) {
+    const auto it = current.find(q.fit.name);
+    v[q.fit.name] = q.switched() ? from_unit(q.fit, z) : (it != current.end() ? it->second : p.case_value(q.fit.name));
+  }
+  return v;
+}
+
+/// The score of an effect: its switched parameters moved together from off to a probe (a secant
+/// in the direction of the term), the change projected off the active parameters' sensitivities.
 Score score(const Problem& p, const Fitted& f, const Effect& e) {
   Score s;
   s.effect = e.name;
@@ -91,7 +104,8 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   double best_chi2 = std::numeric_limits<double>::infinity();
   for (const double z : kProbes) {
     Values v = f.all;
-    v[par.fit.name] = from_unit(par.fit, z);
+    const Values probe = at_probe(p, e, f.all, z);
+    for (const auto& [k, x] : probe) v[k] = x;
     Eigen::VectorXd d, w;
     try {
       w = p.whitened(v);
@@ -105,6 +119,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
     if (w.squaredNorm() < best_chi2) {
       best_chi2 = w.squaredNorm();
       s.start = v[par.fit.name];
+      s.refit_start = probe;
     }
     const Eigen::VectorXd Pd = project(d);
     const double dd = Pd.squaredNorm(), dw = Pd.dot(f.w);
@@ -118,6 +133,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   if (s.direction.size() == 0) {  // every probe failed: no score
     s.direction = Eigen::VectorXd::Zero(f.w.size());
     s.probe = s.start = par.off;
+    s.refit_start = at_probe(p, e, f.all, 0.5);
   }
   s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
   const double excess = f.chi2 - static_cast<double>(f.w.size() - f.parameters.size());
@@ -125,36 +141,53 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   return s;
 }
 
-Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, double probe, int starts,
+/// The likelihood-ratio test's p with `switched` parameters whose null (off) is on the boundary of
+/// their ranges and `companions` free both ways: the statistic is the mixture
+/// sum_j C(s, j) 2^-s chi^2_(j + c) (Self & Liang 1987); one switched parameter: 1/2 chi^2_1.
+double lrt_p_value(double lrt, int switched, int companions) {
+  double p = 0.0, binom = 1.0;
+  for (int j = 0; j <= switched; ++j) {
+    const int df = j + companions;
+    p += binom / std::ldexp(1.0, switched) * (df == 0 ? (lrt > 0 ? 0.0 : 1.0) : chi2_sf(lrt, df));
+    binom = binom * (switched - j) / (j + 1);
+  }
+  return p;
+}
+
+Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, const Values& start_at, int starts,
                     double significance) {
   Decision d;
   d.effect = e.name;
   auto free = before.parameters;
   auto start = before.values;
   Values fixed = before.all;
+  int switched = 0;
   for (const auto& q : e.parameters) {
     free.push_back(q.fit);
-    start.push_back(probe);
+    start.push_back(start_at.at(q.fit.name));
     fixed.erase(q.fit.name);
+    switched += q.switched();
   }
   for (const auto& q : before.parameters) fixed.erase(q.name);
   d.fit = fit(p, free, start, fixed, starts);
   d.lrt = std::max(0.0, before.chi2 - d.fit.chi2);
-  // The effect's null (its off value) is on the boundary of its range: the statistic is
-  // distributed as 1/2 chi^2_0 + 1/2 chi^2_1 (Self & Liang 1987).
-  d.lrt_p = 0.5 * chi2_sf(d.lrt, 1.0);
+  d.lrt_p = lrt_p_value(d.lrt, switched, static_cast<int>(e.parameters.size()) - switched);
   d.delta_bic = d.lrt - static_cast<double>(e.parameters.size()) * std::log(static_cast<double>(p.points()));
-  // Compensation: the new parameter at a bound; a correlation above 0.95 with an old one; an old
-  // one moved by more than 3 of its sigma.
-  const std::size_t k_new = free.size() - 1;
+  // Compensation: a new switched parameter at a bound; a correlation above 0.95 with an old one;
+  // an old one moved by more than 3 of its sigma.
+  const std::size_t k0 = before.parameters.size();
   bool stands_in = false;  // the new term only stands in for the old ones
-  if (d.fit.at_bound[k_new]) {
+  for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
+    if (!d.fit.at_bound[k_new]) continue;
     d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
-    stands_in = true;
+    stands_in = stands_in || e.parameters[k_new - k0].switched();
   }
-  for (std::size_t k = 0; k < before.parameters.size(); ++k) {
-    const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
-    if (std::abs(r) > 0.95) d.flags.push_back(e.name + ": correlation " + std::to_string(r) + " with " + free[k].name);
+  for (std::size_t k = 0; k < k0; ++k) {
+    for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
+      const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
+      if (std::abs(r) > 0.95)
+        d.flags.push_back(e.name + ": " + free[k_new].name + " correlation " + std::to_string(r) + " with " + free[k].name);
+    }
     if (before.sigma[k] > 0 && std::abs(d.fit.values[k] - before.values[k]) > 3 * before.sigma[k])
       d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
                         std::to_string(std::abs(d.fit.values[k] - before.values[k]) / before.sigma[k]) + " sigma");
@@ -188,8 +221,6 @@ std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::str
     const Effect& e = effect(c);
     if (e.law != p.law())
       throw InputError(ex.path + ": candidate '" + c + "' belongs to the law " + e.law + ", the case's is " + p.law());
-    if (e.parameters.size() != 1)
-      throw InputError("candidate '" + c + "': only one-parameter effects are scored");
     pool.push_back(&e);
   }
   return pool;
@@ -198,18 +229,18 @@ std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::str
 Values off_values(const std::vector<const Effect*>& pool) {
   Values off;
   for (const auto* e : pool)
-    for (const auto& q : e->parameters) off[q.fit.name] = q.off;
+    for (const auto& q : e->parameters)
+      if (q.switched()) off[q.fit.name] = q.off;
   return off;
 }
 
 Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& name,
-                            double value, int draws, unsigned long seed) {
+                            const Values& at, int draws, unsigned long seed) {
   const Experiment& ex = p.experiment();
-  const Effect& eff = effect(name);
-  Detectability d{name, eff.parameters.front().fit.name, value};
+  Detectability d{name, at};
   const Values off = off_values(pool);
   Values on = off;
-  on[d.parameter] = value;
+  for (const auto& [k, x] : at) on[k] = x;
   std::vector<double> start;
   for (const auto& b : ex.baseline) start.push_back(p.case_value(b.name));
   const Fitted base = fit(p, ex.baseline, start, off, ex.starts);
@@ -290,7 +321,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     // The best and every rival whose score is within a factor 2 of it: refit each.
     for (std::size_t k = 0; k < ns; ++k)
       if (k == 0 || (step.scores[k].p_value < ex.significance && step.scores[k].lm > 0.5 * step.scores[0].lm))
-        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].start, ex.starts,
+        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].refit_start, ex.starts,
                                         ex.significance));
     std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) { return a.fit.chi2 < b.fit.chi2; });
     const Decision& best = step.tried.front();

@@ -25,16 +25,27 @@ namespace {
 /// a T_R whose overstress shows at the experiment's strain rates; cohesion: 30 MPa at the point,
 /// 50 MPa in the plate impact, where the text's c(1) = 10 MPa is flagged in only 24% of noise
 /// draws (`gransph detectability`) and 50 MPa in all).
-double truth_value(const std::string& effect, const std::string& tier) {
-  if (effect == "rate_dependence") return tier == "sph" ? 3e-10 : 1e-10;
-  if (effect == "friction_evolution") return 300.0;
-  if (effect == "dilatancy") return 1.0;
-  if (effect == "cohesion") return tier == "sph" ? 50e6 : 30e6;
-  if (effect == "density_elasticity") return 3.6619;
-  if (effect == "cap_hardening") return 5.0;
-  if (effect == "thermal_softening") return 2.8e-3;
-  if (effect == "rate_sensitivity") return 1.15e-4;
-  return 0.0;
+/// The effect's switched parameters (companions keep the case's values: b = 0.071, B = 500 MPa).
+Values truth_values(const std::string& effect, const std::string& tier) {
+  if (effect == "rate_dependence") return {{"relaxation_time", tier == "sph" ? 3e-10 : 1e-10}};
+  if (effect == "friction_evolution") return {{"h_mu", 300.0}};
+  if (effect == "dilatancy") return {{"h_beta", 1.0}};
+  if (effect == "cohesion") return {{"cohesion_a", tier == "sph" ? 50e6 : 30e6}};
+  if (effect == "density_elasticity") return {{"e2", 3.6619}, {"nu2", 0.18149}};  // Table 3
+  if (effect == "cap_hardening") return {{"cap_n", 5.0}};
+  if (effect == "thermal_softening") return {{"c3", 2.8e-3}};
+  if (effect == "rate_sensitivity") return {{"c4", 1.15e-4}};
+  return {};
+}
+
+std::string format(const Values& v) {
+  std::string out;
+  for (const auto& [k, x] : v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%s = %g", out.empty() ? "" : ", ", k.c_str(), x);
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace
@@ -56,7 +67,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
-    const double value = truth_value(name, tier);
+    const Values value = truth_values(name, tier);
     if (!only.empty() && only != name) continue;
     const std::string param = effect(name).parameters.front().fit.name;
     // What the experiment can see of it before any seed (gransph detectability).
@@ -67,7 +78,7 @@ int main(int argc, char** argv) {
     for (int s = 1; s <= seeds; ++s) {
       const Problem p0 = load_problem(exp);
       Values truth = off;
-      truth[param] = value;
+      for (const auto& [k, x] : value) truth[k] = x;
       const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(s)));
       const Report r = discover(p);
       wall += r.wall_time;
@@ -78,8 +89,8 @@ int main(int argc, char** argv) {
       chi_ok += ok.chi2;
       excess_ok += ok.excess;
     }
-    std::printf("| %s | %s = %g | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
-                param.c_str(), value, seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
+    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
+                format(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
   }
   if (only == "pairs" || (only.empty() && tier == "point")) {
@@ -87,7 +98,7 @@ int main(int argc, char** argv) {
     // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
     std::vector<std::string> seen_names;
     for (const auto* c : pool)
-      if (detectability(reference, pool, c->name, truth_value(c->name, tier), 1000).power >= 0.95)
+      if (detectability(reference, pool, c->name, truth_values(c->name, tier), 1000).power >= 0.95)
         seen_names.push_back(c->name);
     std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
@@ -101,8 +112,8 @@ int main(int argc, char** argv) {
         for (int s = 1; s <= seeds; ++s) {
           const Problem p0 = load_problem(exp);
           Values truth = off;
-          truth[effect(n1).parameters.front().fit.name] = truth_value(n1, tier);
-          truth[effect(n2).parameters.front().fit.name] = truth_value(n2, tier);
+          for (const auto& n : {n1, n2})
+            for (const auto& [k, x] : truth_values(n, tier)) truth[k] = x;
           const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(3000 + s)));
           const Report r = discover(p);
           const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&

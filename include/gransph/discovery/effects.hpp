@@ -1,7 +1,11 @@
 #pragma once
 // The registry of candidate effects (issue 6): switchable terms of the laws, each with its
-// physical meaning, its parameters (bounds, scale) and the off value at which the law is, bit for
-// bit, the law without the term (unit test "effects are bitwise neutral when off").
+// physical meaning, its parameters (bounds, scale) and the off values at which the law is, bit for
+// bit, the law without the term (unit test "effects are bitwise neutral when off"). A term can
+// have several parameters: switched ones (an off value each; the term is off when all are) and
+// companions (the term's form, not switched: held at the case's value while the term is off and
+// fitted with it when it is added; e.g. the cap's B with the eta^n factor).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -11,8 +15,9 @@ namespace gransph::discovery {
 
 struct EffectParameter {
   FitParameter fit;  ///< name (the law's parameter), bounds and scale
-  double off = 0.0;  ///< the value that removes the term
+  double off = 0.0;  ///< the value that removes the term; NaN: a companion
   std::string unit;
+  bool switched() const { return !std::isnan(off); }
 };
 
 struct Effect {

@@ -37,8 +37,9 @@ struct Score {
   std::string effect;
   double lm = 0.0;          ///< (d' P w)^2 / (d' P d), one-sided (0 if the effect moves away from the data)
   double p_value = 1.0;     ///< chi^2_1 tail, Bonferroni over the probes
-  double probe = 0.0;       ///< the parameter value whose sensitivity gave lm
-  double start = 0.0;       ///< the probe with the lowest chi2: where the refit starts
+  double probe = 0.0;       ///< the (first) parameter's value whose sensitivity gave lm
+  double start = 0.0;       ///< the probe with the lowest chi2: where the refit starts (first parameter)
+  Values refit_start;       ///< every parameter of the effect there (companions at their current values)
   double explained = 0.0;   ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
   Eigen::VectorXd direction;  ///< P d normalised (for collinearity)
 };
@@ -82,8 +83,8 @@ struct Report {
 /// The candidates of an analysis: `candidates`, else the experiment's, else every effect of the
 /// case's law; each checked to belong to that law.
 std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::string> candidates = {});
-/// Their parameters at the off values: the model an analysis starts from (and synthetic data's
-/// baseline before an effect is hidden in it).
+/// Their switched parameters at the off values: the model an analysis starts from (and synthetic
+/// data's baseline before an effect is hidden in it); companions keep the case's values.
 Values off_values(const std::vector<const Effect*>& pool);
 
 /// The loop (README): fit the baseline, detect, score the candidates, add the best if the
@@ -107,13 +108,14 @@ Recovery recovery(const Report& r, const Values& truth);
 /// minus the model with every candidate off), taken off the baseline fit's sensitivities, plus
 /// `draws` standard normal vectors, each through detect(). Two model runs, no fit of the effect.
 struct Detectability {
-  std::string effect, parameter;
-  double value = 0.0;
+  std::string effect;
+  Values at;
   double lambda = 0.0;  ///< |P delta|^2: the expected chi2 excess (noncentrality) it adds
   double power = 0.0;   ///< share of the draws detect() flags
 };
+/// `at`: the effect's switched parameters' values (a missing one stays off).
 Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect,
-                            double value, int draws = 1000, unsigned long seed = 1);
+                            const Values& at, int draws = 1000, unsigned long seed = 1);
 
 /// bands-style outputs in `dir`: report.json, report.md, overlay.csv (data, initial and final model).
 void write_report(const Problem& p, const Report& r, const std::string& dir);
