@@ -11,38 +11,30 @@ namespace gransph::discovery {
 //   h_mu = 0: h(mu) = 0 in eq. 10, mu stays mu(0);  h_beta = 0: beta = 0 in eq. 14, M1 = P;
 //   cohesion_a = 0: c(eta) = 0 in eq. 8;  e2 = nu2 = 0: E = E(1), nu = nu(1) for every eta in eq. 3;
 //   cap_n = 0: the eta^n factor of p_c in eq. 23 is 1;
-// Companions (fitted with their term, never switched): b of mu_s(eta) (eq. 11) with friction
-// evolution, B of p_c(eta) (eq. 23) with cap hardening.
 //   copper c3 = 0: exp(-c3 T) = 1 (no thermal softening); c4 = 0: no rate term (Table 5).
+// Companions (fitted with their term, never switched): b of mu_s(eta) (eq. 11) with friction
+// evolution.
 namespace {
 
-Effect one(const char* name, const char* law, const char* meaning, const char* parameter, double lower, double upper,
-           Scale scale, const char* unit) {
-  Effect e;
-  e.name = name;
-  e.law = law;
-  e.meaning = meaning;
+/// A parameter of a term: switched (removed by a zero: every term of the registry is) or a
+/// companion (off = NaN).
+EffectParameter parameter(const char* name, double lower, double upper, Scale scale, const char* unit, bool switched) {
   EffectParameter p;
-  p.fit.name = parameter;
-  p.fit.lower = lower;
-  p.fit.upper = upper;
-  p.fit.scale = scale;
-  p.off = 0.0;  // every term of the registry is removed by a zero (above)
-  p.unit = unit;
-  e.parameters.push_back(p);
-  return e;
+  p.fit = FitParameter{std::string(name), lower, upper, scale};
+  p.off = switched ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+  p.unit = std::string(unit);
+  return p;
 }
 
-/// Another parameter of the term: switched (off = 0) or a companion (off = NaN).
-Effect and_(Effect e, const char* parameter, double lower, double upper, Scale scale, const char* unit, bool switched) {
-  EffectParameter p;
-  p.fit.name = parameter;
-  p.fit.lower = lower;
-  p.fit.upper = upper;
-  p.fit.scale = scale;
-  p.off = switched ? 0.0 : std::numeric_limits<double>::quiet_NaN();
-  p.unit = unit;
-  e.parameters.push_back(p);
+Effect one(const char* name, const char* law, const char* meaning, const char* param, double lower, double upper,
+           Scale scale, const char* unit) {
+  return Effect{std::string(name), std::string(law), std::string(meaning),
+                {parameter(param, lower, upper, scale, unit, true)}};
+}
+
+/// Another parameter of the term.
+Effect and_(Effect e, const char* param, double lower, double upper, Scale scale, const char* unit, bool switched) {
+  e.parameters.push_back(parameter(param, lower, upper, scale, unit, switched));
   return e;
 }
 
@@ -66,10 +58,12 @@ const std::vector<Effect>& effects() {
                "the Young's modulus and Poisson's ratio vary with the relative density (eq. 3)", "e2", 0.0, 8.0,
                Scale::linear, "1"),
            "nu2", 0.0, 0.8, Scale::linear, "1", true),
-      and_(one("cap_hardening", "anand_gu",
-               "the consolidation pressure p_c(eta) rises faster with density through the factor eta^n (eq. 23)",
-               "cap_n", 0.0, 10.0, Scale::linear, "1"),
-           "cap_b", 1e8, 2e9, Scale::log, "Pa", false),
+      // B is not its companion: over the compaction's density range B absorbs the eta^n factor
+      // (measured 2026-12-16, T_R hidden with n = 5: the (n, B) refit went to n = 0, B = 147 MPa,
+      // chi2 1.5e6 against 2.05e6 at the truth, and the pair was lost in 20 of 20 seeds).
+      one("cap_hardening", "anand_gu",
+          "the consolidation pressure p_c(eta) rises faster with density through the factor eta^n (eq. 23)", "cap_n",
+          0.0, 10.0, Scale::linear, "1"),
       one("thermal_softening", "zerilli_armstrong",
           "the flow stress of copper falls with the temperature of adiabatic heating (Table 5, C3)", "c3", 0.0, 0.01,
           Scale::linear, "1/K"),

@@ -175,13 +175,20 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
   d.delta_bic = d.lrt - static_cast<double>(e.parameters.size()) * std::log(static_cast<double>(p.points()));
   // Compensation: a new switched parameter at a bound; a correlation above 0.95 with an old one;
   // an old one moved by more than 3 of its sigma.
+  // A term stands in when a switched parameter sits at the top of its range, or every switched
+  // one at the bottom (the term fitted itself off); one of two switched parameters at its off
+  // value (nu2 = 0 beside a fitted E2) only says that part is not needed.
   const std::size_t k0 = before.parameters.size();
-  bool stands_in = false;  // the new term only stands in for the old ones
+  bool any_top = false, all_bottom = true;
   for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
+    const bool sw = e.parameters[k_new - k0].switched();
+    const double z = to_unit(free[k_new], d.fit.values[k_new]);
+    if (sw) all_bottom = all_bottom && z < 1e-3;
     if (!d.fit.at_bound[k_new]) continue;
     d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
-    stands_in = stands_in || e.parameters[k_new - k0].switched();
+    any_top = any_top || (sw && z > 1.0 - 1e-3);
   }
+  bool stands_in = any_top || all_bottom;  // the new term only stands in for the old ones
   for (std::size_t k = 0; k < k0; ++k) {
     for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
       const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
@@ -323,7 +330,11 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       if (k == 0 || (step.scores[k].p_value < ex.significance && step.scores[k].lm > 0.5 * step.scores[0].lm))
         step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].refit_start, ex.starts,
                                         ex.significance));
-    std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) { return a.fit.chi2 < b.fit.chi2; });
+    // Accepted tries first (a refused one, e.g. a term fitted to its bound, must not hide an
+    // accepted rival: measured with friction evolution and E2 hidden together), each by chi2.
+    std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) {
+      return a.accepted != b.accepted ? a.accepted : a.fit.chi2 < b.fit.chi2;
+    });
     const Decision& best = step.tried.front();
     if (!best.accepted) {
       finish("unexplained", "the best candidate (" + best.effect +
