@@ -181,21 +181,20 @@ discovery::Values parse_values(const std::vector<std::string>& items) {
 int detectability(const discovery::Problem& prob, const std::vector<std::string>& cands, const discovery::Values& truth,
                   int draws) {
   const auto pool = discovery::candidate_pool(prob, cands);
-  std::vector<std::pair<std::string, discovery::Values>> rows;  // effect, its switched parameters' values
+  std::vector<std::pair<std::string, discovery::Values>> rows;  // effect, its parameters' values
   for (const auto& [param, value] : truth) {
     const auto e = std::find_if(pool.begin(), pool.end(), [&](const discovery::Effect* x) {
       return std::any_of(x->parameters.begin(), x->parameters.end(),
-                         [&](const discovery::EffectParameter& q) { return q.switched() && q.fit.name == param; });
+                         [&](const discovery::EffectParameter& q) { return q.fit.name == param; });
     });
-    if (e == pool.end()) throw InputError("--truth " + param + ": not a switched parameter of a candidate of this analysis");
+    if (e == pool.end()) throw InputError("--truth " + param + ": not a parameter of a candidate of this analysis");
     rows.push_back({(*e)->name, {{param, value}}});
   }
   if (truth.empty())
     for (const auto* e : pool)
       for (const double z : {0.2, 0.5, 0.8, 1.0}) {
         discovery::Values at;
-        for (const auto& q : e->parameters)
-          if (q.switched()) at[q.fit.name] = discovery::from_unit(q.fit, z);
+        for (const auto& q : e->parameters) at[q.fit.name] = discovery::from_unit(q.fit, z);
         rows.emplace_back(e->name, at);
       }
   std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);

@@ -83,19 +83,15 @@ struct Projector {
   }
 };
 
-/// The effect's parameters at the probe z: every switched one at z of its range, companions at
-/// their values in `current` (else the case's).
-Values at_probe(const Problem& p, const Effect& e, const Values& current, double z) {
+/// The effect's parameters at the probe z: each at z of its range.
+Values at_probe(const Effect& e, double z) {
   Values v;
-  for (const auto& q : e.parameters) {
-    const auto it = current.find(q.fit.name);
-    v[q.fit.name] = q.switched() ? from_unit(q.fit, z) : (it != current.end() ? it->second : p.case_value(q.fit.name));
-  }
+  for (const auto& q : e.parameters) v[q.fit.name] = from_unit(q.fit, z);
   return v;
 }
 
-/// The score of an effect: its switched parameters moved together from off to a probe (a secant
-/// in the direction of the term), the change projected off the active parameters' sensitivities.
+/// The score of an effect: its parameters moved together from off to a probe (a secant in the
+/// direction of the term), the change projected off the active parameters' sensitivities.
 Score score(const Problem& p, const Fitted& f, const Effect& e) {
   Score s;
   s.effect = e.name;
@@ -104,7 +100,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   double best_chi2 = std::numeric_limits<double>::infinity();
   for (const double z : kProbes) {
     Values v = f.all;
-    const Values probe = at_probe(p, e, f.all, z);
+    const Values probe = at_probe(e, z);
     for (const auto& [k, x] : probe) v[k] = x;
     Eigen::VectorXd d, w;
     try {
@@ -133,7 +129,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   if (s.direction.size() == 0) {  // every probe failed: no score
     s.direction = Eigen::VectorXd::Zero(f.w.size());
     s.probe = s.start = par.off;
-    s.refit_start = at_probe(p, e, f.all, 0.5);
+    s.refit_start = at_probe(e, 0.5);
   }
   s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
   const double excess = f.chi2 - static_cast<double>(f.w.size() - f.parameters.size());
@@ -141,15 +137,14 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   return s;
 }
 
-/// The likelihood-ratio test's p with `switched` parameters whose null (off) is on the boundary of
-/// their ranges and `companions` free both ways: the statistic is the mixture
-/// sum_j C(s, j) 2^-s chi^2_(j + c) (Self & Liang 1987); one switched parameter: 1/2 chi^2_1.
-double lrt_p_value(double lrt, int switched, int companions) {
+/// The likelihood-ratio test's p for a term of k parameters whose null (off) is on the boundary
+/// of their ranges: the statistic is the mixture sum_j C(k, j) 2^-k chi^2_j (Self & Liang 1987;
+/// chi^2_0 the point mass at 0); one parameter: 1/2 chi^2_1.
+double lrt_p_value(double lrt, int k) {
   double p = 0.0, binom = 1.0;
-  for (int j = 0; j <= switched; ++j) {
-    const int df = j + companions;
-    p += binom / std::ldexp(1.0, switched) * (df == 0 ? (lrt > 0 ? 0.0 : 1.0) : chi2_sf(lrt, df));
-    binom = binom * (switched - j) / (j + 1);
+  for (int j = 0; j <= k; ++j) {
+    p += binom / std::ldexp(1.0, k) * (j == 0 ? (lrt > 0 ? 0.0 : 1.0) : chi2_sf(lrt, j));
+    binom = binom * (k - j) / (j + 1);
   }
   return p;
 }
@@ -161,34 +156,28 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
   auto free = before.parameters;
   auto start = before.values;
   Values fixed = before.all;
-  int switched = 0;
   for (const auto& q : e.parameters) {
     free.push_back(q.fit);
     start.push_back(start_at.at(q.fit.name));
     fixed.erase(q.fit.name);
-    switched += q.switched();
   }
   for (const auto& q : before.parameters) fixed.erase(q.name);
   d.fit = fit(p, free, start, fixed, starts);
   d.lrt = std::max(0.0, before.chi2 - d.fit.chi2);
-  d.lrt_p = lrt_p_value(d.lrt, switched, static_cast<int>(e.parameters.size()) - switched);
+  d.lrt_p = lrt_p_value(d.lrt, static_cast<int>(e.parameters.size()));
   d.delta_bic = d.lrt - static_cast<double>(e.parameters.size()) * std::log(static_cast<double>(p.points()));
-  // Compensation: a new switched parameter at a bound; a correlation above 0.95 with an old one;
-  // an old one moved by more than 3 of its sigma.
-  // A term stands in when a switched parameter sits at the top of its range, or every switched
-  // one at the bottom (the term fitted itself off); one of two switched parameters at its off
-  // value (nu2 = 0 beside a fitted E2) only says that part is not needed.
+  // Compensation: a new parameter at a bound; a correlation above 0.95 with an old one; an old
+  // one moved by more than 3 of its sigma. The term stands in when its primary (first) parameter
+  // sits at a bound, or all of them at their off values (it fitted itself off); another
+  // parameter at a bound (nu2 at either end beside a fitted E2: measured, the pair is weakly
+  // identified, sigma 1.7 on a range of 0.8) is reported only.
   const std::size_t k0 = before.parameters.size();
-  bool any_top = false, all_bottom = true;
+  bool all_off = true;
   for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
-    const bool sw = e.parameters[k_new - k0].switched();
-    const double z = to_unit(free[k_new], d.fit.values[k_new]);
-    if (sw) all_bottom = all_bottom && z < 1e-3;
-    if (!d.fit.at_bound[k_new]) continue;
-    d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
-    any_top = any_top || (sw && z > 1.0 - 1e-3);
+    all_off = all_off && to_unit(free[k_new], d.fit.values[k_new]) < 1e-3;
+    if (d.fit.at_bound[k_new]) d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
   }
-  bool stands_in = any_top || all_bottom;  // the new term only stands in for the old ones
+  const bool stands_in = d.fit.at_bound[k0] || all_off;  // the new term only stands in for the old ones
   for (std::size_t k = 0; k < k0; ++k) {
     for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
       const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
@@ -236,8 +225,7 @@ std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::str
 Values off_values(const std::vector<const Effect*>& pool) {
   Values off;
   for (const auto* e : pool)
-    for (const auto& q : e->parameters)
-      if (q.switched()) off[q.fit.name] = q.off;
+    for (const auto& q : e->parameters) off[q.fit.name] = q.off;
   return off;
 }
 

@@ -25,7 +25,7 @@ namespace {
 /// a T_R whose overstress shows at the experiment's strain rates; cohesion: 30 MPa at the point,
 /// 50 MPa in the plate impact, where the text's c(1) = 10 MPa is flagged in only 24% of noise
 /// draws (`gransph detectability`) and 50 MPa in all).
-/// The effect's switched parameters (companions keep the case's values: b = 0.071, B = 500 MPa).
+/// The effect's parameters at their hidden values.
 Values truth_values(const std::string& effect, const std::string& tier) {
   if (effect == "rate_dependence") return {{"relaxation_time", tier == "sph" ? 3e-10 : 1e-10}};
   if (effect == "friction_evolution") return {{"h_mu", 300.0}};

@@ -37,8 +37,7 @@ Values all_off() {
   Values v;
   for (const auto& e : effects())
     if (e.law == "anand_gu")
-      for (const auto& q : e.parameters)
-        if (q.switched()) v[q.fit.name] = q.off;
+      for (const auto& q : e.parameters) v[q.fit.name] = q.off;
   return v;
 }
 
@@ -136,9 +135,7 @@ TEST_CASE("effects are bitwise neutral when off") {
   // law's valid range and outside or at the edge of the searched range.
   for (const auto& e : effects()) {
     CAPTURE(e.name);
-    CHECK(e.parameters.front().switched());  // the first parameter switches the term
-    for (const auto& q : e.parameters)
-      if (q.switched()) CHECK((q.off <= q.fit.lower));
+    for (const auto& q : e.parameters) CHECK((q.off <= q.fit.lower));
   }
   Params p;
   std::mt19937 rng(3);
@@ -272,10 +269,10 @@ TEST_CASE("nothing hidden: nothing added; the same seed gives the same report") 
 }
 
 TEST_CASE("an effect outside the library is reported as unexplained") {
-  // s* = 300 MPa instead of 500 MPa (eq. 4): no candidate is that. The analysis may add terms
-  // that bend the model towards it (friction evolution with its companion b, which sets
-  // mu_s(eta), takes 80% of the excess, measured 2026-12-16), but it must end "unexplained" with
-  // a misfit that is still not noise: never "consistent".
+  // s* = 300 MPa instead of 500 MPa (eq. 4): no candidate is that. A term may bend the model
+  // part of the way (friction evolution takes 72% of the excess in this seed, measured
+  // 2026-12-16, once a refused lower-chi2 try no longer hides it), but the analysis must end
+  // "unexplained" with a misfit that is still not noise: never "consistent".
   const Report r = hidden({{"s_star", 300e6}}, 4);
   CHECK(r.outcome == "unexplained");
   CHECK(!r.final_detection.consistent);

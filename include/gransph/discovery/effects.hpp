@@ -2,10 +2,8 @@
 // The registry of candidate effects (issue 6): switchable terms of the laws, each with its
 // physical meaning, its parameters (bounds, scale) and the off values at which the law is, bit for
 // bit, the law without the term (unit test "effects are bitwise neutral when off"). A term can
-// have several parameters: switched ones (an off value each; the term is off when all are) and
-// companions (the term's form, not switched: held at the case's value while the term is off and
-// fitted with it when it is added; e.g. the cap's B with the eta^n factor).
-#include <cmath>
+// have several parameters, each with its off value; the term is off when all are, and the first
+// is its primary one (the term's strength).
 #include <string>
 #include <vector>
 
@@ -15,9 +13,8 @@ namespace gransph::discovery {
 
 struct EffectParameter {
   FitParameter fit;  ///< name (the law's parameter), bounds and scale
-  double off = 0.0;  ///< the value that removes the term; NaN: a companion
+  double off = 0.0;  ///< the value that removes the term (with the term's other parameters off)
   std::string unit;
-  bool switched() const { return !std::isnan(off); }
 };
 
 struct Effect {

@@ -39,7 +39,7 @@ struct Score {
   double p_value = 1.0;     ///< chi^2_1 tail, Bonferroni over the probes
   double probe = 0.0;       ///< the (first) parameter's value whose sensitivity gave lm
   double start = 0.0;       ///< the probe with the lowest chi2: where the refit starts (first parameter)
-  Values refit_start;       ///< every parameter of the effect there (companions at their current values)
+  Values refit_start;       ///< every parameter of the effect there
   double explained = 0.0;   ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
   Eigen::VectorXd direction;  ///< P d normalised (for collinearity)
 };
@@ -83,8 +83,8 @@ struct Report {
 /// The candidates of an analysis: `candidates`, else the experiment's, else every effect of the
 /// case's law; each checked to belong to that law.
 std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::string> candidates = {});
-/// Their switched parameters at the off values: the model an analysis starts from (and synthetic
-/// data's baseline before an effect is hidden in it); companions keep the case's values.
+/// Their parameters at the off values: the model an analysis starts from (and synthetic data's
+/// baseline before an effect is hidden in it).
 Values off_values(const std::vector<const Effect*>& pool);
 
 /// The loop (README): fit the baseline, detect, score the candidates, add the best if the
@@ -113,7 +113,7 @@ struct Detectability {
   double lambda = 0.0;  ///< |P delta|^2: the expected chi2 excess (noncentrality) it adds
   double power = 0.0;   ///< share of the draws detect() flags
 };
-/// `at`: the effect's switched parameters' values (a missing one stays off).
+/// `at`: the effect's parameters' values (a missing one stays off).
 Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect,
                             const Values& at, int draws = 1000, unsigned long seed = 1);
 
