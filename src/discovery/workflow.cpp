@@ -114,7 +114,6 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
     // ridge from the minimum.
     if (w.squaredNorm() < best_chi2) {
       best_chi2 = w.squaredNorm();
-      s.start = v[par.fit.name];
       s.refit_start = probe;
     }
     const Eigen::VectorXd Pd = project(d);
@@ -128,7 +127,7 @@ Score score(const Problem& p, const Fitted& f, const Effect& e) {
   }
   if (s.direction.size() == 0) {  // every probe failed: no score
     s.direction = Eigen::VectorXd::Zero(f.w.size());
-    s.probe = s.start = par.off;
+    s.probe = par.off;
     s.refit_start = at_probe(e, 0.5);
   }
   s.p_value = std::min(1.0, std::size(kProbes) * chi2_sf(s.lm, 1.0));
@@ -188,9 +187,9 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
       d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
                         std::to_string(std::abs(d.fit.values[k] - before.values[k]) / before.sigma[k]) + " sigma");
   }
-  // A new parameter at a bound is compensation (the new term stands in for a misfit of the old
-  // ones), not evidence of the effect: not accepted. A correlation above 0.95 with an old one and
-  // an old parameter that moves are reported but accepted: two effects hidden together can have
+  // Standing in is compensation (the new term stands in for a misfit of the old ones), not
+  // evidence of the effect: not accepted. A correlation above 0.95 with an old one and an old
+  // parameter that moves are reported but accepted: two effects hidden together can have
   // collinear sensitivities at their joint fit (measured: T_R and E2 at the point, |r| = 0.97,
   // chi2 72,300 -> 287 on 298 dof, both within 1% of the truth), and the old one was compensating
   // for the missing term before. (Refusing on the correlation refused that pair in 20 of 20 seeds.)
@@ -453,7 +452,7 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
       const auto& s = it.scores[k];
       j << (k ? ", " : "") << "{\"effect\": " << json_string(s.effect) << ", \"lm\": " << json_number(s.lm)
         << ", \"p_value\": " << json_number(s.p_value) << ", \"probe\": " << json_number(s.probe)
-        << ", \"refit_start\": " << json_number(s.start)
+        << ", \"refit_start\": " << json_number(s.refit_start.at(effect(s.effect).parameters.front().fit.name))
         << ", \"explained_share\": " << json_number(s.explained) << ", \"collinearity\": [";
       for (std::size_t q = 0; q < it.scores.size(); ++q) j << (q ? ", " : "") << json_number(it.collinearity[k][q]);
       j << "]}";

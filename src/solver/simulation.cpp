@@ -7,7 +7,6 @@
 #include <limits>
 #include <cmath>
 #include <sstream>
-#include <type_traits>
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
@@ -331,12 +330,11 @@ void Simulation::prepare() {
 
 void Simulation::derive_outputs() {
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
-    if constexpr (requires(typename std::decay_t<decltype(law)>::State st) { law.derive(st); })
-      for (Index i = b; i < e; ++i) {
-        auto st = materials::load_state(law, p_, i);
-        law.derive(st);
-        materials::store_state(law, p_, i, st);
-      }
+    for (Index i = b; i < e; ++i) {
+      auto st = materials::load_state(law, p_, i);
+      materials::derive_outputs(law, st);
+      materials::store_state(law, p_, i, st);
+    }
   });
 }
 

@@ -38,8 +38,7 @@ struct Score {
   double lm = 0.0;          ///< (d' P w)^2 / (d' P d), one-sided (0 if the effect moves away from the data)
   double p_value = 1.0;     ///< chi^2_1 tail, Bonferroni over the probes
   double probe = 0.0;       ///< the (first) parameter's value whose sensitivity gave lm
-  double start = 0.0;       ///< the probe with the lowest chi2: where the refit starts (first parameter)
-  Values refit_start;       ///< every parameter of the effect there
+  Values refit_start;       ///< the probe with the lowest chi2 (every parameter of the effect): where the refit starts
   double explained = 0.0;   ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
   Eigen::VectorXd direction;  ///< P d normalised (for collinearity)
 };
