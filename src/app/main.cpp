@@ -192,22 +192,12 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
   }
   if (truth.empty())
     for (const auto* e : pool)
-      for (const double z : {0.2, 0.5, 0.8, 1.0}) {
-        discovery::Values at;
-        for (const auto& q : e->parameters) at[q.fit.name] = discovery::from_unit(q.fit, z);
-        rows.emplace_back(e->name, at);
-      }
+      for (const double z : {0.2, 0.5, 0.8, 1.0}) rows.emplace_back(e->name, discovery::at_probe(*e, z));
   std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);
   std::printf("| effect | parameters | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
   for (const auto& [name, at] : rows) {
     const auto d = discovery::detectability(prob, pool, name, at, draws);
-    std::string values;
-    for (const auto& [k, x] : at) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%s%s = %g", values.empty() ? "" : ", ", k.c_str(), x);
-      values += buf;
-    }
-    std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), values.c_str(), d.lambda, d.power);
+    std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), discovery::describe(at).c_str(), d.lambda, d.power);
     std::fflush(stdout);
   }
   return 0;

@@ -99,6 +99,13 @@ Eigen::MatrixXd jacobian(const Problem& p, const std::vector<FitParameter>& free
   return J;
 }
 
+Eigen::VectorXd inverse_column_norms(const Eigen::MatrixXd& J) {
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(J.cols());
+  for (Eigen::Index k = 0; k < J.cols(); ++k)
+    if (const double n = J.col(k).norm(); n > 0) inv[k] = 1.0 / n;
+  return inv;
+}
+
 Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& start,
            const Values& fixed, int starts) {
   const long e0 = p.evaluations();
@@ -188,9 +195,7 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
     // 1e17 (T_R in s against a cohesion in Pa), so J^T J's condition number reached 1e34 and the
     // pseudo-inverse dropped the small parameter's direction (sigma 1e-33, correlation -1 with
     // T_R: every two-effect fit with rate dependence was refused as compensation).
-    const Eigen::VectorXd norms = out.J.colwise().norm().transpose();
-    Eigen::VectorXd inv = Eigen::VectorXd::Zero(norms.size());
-    for (Eigen::Index k = 0; k < norms.size(); ++k) inv[k] = norms[k] > 0 ? 1.0 / norms[k] : 0.0;
+    const Eigen::VectorXd inv = inverse_column_norms(out.J);
     const Eigen::MatrixXd Jn = out.J * inv.asDiagonal();
     const Eigen::MatrixXd Fn = Jn.transpose() * Jn;
     out.covariance = inv.asDiagonal() * Fn.completeOrthogonalDecomposition().pseudoInverse() * inv.asDiagonal();

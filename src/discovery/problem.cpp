@@ -228,6 +228,16 @@ Problem load_problem(const std::string& experiment_path) {
   return Problem(std::move(ex), std::move(d));
 }
 
+std::string describe(const Values& v) {
+  std::string out;
+  for (const auto& [k, x] : v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%s = %g", out.empty() ? "" : ", ", k.c_str(), x);
+    out += buf;
+  }
+  return out;
+}
+
 Dataset synthesize(const Problem& p, const Values& truth, unsigned long seed) {
   Dataset d = p.data();
   const auto model = p.predict(truth);

@@ -73,22 +73,13 @@ constexpr double kProbes[] = {0.2, 0.5, 0.8};
 struct Projector {
   Eigen::MatrixXd J;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-  explicit Projector(const Eigen::MatrixXd& j) : J(j) {
-    for (Eigen::Index k = 0; k < J.cols(); ++k)
-      if (const double n = J.col(k).norm(); n > 0) J.col(k) /= n;
+  explicit Projector(const Eigen::MatrixXd& j) : J(j * inverse_column_norms(j).asDiagonal()) {
     if (J.cols() > 0) cod.compute(J);
   }
   Eigen::VectorXd operator()(const Eigen::VectorXd& v) const {
     return J.cols() == 0 ? v : Eigen::VectorXd(v - J * cod.solve(v));
   }
 };
-
-/// The effect's parameters at the probe z: each at z of its range.
-Values at_probe(const Effect& e, double z) {
-  Values v;
-  for (const auto& q : e.parameters) v[q.fit.name] = from_unit(q.fit, z);
-  return v;
-}
 
 /// The score of an effect: its parameters moved together from off to a probe (a secant in the
 /// direction of the term), the change projected off the active parameters' sensitivities.
@@ -204,6 +195,12 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
 }
 
 }  // namespace
+
+Values at_probe(const Effect& e, double z) {
+  Values v;
+  for (const auto& q : e.parameters) v[q.fit.name] = from_unit(q.fit, z);
+  return v;
+}
 
 std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::string> candidates) {
   const Experiment& ex = p.experiment();

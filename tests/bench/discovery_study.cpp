@@ -38,16 +38,6 @@ Values truth_values(const std::string& effect, const std::string& tier) {
   return {};
 }
 
-std::string format(const Values& v) {
-  std::string out;
-  for (const auto& [k, x] : v) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s%s = %g", out.empty() ? "" : ", ", k.c_str(), x);
-    out += buf;
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,7 +80,7 @@ int main(int argc, char** argv) {
       excess_ok += ok.excess;
     }
     std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
-                format(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
+                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
     std::fflush(stdout);
   }
   if (only == "pairs" || (only.empty() && tier == "point")) {

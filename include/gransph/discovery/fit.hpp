@@ -13,6 +13,8 @@ namespace gransph::discovery {
 
 /// The parameter's value at position z in [0, 1] of its range, and back.
 double from_unit(const FitParameter& p, double z);
+/// 1 / |column| of J (0 for a zero column): J D has unit columns, the same column space.
+Eigen::VectorXd inverse_column_norms(const Eigen::MatrixXd& J);
 double to_unit(const FitParameter& p, double x);
 
 struct Fitted {

@@ -16,6 +16,8 @@ namespace gransph::discovery {
 
 /// Values of law parameters by name (the material table's keys), overriding the case's.
 using Values = std::map<std::string, double>;
+/// "name = value, ..." (%g): Values in a table or a log line.
+std::string describe(const Values& v);
 
 class Problem {
  public:
@@ -26,7 +28,8 @@ class Problem {
   const Experiment& experiment() const { return e_; }
   const Dataset& data() const { return d_; }
   const std::string& law() const { return law_; }  ///< model name of the case's law
-  /// The case's own value of a law parameter (its material table, before any override).
+  /// The case's value of a law parameter: its material table with the experiment's own `set`
+  /// overrides of the material (as every model run sees it), before any fitted value.
   double case_value(const std::string& name) const;
 
   /// The model at the data's times, per channel (one model evaluation).

@@ -100,6 +100,9 @@ struct Recovery {
 };
 Recovery recovery(const Report& r, const Values& truth);
 
+/// The effect's parameters at z of their ranges (unit scale), all together: a score probe.
+Values at_probe(const Effect& e, double z);
+
 /// What an experiment can see of an effect before any data are taken: the chance that the
 /// analysis's first step (detect() on the baseline fit) calls the misfit inconsistent with noise
 /// when the effect's parameter is at `value` (the pool's other candidates off) and the data carry
