@@ -7,6 +7,7 @@
 #include <limits>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
@@ -380,15 +381,35 @@ void Simulation::set_rigid(double t, bool positions) {
 
 void Simulation::update_materials(double dt) {
   const auto t0 = std::chrono::steady_clock::now();
+  // A law that fails (no admissible return, a non-finite state) must not throw out of the
+  // parallel region (std::terminate): the lowest failing particle is kept, whatever the thread
+  // count, and reported with its step after the loop.
+  Index failed = p_.n_real;
+  std::string why;
   dynamic_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
-      const Mat3 L3 = embed(kin_.L[i]);
-      const Mat3 D = 0.5 * (L3 + L3.transpose());
-      const Mat3 W = 0.5 * (L3 - L3.transpose());
-      materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
+      try {
+        const Mat3 L3 = embed(kin_.L[i]);
+        const Mat3 D = 0.5 * (L3 + L3.transpose());
+        const Mat3 W = 0.5 * (L3 - L3.transpose());
+        materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
+      } catch (const std::exception& ex) {
+#pragma omp critical(gransph_material_failure)
+        if (i < failed) {
+          failed = i;
+          why = ex.what();
+        }
+      }
     }
   });
   material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (failed < p_.n_real) {
+    std::ostringstream m;
+    m << "step " << step_ << ", t = " << t_ << " s: particle " << failed << " of body '"
+      << p_.bodies[static_cast<std::size_t>(p_.body[failed])].name << "' at (" << p_.x[failed][0] << ", "
+      << p_.x[failed][1] << ") m: the material update failed: " << why;
+    throw NumericalError(m.str());
+  }
 }
 
 double Simulation::step() {
