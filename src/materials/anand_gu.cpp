@@ -356,27 +356,84 @@ std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const
   }
 }
 
-/// The apex of the distortion cone (tension limit, eq. 26): s1 = s2 = s3 = -p0(mu, c(eta)), the
-/// plastic volume change taking up the rest of the trial's mean stress; mu unchanged (the
-/// multipliers of the planes meeting at the apex are not resolved individually).
+/// The least total slip sum(dgamma) >= 0 of the three planes (1,3), (1,2), (2,3) whose flows
+/// remove the deviator `dev` (2G sum dgamma dev(M) = dev) at the apex, where the equal principal
+/// stresses give every plane the same flow pair (M_a, M_b) (plane_flow). Two equations (the
+/// deviator's first and third components), three non-negative unknowns: a linear programme,
+/// whose optimum is at a vertex with at most two planes slipping. None: no such combination.
+std::optional<double> apex_slip(double M_a, double M_b, const Arr3& dev, double two_G) {
+  constexpr std::array<Surface, 3> planes{kP13, kP12, kP23};
+  std::array<Arr3, 3> d{};  // dev(M) of each plane
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double mean = (M_a + M_b) / 3.0;
+    d[j] = {-mean, -mean, -mean};
+    d[j][static_cast<std::size_t>(planes[j].a)] += M_a;
+    d[j][static_cast<std::size_t>(planes[j].b)] += M_b;
+  }
+  const double t0 = dev[0] / two_G, t2 = dev[2] / two_G, scale = std::abs(t0) + std::abs(t2);
+  if (!(scale > 0)) return 0.0;
+  std::optional<double> best;
+  for (std::size_t j = 0; j < 3; ++j)
+    for (std::size_t k = j + 1; k < 3; ++k) {
+      const double det = d[j][0] * d[k][2] - d[k][0] * d[j][2];
+      if (!(std::abs(det) > 1e-12)) continue;
+      const double x = (t0 * d[k][2] - d[k][0] * t2) / det, y = (d[j][0] * t2 - t0 * d[j][2]) / det;
+      if (x < -1e-12 * scale || y < -1e-12 * scale) continue;
+      const double sum = std::max(x, 0.0) + std::max(y, 0.0);
+      if (!best || sum < *best) best = sum;
+    }
+  return best;
+}
+
+/// mu of eqs. 9-10 after a slip `slip` at eta, implicit: mu = mu_n + slip h(mu, eta). The
+/// left side minus the right rises with mu (h falls with it), and the root lies between mu_n
+/// and mu_s(eta): bisection (the apex is a rare return; no derivative needed).
+double hardened_friction(const Params& p, double mu_n, double slip, double eta) {
+  if (!(slip > 0) || p.h_mu == 0) return mu_n;
+  const double ms = saturation_friction(p, eta);
+  double lo = std::min(mu_n, ms), hi = std::max(mu_n, ms);
+  for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid - mu_n - slip * friction_hardening(p, mid, eta) > 0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// The apex of the distortion cone, the tension limit of eq. 26: s1 = s2 = s3 = A = -p0(mu,
+/// c(eta)). The planes' flows (eqs. 12-14) remove the trial's deviator with the least total
+/// slip (apex_slip); mu hardens with that slip (eqs. 9-10, implicit) and so moves the apex;
+/// eta follows the whole plastic volume change (mean_trial - A)/K (eq. 25). What the planes'
+/// flow does not give of that volume change the tension cut-off gives, and a cut-off can only
+/// dilate: an apex that needs more compaction than a contractive flow (beta < 0, mu < mu_cv)
+/// provides is not a solution.
 std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                            double eta_n, Scope scope) {
   const double ftol = 1e-9 * stress_scale(p_, trial);
   const double mean_trial = (trial[0] + trial[1] + trial[2]) / 3.0;
-  double eta = eta_n, apex_mean = 0;
-  for (int it = 0; it < 100; ++it) {
-    apex_mean = -tension_limit(p_, mu_n, cohesion(p_, eta));
-    const double dv = (mean_trial - apex_mean) / mod.K;  // plastic volumetric strain (dilation > 0)
-    const double next = eta_n * std::exp(-dv);
-    if (std::abs(next - eta) <= 1e-15) break;
-    eta = next;
+  const Arr3 dev{trial[0] - mean_trial, trial[1] - mean_trial, trial[2] - mean_trial};
+  double mu = mu_n, eta = eta_n, apex_mean = 0, slip = 0, plane_volume = 0;
+  bool converged = false;
+  for (int it = 0; it < 100 && !converged; ++it) {
+    const double c = cohesion(p_, eta);
+    apex_mean = -tension_limit(p_, mu, c);
+    const PlaneFlow f = plane_flow(p_, apex_mean, apex_mean, mu, c);
+    const auto g = apex_slip(f.M_a, f.M_b, dev, 2.0 * mod.G);
+    if (!g) return std::nullopt;
+    slip = *g;
+    plane_volume = slip * (f.M_a + f.M_b);
+    const double eta_next = eta_n * std::exp(-(mean_trial - apex_mean) / mod.K);
+    const double mu_next = hardened_friction(p_, mu_n, slip, eta_next);
+    converged = std::abs(mu_next - mu) <= 1e-15 * std::max(1.0, mu) && std::abs(eta_next - eta) <= 1e-15;
+    mu = mu_next;
+    eta = eta_next;
   }
-  // Beyond the tension limit the apex is the tension cut-off (dilation). Below it, a return to
-  // the apex compacts, which only a contractive flow (beta < 0, mu < mu_cv; eqs. 13-14) can do.
-  if (mean_trial < apex_mean - ftol && dilatancy(p_, mu_n) >= 0) return std::nullopt;
+  if (!converged) return std::nullopt;
+  apex_mean = -tension_limit(p_, mu, cohesion(p_, eta));
+  const double cut_off_volume = (mean_trial - apex_mean) / mod.K - plane_volume;
+  if (cut_off_volume < -ftol / mod.K) return std::nullopt;
   const Arr3 s{apex_mean, apex_mean, apex_mean};
-  if (!admissible_F(all_F(p_, s, mu_n, eta, ftol), scope, ftol)) return std::nullopt;
-  return AnandGu::Return{s, mu_n, eta, 0.0, 0.0, AnandGu::apex};
+  if (!(eta > 0 && eta < 1) || !admissible_F(all_F(p_, s, mu, eta, ftol), scope, ftol)) return std::nullopt;
+  return AnandGu::Return{s, mu, eta, slip, 0.0, AnandGu::apex};
 }
 
 /// No single active set is admissible: at the cone-cap corner the non-associated, dilatant

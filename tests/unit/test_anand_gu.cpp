@@ -79,6 +79,35 @@ TEST_CASE("Anand-Gu return mapping: admissible over thousands of random trials, 
     CHECK(seen[a] > 0);
 }
 
+TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu and moves the apex (eqs. 9-10, 26)") {
+  // A trial of the SS-9402 plate impact with mu(0) = 0.3 < mu_s (step 5441, particle 65), whose mean
+  // lies 97 Pa below the apex at mu_n: with isochoric flow (h_beta = 0) no plane set is a solution
+  // (the hardening moves the apex below the trial's mean), and the apex at mu_n would need a
+  // compaction no flow gives. Before the slip was resolved at the apex, the return threw.
+  Params p = rate_independent();
+  p.mu_cv = 0.5;
+  p.h_beta = 0.0;
+  p.mu0 = 0.3;
+  const AnandGu law(p, 0.378);
+  const std::array<double, 3> trial{3454497.9408389465, 677152.19658559863, -2100314.9057950662};
+  const double mu_n = 0.44121785011710996, eta_n = 0.48422174077577856;
+  AnandGu::Return r;
+  REQUIRE_NOTHROW(r = law.return_map(trial, mu_n, eta_n));
+  CHECK(r.active == AnandGu::apex);
+  const double apex = -tension_limit(p, r.mu, cohesion(p, r.eta));
+  for (const double si : r.s) CHECK(si == doctest::Approx(apex).epsilon(1e-12));
+  // eq. 25: the whole plastic volume change is (mean_trial - apex) / K at the moduli of eta_n.
+  const Moduli m = elastic_moduli(p, eta_n);
+  const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
+  CHECK(r.eta == doctest::Approx(eta_n * std::exp(-(mean - apex) / m.K)).epsilon(1e-14));
+  // With beta = 0 every plane's flow is (e_a - e_b)/sqrt(2): the least slip removing the deviator
+  // (d1, d2, d3) is sqrt(2) max(d1, -d3) / (2G).
+  CHECK(r.dgamma1 == doctest::Approx(std::sqrt(2.0) * std::max(trial[0] - mean, mean - trial[2]) / (2.0 * m.G)).epsilon(1e-12));
+  // eqs. 9-10, implicit: mu = mu_n + dgamma1 h(mu, eta), and it hardened.
+  CHECK(r.mu > mu_n);
+  CHECK(r.mu == doctest::Approx(mu_n + r.dgamma1 * friction_hardening(p, r.mu, r.eta)).epsilon(1e-13));
+}
+
 TEST_CASE("Anand-Gu hydrostatic compaction: the pressure follows the cap apex p_c(eta)") {
   const Params p = rate_independent();
   const AnandGu law(p, 0.378);
