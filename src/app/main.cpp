@@ -195,12 +195,20 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
       for (const double z : {0.2, 0.5, 0.8, 1.0}) rows.emplace_back(e->name, discovery::at_probe(*e, z));
   std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);
   std::printf("| effect | parameters | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
+  int failed = 0;
   for (const auto& [name, at] : rows) {
-    const auto d = discovery::detectability(prob, pool, name, at, draws);
-    std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), discovery::describe(at).c_str(), d.lambda, d.power);
+    // A model that cannot run at a value (a law with no admissible state) is a row of the answer,
+    // not the end of the table.
+    try {
+      const auto d = discovery::detectability(prob, pool, name, at, draws);
+      std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), discovery::describe(at).c_str(), d.lambda, d.power);
+    } catch (const NumericalError& e) {
+      ++failed;
+      std::printf("| %s | %s | the model run failed: %s | - |\n", name.c_str(), discovery::describe(at).c_str(), e.what());
+    }
     std::fflush(stdout);
   }
-  return 0;
+  return failed > 0 ? 3 : 0;
 }
 
 }  // namespace
@@ -271,6 +279,10 @@ int main(int argc, char** argv) {
   dis->add_option("--experiment", exp_path, "Experiment TOML (case, data, channels, windows)")->required()->check(CLI::ExistingFile);
   dis->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
   dis->add_option("--out", disc_out, "Report directory (default: output/discover/<experiment name>)");
+  bool with_profiles = false;
+  dis->add_flag("--profile", with_profiles,
+                "Profile-likelihood intervals of the final fit in the report (always at the point tier; "
+                "hundreds of model runs in an SPH one)");
   int model_threads = 0;
   dis->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
       ->check(CLI::PositiveNumber);
@@ -314,7 +326,7 @@ int main(int argc, char** argv) {
       }
       const auto r = discovery::discover(prob, split_list(candidates_list), stderr);
       const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
-      discovery::write_report(prob, r, dir);
+      discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == "point");
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
       for (const auto& a : r.added) std::printf(", added %s", a.c_str());
       if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());

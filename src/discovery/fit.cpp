@@ -215,4 +215,64 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
   return out;
 }
 
+ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta) {
+  const long e0 = p.evaluations();
+  const FitParameter& par = f.parameters.at(k);
+  std::vector<FitParameter> others;
+  std::vector<double> others_at;
+  for (std::size_t j = 0; j < f.parameters.size(); ++j)
+    if (j != k) {
+      others.push_back(f.parameters[j]);
+      others_at.push_back(f.values[j]);
+    }
+  const double target = f.chi2 + delta;
+  // chi2 at z of parameter k with the others refit from `start` (then moved to their optimum);
+  // a model that fails there is infinitely far off.
+  auto chi2_at = [&](double z, std::vector<double>& start) {
+    Values fixed = f.all;
+    fixed[par.name] = from_unit(par, z);
+    try {
+      if (others.empty()) return p.whitened(fixed).squaredNorm();
+      const Fitted g = fit(p, others, start, fixed, 1);
+      start = g.values;
+      return g.chi2;
+    } catch (const NumericalError&) {
+      return std::numeric_limits<double>::infinity();
+    }
+  };
+  const double z0 = to_unit(par, f.values[k]);
+  // The Jacobian's sigma on the unit scale, for the first step.
+  const double dz = par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower))
+                                            : 1.0 / (par.upper - par.lower);
+  const double s = std::sqrt(delta) * f.sigma.at(k) * dz;
+  const double first = std::isfinite(s) && s > 0 ? std::clamp(s, 1e-4, 0.1) : 1e-2;
+  ProfileInterval out;
+  for (const int dir : {-1, 1}) {
+    double inside = z0, step = first, outside = z0;
+    std::vector<double> start = others_at;
+    bool open = true;
+    for (int it = 0; it < 40; ++it) {
+      const double z = std::clamp(inside + dir * step, 0.0, 1.0);
+      if (chi2_at(z, start) >= target) {
+        outside = z;
+        open = false;
+        break;
+      }
+      inside = z;
+      if (z == 0.0 || z == 1.0) break;
+      step *= 2.0;
+    }
+    if (!open)
+      while (std::abs(outside - inside) > 1e-3 * first) {
+        const double mid = 0.5 * (inside + outside);
+        (chi2_at(mid, start) >= target ? outside : inside) = mid;
+      }
+    const double end = from_unit(par, open ? inside : 0.5 * (inside + outside));
+    (dir < 0 ? out.lower : out.upper) = end;
+    (dir < 0 ? out.lower_open : out.upper_open) = open;
+  }
+  out.evaluations = p.evaluations() - e0;
+  return out;
+}
+
 }  // namespace gransph::discovery

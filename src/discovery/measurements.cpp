@@ -122,18 +122,55 @@ void write_measurements(const std::string& path, const Dataset& d) {
   io::write_atomically(path, out.str());
 }
 
+namespace {
+
+/// The experiment file over its `experiment.base` (an experiment it varies, read the same way):
+/// the keys of [experiment] one by one, every other top-level key ([[channels]], [[windows]],
+/// [[baseline]], [[loadings]]) whole. Values keep the file and line they were written at.
+toml::value with_base(const std::string& path, int depth) {
+  toml::value root = io::parse_file(path);
+  if (!root.is_table() || !root.contains("experiment") || !root.at("experiment").is_table() ||
+      !root.at("experiment").contains("base"))
+    return root;
+  const toml::value& b = root.at("experiment").at("base");
+  const std::string at = io::where(b) + ": key 'experiment.base': ";
+  if (!b.is_string()) throw InputError(at + "must be a string (the path of the experiment this one varies)");
+  if (depth >= 8) throw InputError(at + "bases nest deeper than 8 (a cycle?)");
+  const auto base = (std::filesystem::path(path).parent_path() / b.as_string().str).lexically_normal().string();
+  if (!std::filesystem::exists(base)) throw InputError(at + "file " + base + " does not exist");
+  toml::value merged = with_base(base, depth + 1);
+  if (!merged.is_table() || !merged.contains("experiment") || !merged.at("experiment").is_table())
+    throw InputError(at + base + " has no [experiment] table");
+  for (const auto& [k, v] : root.as_table()) {
+    if (k != "experiment") {
+      merged.as_table()[k] = v;
+      continue;
+    }
+    auto& into = merged.as_table()["experiment"].as_table();
+    for (const auto& [ek, ev] : v.as_table())
+      if (ek != "base") into[ek] = ev;
+  }
+  return merged;
+}
+
+}  // namespace
+
 Experiment read_experiment(const std::string& path) {
-  const toml::value root = io::parse_file(path);
+  const toml::value root = with_base(path, 0);
   io::TableReader top(root, "");
   Experiment e;
   e.path = path;
-  const auto dir = std::filesystem::path(path).parent_path();
-  auto resolve = [&](const std::string& p) {
+  // A path is relative to the file it is written in (this one or its base).
+  auto resolve = [](const toml::value& v) {
+    const std::string p = v.as_string().str;
+    const auto dir = std::filesystem::path(v.location().file_name()).parent_path();
     return std::filesystem::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
   };
   auto ex = top.table("experiment");
-  e.case_path = resolve(ex.string("case"));
-  e.data_path = resolve(ex.string("data"));
+  ex.string("case");
+  ex.string("data");
+  e.case_path = resolve(ex.raw("case"));
+  e.data_path = resolve(ex.raw("data"));
   e.tier = ex.choice("tier", {"point", "sph"}, "point");
   e.material = ex.string("material", "");
   if (e.tier == "sph" && e.material.empty()) ex.fail("material", "the sph tier needs the material that carries the effects");

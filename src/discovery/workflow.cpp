@@ -365,13 +365,18 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
   return r;
 }
 
-Recovery recovery(const Report& r, const Values& truth) {
+Recovery recovery(const Report& r, const Values& truth, const Problem* p) {
   Recovery out;
   for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
     const auto it = truth.find(r.final.parameters[k].name);
     if (it == truth.end()) continue;  // a baseline parameter the truth does not name
     const double t = it->second;
-    out.parameters = out.parameters && std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * std::abs(t));
+    bool ok = std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * std::abs(t));
+    if (!ok && p) {
+      ok = profile(*p, r.final, k, 9.0).contains(t);
+      out.by_profile += ok;
+    }
+    out.parameters = out.parameters && ok;
   }
   const double nu = r.final_detection.dof;
   out.chi2 = std::abs(r.final_detection.chi2_per_dof() - 1.0) < 3 * std::sqrt(2.0 / nu);
@@ -398,12 +403,21 @@ std::string json_string(const std::string& s) {
   return o + "\"";
 }
 
-std::string fit_json(const Fitted& f) {
+/// `profiles`: one per parameter (the final fit's), or none.
+std::string fit_json(const Fitted& f, const std::vector<ProfileInterval>& profiles = {}) {
   std::ostringstream o;
   o << "{\"chi2\": " << json_number(f.chi2) << ", \"parameters\": [";
-  for (std::size_t k = 0; k < f.parameters.size(); ++k)
+  for (std::size_t k = 0; k < f.parameters.size(); ++k) {
     o << (k ? ", " : "") << "{\"name\": " << json_string(f.parameters[k].name) << ", \"value\": " << json_number(f.values[k])
-      << ", \"sigma\": " << json_number(f.sigma[k]) << ", \"at_bound\": " << (f.at_bound[k] ? "true" : "false") << "}";
+      << ", \"sigma\": " << json_number(f.sigma[k]) << ", \"at_bound\": " << (f.at_bound[k] ? "true" : "false");
+    if (k < profiles.size()) {
+      const auto& i = profiles[k];
+      o << ", \"profile_1sigma\": {\"lower\": " << json_number(i.lower) << ", \"upper\": " << json_number(i.upper)
+        << ", \"lower_at_range_end\": " << (i.lower_open ? "true" : "false")
+        << ", \"upper_at_range_end\": " << (i.upper_open ? "true" : "false") << "}";
+    }
+    o << "}";
+  }
   o << "]}";
   return o.str();
 }
@@ -429,7 +443,10 @@ std::string detection_json(const Detection& d) {
 
 }  // namespace
 
-void write_report(const Problem& p, const Report& r, const std::string& dir) {
+void write_report(const Problem& p, const Report& r, const std::string& dir, bool profiles) {
+  std::vector<ProfileInterval> prof;
+  if (profiles)
+    for (std::size_t k = 0; k < r.final.parameters.size(); ++k) prof.push_back(profile(p, r.final, k, 1.0));
   std::filesystem::create_directories(dir);
   std::ostringstream j;
   j << "{\n  \"experiment\": " << json_string(p.experiment().path) << ",\n  \"outcome\": " << json_string(r.outcome)
@@ -440,7 +457,7 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
   j << "],\n  \"separating_loading\": " << json_string(r.separating_loading)
     << ",\n  \"separation_in_sigma\": " << json_number(r.separation) << ",\n  \"model_evaluations\": " << r.evaluations
     << ",\n  \"wall_time_s\": " << json_number(r.wall_time) << ",\n  \"initial_fit\": " << fit_json(r.initial)
-    << ",\n  \"final_fit\": " << fit_json(r.final) << ",\n  \"final_detection\": " << detection_json(r.final_detection)
+    << ",\n  \"final_fit\": " << fit_json(r.final, prof) << ",\n  \"final_detection\": " << detection_json(r.final_detection)
     << ",\n  \"iterations\": [";
   for (std::size_t i = 0; i < r.iterations.size(); ++i) {
     const auto& it = r.iterations[i];
@@ -496,6 +513,21 @@ void write_report(const Problem& p, const Report& r, const std::string& dir) {
   };
   for (std::size_t i = 0; i < r.iterations.size(); ++i) row("iteration " + std::to_string(i + 1) + " (before)", r.iterations[i].detection);
   row("final", r.final_detection);
+  if (!r.final.parameters.empty()) {
+    m << "\nFinal fit (sigma from the Jacobian; the profile-likelihood interval, delta chi2 = 1, is "
+      << (profiles ? "the honest one where the model is not linear over a sigma" : "not computed: `--profile`") << "):\n\n";
+    m << "| parameter | value | sigma | profile interval (delta chi2 = 1) |\n|---|---|---|---|\n";
+    for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
+      m << "| " << r.final.parameters[k].name << " | " << r.final.values[k] << (r.final.at_bound[k] ? " (at its bound)" : "")
+        << " | " << r.final.sigma[k] << " | ";
+      if (k < prof.size())
+        m << (prof[k].lower_open ? "(range end) " : "") << prof[k].lower << " .. " << prof[k].upper
+          << (prof[k].upper_open ? " (range end)" : "");
+      else
+        m << "-";
+      m << " |\n";
+    }
+  }
   for (std::size_t i = 0; i < r.iterations.size(); ++i) {
     const auto& it = r.iterations[i];
     m << "\n## Iteration " << i + 1 << "\n\n";

@@ -5,7 +5,10 @@
 // nothing hidden, how often nothing is added; for changes outside the registry, how often the
 // answer is "unexplained"; for two effects hidden together, how often both and nothing else are
 // added. Prints one row per effect or pair (tools/discovery_study).
-//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null]
+//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]
+// (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
+// "3 sigma" of a parameter is also its profile-likelihood interval at delta chi2 = 9 where the
+// Jacobian's sigma miss the truth (discovery::recovery); the count in brackets is of those.
 // Seeds run in parallel (one model run per thread).
 #include <omp.h>
 
@@ -42,18 +45,19 @@ Values truth_values(const std::string& effect, const std::string& tier) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null]\n");
+    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]\n");
     return 2;
   }
   const std::string exp = argv[1];
   const int seeds = argc > 2 ? std::stoi(argv[2]) : 20, null_seeds = argc > 3 ? std::stoi(argv[3]) : 100;
   const std::string only = argc > 4 ? argv[4] : "";
+  const int first = argc > 5 ? std::stoi(argv[5]) : 1, last = first + seeds - 1;
   // The experiment's candidates (default: every effect of its law), all off: the analysis's start.
   const Problem reference = load_problem(exp);
   const std::string tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
-  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
+  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) (by profile) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
@@ -62,10 +66,10 @@ int main(int argc, char** argv) {
     const std::string param = effect(name).parameters.front().fit.name;
     // What the experiment can see of it before any seed (gransph detectability).
     const Detectability seen = detectability(reference, pool, name, value, 1000);
-    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
+    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0;
     double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, wall)
-    for (int s = 1; s <= seeds; ++s) {
+#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, wall)
+    for (int s = first; s <= last; ++s) {
       const Problem p0 = load_problem(exp);
       Values truth = off;
       for (const auto& [k, x] : value) truth[k] = x;
@@ -73,14 +77,17 @@ int main(int argc, char** argv) {
       const Report r = discover(p);
       wall += r.wall_time;
       right += r.added.size() == 1 && r.added[0] == name;
-      const Recovery ok = recovery(r, truth);
+      const Recovery ok = recovery(r, truth, &p);
       const auto& fitted = r.final.parameters;
-      param_ok += ok.parameters && std::any_of(fitted.begin(), fitted.end(), [&](const FitParameter& f) { return f.name == param; });
+      const bool fitted_ok = ok.parameters && std::any_of(fitted.begin(), fitted.end(), [&](const FitParameter& f) { return f.name == param; });
+      param_ok += fitted_ok;
+      profiled += fitted_ok && ok.by_profile > 0;
       chi_ok += ok.chi2;
       excess_ok += ok.excess;
     }
-    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d | %d | %d | %.2f |\n", name.c_str(),
-                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, chi_ok, excess_ok, wall / seeds);
+    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %.2f |\n", name.c_str(),
+                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled, chi_ok, excess_ok,
+                wall / seeds);
     std::fflush(stdout);
   }
   if (only == "pairs" || (only.empty() && tier == "point")) {
@@ -90,16 +97,16 @@ int main(int argc, char** argv) {
     for (const auto* c : pool)
       if (detectability(reference, pool, c->name, truth_values(c->name, tier), 1000).power >= 0.95)
         seen_names.push_back(c->name);
-    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
+    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by profile) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     for (std::size_t a = 0; a < seen_names.size(); ++a)
       for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
         const std::string& n1 = seen_names[a];
         const std::string& n2 = seen_names[b];
-        int both = 0, param_ok = 0, chi_ok = 0, excess_ok = 0;
+        int both = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0;
         std::string other;
-#pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok)
-        for (int s = 1; s <= seeds; ++s) {
+#pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok, profiled)
+        for (int s = first; s <= last; ++s) {
           const Problem p0 = load_problem(exp);
           Values truth = off;
           for (const auto& n : {n1, n2})
@@ -109,8 +116,9 @@ int main(int argc, char** argv) {
           const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
                              std::count(r.added.begin(), r.added.end(), n2) == 1;
           both += named;
-          const Recovery ok = recovery(r, truth);
+          const Recovery ok = recovery(r, truth, &p);
           param_ok += named && ok.parameters;
+          profiled += named && ok.parameters && ok.by_profile > 0;
           chi_ok += ok.chi2;
           excess_ok += ok.excess;
           if (!named) {
@@ -120,8 +128,8 @@ int main(int argc, char** argv) {
             if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
           }
         }
-        std::printf("| %s + %s | %d | %d | %d | %d | %d | %s |\n", n1.c_str(), n2.c_str(), seeds, both, param_ok, chi_ok,
-                    excess_ok, other.empty() ? "-" : other.c_str());
+        std::printf("| %s + %s | %d | %d | %d (%d) | %d | %d | %s |\n", n1.c_str(), n2.c_str(), seeds, both, param_ok,
+                    profiled, chi_ok, excess_ok, other.empty() ? "-" : other.c_str());
         std::fflush(stdout);
       }
   }
@@ -133,7 +141,7 @@ int main(int argc, char** argv) {
     for (const auto& [param, value] : outside) {
       int unexplained = 0, nothing = 0;
       std::string added;
-      for (int s = 1; s <= seeds; ++s) {
+      for (int s = first; s <= last; ++s) {
         const Problem p0 = load_problem(exp);
         Values truth = off;
         truth[param] = value;

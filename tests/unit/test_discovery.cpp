@@ -129,6 +129,40 @@ TEST_CASE("experiment files: unknown keys, channels and windows are refused") {
       doctest::Contains("windows"), InputError);
 }
 
+TEST_CASE("experiment files: a base experiment is varied key by key; paths are relative to the file they are in") {
+  const std::string dir = std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/";
+  const Experiment base = read_experiment(dir + "ss9402_experiment.toml");
+  const Experiment varied = read_experiment(dir + "ss9402_mu0_experiment.toml");
+  // Written in the varied file: data and set; from the base: the case (resolved against the
+  // base's directory), the candidates, the channels, windows and loadings.
+  CHECK(varied.data_path == dir + "ss9402_mu0_data.csv");
+  CHECK(varied.case_path == base.case_path);
+  CHECK(varied.overrides.size() == base.overrides.size() + 2);
+  CHECK(varied.overrides.back() == "materials.al2o3.h_beta=0");
+  CHECK(varied.candidates == base.candidates);
+  CHECK(varied.channels.size() == base.channels.size());
+  CHECK(varied.windows.size() == base.windows.size());
+  CHECK(varied.loadings.size() == base.loadings.size());
+  CHECK(varied.derivative_step == base.derivative_step);
+  // A base in another directory: its relative case path still resolves against its own.
+  const std::string moved = write_file("varied.toml", "[experiment]\nbase = \"" + dir +
+                                                          "ss9402_experiment.toml\"\ndata = \"here.csv\"\n");
+  const Experiment m = read_experiment(moved);
+  CHECK(m.case_path == base.case_path);
+  CHECK(m.data_path == (fs::path(moved).parent_path() / "here.csv").string());
+  // Errors name the file, line and key: a missing base, a base that is not a string, a cycle, and
+  // an unknown key of the varied file.
+  CHECK_THROWS_WITH_AS(read_experiment(write_file("v1.toml", "[experiment]\nbase = \"nowhere.toml\"\n")),
+                       doctest::Contains("v1.toml:2: key 'experiment.base': file"), InputError);
+  CHECK_THROWS_WITH_AS(read_experiment(write_file("v2.toml", "[experiment]\nbase = 3\n")),
+                       doctest::Contains("v2.toml:2: key 'experiment.base': must be a string"), InputError);
+  CHECK_THROWS_WITH_AS(read_experiment(write_file("cycle.toml", "[experiment]\nbase = \"cycle.toml\"\n")),
+                       doctest::Contains("deeper than 8"), InputError);
+  CHECK_THROWS_WITH_AS(read_experiment(write_file("v3.toml", "[experiment]\nbase = \"" + dir +
+                                                                 "ss9402_experiment.toml\"\ncolour = 1\n")),
+                       doctest::Contains("v3.toml:3: key 'experiment.colour'"), InputError);
+}
+
 TEST_CASE("effects are bitwise neutral when off") {
   using namespace materials::anand_gu;
   // Every registered effect names a parameter its law has, with the off value inside the
@@ -204,6 +238,39 @@ TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
   CHECK(f.chi2 < 1e-6);
   CHECK(f.sigma[0] > 0);
   CHECK(f.sigma[0] < 1e6);
+}
+
+TEST_CASE("profile-likelihood intervals: +-sigma and +-2 sigma where the model is linear in the parameters") {
+  // Cohesion (A = 30 MPa) and rate dependence (T_R = 1e-10 s) hidden, noisy data (seed 4); both fitted.
+  // chi2 is quadratic in the parameters where the model is linear in them, and then the profile's
+  // delta chi2 = 1 and 4 intervals are exactly +-1 and +-2 of the Jacobian's sigma (marginal, the
+  // other refit). The model is near linear over a few sigma (sigma ~ 1% of the values; measured:
+  // the ends within 1% of sqrt(delta) sigma).
+  const Problem p0 = point_problem();
+  Values truth = all_off();
+  truth["cohesion_a"] = 30e6;
+  truth["relaxation_time"] = 1e-10;
+  const Problem p(p0.experiment(), synthesize(p0, truth, 4));
+  Values fixed = truth;
+  fixed.erase("cohesion_a");
+  fixed.erase("relaxation_time");
+  const auto f = fit(p, {effect("cohesion").parameters.front().fit, effect("rate_dependence").parameters.front().fit},
+                     {20e6, 3e-10}, fixed, 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CAPTURE(k);
+    for (const double d : {1.0, 4.0}) {
+      const ProfileInterval i = profile(p, f, k, d);
+      CAPTURE(d);
+      CAPTURE(f.values[k]);
+      CAPTURE(f.sigma[k]);
+      CAPTURE(i.lower);
+      CAPTURE(i.upper);
+      CHECK_FALSE(i.lower_open);
+      CHECK_FALSE(i.upper_open);
+      CHECK(f.values[k] - i.lower == doctest::Approx(std::sqrt(d) * f.sigma[k]).epsilon(0.02));
+      CHECK(i.upper - f.values[k] == doctest::Approx(std::sqrt(d) * f.sigma[k]).epsilon(0.02));
+    }
+  }
 }
 
 namespace {

@@ -35,6 +35,21 @@ struct Fitted {
 Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& start,
            const Values& fixed, int starts);
 
+/// A profile-likelihood interval of one fitted parameter: where chi2, minimised over the other
+/// free parameters, has risen by `delta` above the fit's minimum.
+struct ProfileInterval {
+  double lower = 0.0, upper = 0.0;   ///< natural units
+  bool lower_open = false, upper_open = false;  ///< the rise is not reached within the range: that end is the range's
+  long evaluations = 0;
+  bool contains(double x) const { return x >= lower && x <= upper; }
+};
+/// The interval of free parameter `k` of `f` (delta = 1: one sigma of one parameter; 9: three).
+/// Where the Jacobian's sigma understate a ridge (a curved valley of chi2, or a flat one), this is
+/// the honest interval. Each point of the profile is a refit of the others (one start, from the
+/// last point's values); each side walks out from the minimum in steps doubling from the
+/// Jacobian's sigma, then bisects the crossing to 1/1000 of the first step.
+ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta);
+
 /// d w / d theta by central differences on the unit scale (one-sided at a bound).
 Eigen::MatrixXd jacobian(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& at,
                          const Values& fixed);

@@ -94,11 +94,16 @@ Report discover(const Problem& p, std::vector<std::string> candidates = {}, std:
 /// How well a report on synthetic data recovered the truth it was made with (issue 6, section 5):
 /// every fitted parameter `truth` names within max(3 sigma, 10%) of its true value, the final chi2/dof within
 /// 1 +- 3 sqrt(2/nu), and at least 80% of the starting excess misfit (chi2 - nu) removed.
+/// Given the problem, "3 sigma" of a parameter that misses the Jacobian's is also its
+/// profile-likelihood interval at delta chi2 = 9 (profile()): the Jacobian's sigma understate a
+/// ridge (cohesion with cap hardening at the point: chi2 within 1 of its minimum for A from 26
+/// to 30 MPa, while the Jacobian gave sigma 0.3 MPa).
 struct Recovery {
   bool parameters = true, chi2 = false, excess = false;
+  int by_profile = 0;  ///< parameters within their profile interval only
   bool all() const { return parameters && chi2 && excess; }
 };
-Recovery recovery(const Report& r, const Values& truth);
+Recovery recovery(const Report& r, const Values& truth, const Problem* p = nullptr);
 
 /// The effect's parameters at z of their ranges (unit scale), all together: a score probe.
 Values at_probe(const Effect& e, double z);
@@ -120,6 +125,9 @@ Detectability detectability(const Problem& p, const std::vector<const Effect*>& 
                             const Values& at, int draws = 1000, unsigned long seed = 1);
 
 /// bands-style outputs in `dir`: report.json, report.md, overlay.csv (data, initial and final model).
-void write_report(const Problem& p, const Report& r, const std::string& dir);
+/// With `profiles`, the final fit's parameters also get their profile-likelihood intervals at
+/// delta chi2 = 1 (profile(); a refit of the others at every point: cheap at the point tier,
+/// hundreds of runs in the plate impact). They are computed before anything is written.
+void write_report(const Problem& p, const Report& r, const std::string& dir, bool profiles);
 
 }  // namespace gransph::discovery
