@@ -312,6 +312,19 @@ TEST_CASE("one hidden effect at the material point: named, fitted, the gap close
   check_recovery(r, truth);
 }
 
+TEST_CASE("dilatancy hidden where it shows (mu(0) below mu_cv, friction hardening): named, fitted, the gap closed") {
+  // al2o3_point_dilatancy_experiment.toml: the point experiment with mu(0) = 0.3 and h_mu = 300;
+  // h_beta = 1 hidden. In al2o3_point_experiment.toml the same h_beta changes the data by a chi2
+  // of 4 and is never named (README); here eq. 14's contraction, then dilation, shows.
+  const Values truth{{"h_beta", 1.0}};
+  const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", truth, 1);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "dilatancy");
+  CHECK(r.outcome == "consistent");
+  check_recovery(r, truth);
+}
+
 TEST_CASE("two hidden effects at the material point: both named, no third") {
   const Values truth{{"h_mu", 300.0}, {"cohesion_a", 30e6}};
   const Report r = hidden(truth, 2);
