@@ -168,6 +168,32 @@ TEST_CASE("guard_non_finite") {
   fs::remove_all(out);
 }
 
+TEST_CASE("guard_law_failure") {
+  // The plate impact (4 um cell) with mu(0) = 0.3 < mu_cv and no friction evolution: beta < 0 for
+  // ever (eq. 14), the powder contracts under shear towards full density, and at eta = 0.99998 the
+  // Anand-Gu return has no admissible state (step 4682). The law throws inside the OpenMP loop
+  // of the material update (two threads here): the run must stop like any other failure (exit
+  // 3, the particle, its body and the step named, failure.txt, the last good state kept, no
+  // summary.json), not std::terminate (what it did before the update caught it).
+  const fs::path out = fs::temp_directory_path() / "gransph_law_failure";
+  fs::remove_all(out);
+  std::string sets;
+  for (const char* s : {"bodies.rear_anvil.dx=4e-6", "bodies.powder.dx=4e-6", "bodies.front_anvil.dx=4e-6",
+                        "materials.al2o3.mu0=0.3", "materials.al2o3.h_mu=0"})
+    sets += std::string(" --set ") + s;
+  const auto r = sh(bin() + " run " + src() + "/cases/plate_impact/ss9402.toml" + sets + " --threads 2 --no-frames --out " +
+                    out.string());
+  CAPTURE(r.out);
+  CHECK(r.code == 3);
+  for (const char* part : {"step 4682,", "particle 58 of body 'powder'", "the material update failed",
+                           "no admissible active set", "last good state (step 4680"})
+    CHECK(r.out.find(part) != std::string::npos);
+  CHECK(fs::exists(out / "failure.txt"));
+  CHECK(slurp(out / "failure.txt").find("the material update failed") != std::string::npos);
+  CHECK(!fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
+
 TEST_CASE("bad_inputs") {
   // Every row of tests/data/bad/manifest.tsv: the command exits with its code, its error holds
   // the row's text (file:line and key, or file:line and column), and the output path it was
