@@ -520,9 +520,9 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
     for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
       m << "| " << r.final.parameters[k].name << " | " << r.final.values[k] << (r.final.at_bound[k] ? " (at its bound)" : "")
         << " | " << r.final.sigma[k] << " | ";
-      if (k < prof.size())
-        m << (prof[k].lower_open ? "(range end) " : "") << prof[k].lower << " .. " << prof[k].upper
-          << (prof[k].upper_open ? " (range end)" : "");
+      if (k < prof.size())  // six digits: the interval is often narrower than the value's fourth
+        m << std::setprecision(6) << (prof[k].lower_open ? "(range end) " : "") << prof[k].lower << " .. "
+          << prof[k].upper << (prof[k].upper_open ? " (range end)" : "") << std::setprecision(4);
       else
         m << "-";
       m << " |\n";
