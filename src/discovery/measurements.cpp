@@ -167,7 +167,7 @@ Experiment read_experiment(const std::string& path) {
     return std::filesystem::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
   };
   auto ex = top.table("experiment");
-  ex.string("case");
+  ex.string("case");  // both checked to be strings here, then resolved by the file they are in
   ex.string("data");
   e.case_path = resolve(ex.raw("case"));
   e.data_path = resolve(ex.raw("data"));
