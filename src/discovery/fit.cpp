@@ -215,31 +215,48 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
   return out;
 }
 
+namespace {
+
+/// The other free parameters of `f` than `k`, and their fitted values.
+std::pair<std::vector<FitParameter>, std::vector<double>> others_of(const Fitted& f, std::size_t k) {
+  std::pair<std::vector<FitParameter>, std::vector<double>> o;
+  for (std::size_t j = 0; j < f.parameters.size(); ++j)
+    if (j != k) {
+      o.first.push_back(f.parameters[j]);
+      o.second.push_back(f.values[j]);
+    }
+  return o;
+}
+
+/// chi2 with parameter `k` of `f` at `value` and the others refit from `start` (moved to their
+/// optimum); a model that fails there is infinitely far off.
+double refit_chi2(const Problem& p, const Fitted& f, std::size_t k, double value, const std::vector<FitParameter>& others,
+                  std::vector<double>& start) {
+  Values fixed = f.all;
+  fixed[f.parameters.at(k).name] = value;
+  try {
+    if (others.empty()) return p.whitened(fixed).squaredNorm();
+    const Fitted g = fit(p, others, start, fixed, 1);
+    start = g.values;
+    return g.chi2;
+  } catch (const NumericalError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+}  // namespace
+
+double profile_chi2(const Problem& p, const Fitted& f, std::size_t k, double value) {
+  auto [others, start] = others_of(f, k);
+  return refit_chi2(p, f, k, value, others, start);
+}
+
 ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta) {
   const long e0 = p.evaluations();
   const FitParameter& par = f.parameters.at(k);
-  std::vector<FitParameter> others;
-  std::vector<double> others_at;
-  for (std::size_t j = 0; j < f.parameters.size(); ++j)
-    if (j != k) {
-      others.push_back(f.parameters[j]);
-      others_at.push_back(f.values[j]);
-    }
+  const auto [others, others_at] = others_of(f, k);
   const double target = f.chi2 + delta;
-  // chi2 at z of parameter k with the others refit from `start` (then moved to their optimum);
-  // a model that fails there is infinitely far off.
-  auto chi2_at = [&](double z, std::vector<double>& start) {
-    Values fixed = f.all;
-    fixed[par.name] = from_unit(par, z);
-    try {
-      if (others.empty()) return p.whitened(fixed).squaredNorm();
-      const Fitted g = fit(p, others, start, fixed, 1);
-      start = g.values;
-      return g.chi2;
-    } catch (const NumericalError&) {
-      return std::numeric_limits<double>::infinity();
-    }
-  };
+  auto chi2_at = [&](double z, std::vector<double>& start) { return refit_chi2(p, f, k, from_unit(par, z), others, start); };
   const double z0 = to_unit(par, f.values[k]);
   // The Jacobian's sigma on the unit scale, for the first step.
   const double dz = par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower))

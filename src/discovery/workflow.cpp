@@ -372,8 +372,8 @@ Recovery recovery(const Report& r, const Values& truth, const Problem* p) {
     if (it == truth.end()) continue;  // a baseline parameter the truth does not name
     const double t = it->second;
     bool ok = std::abs(r.final.values[k] - t) <= std::max(3 * r.final.sigma[k], 0.1 * std::abs(t));
-    if (!ok && p) {
-      ok = profile(*p, r.final, k, 9.0).contains(t);
+    if (!ok && p) {  // in the likelihood-ratio set at delta chi2 = 9: one refit at the truth
+      ok = profile_chi2(*p, r.final, k, t) <= r.final.chi2 + 9.0;
       out.by_profile += ok;
     }
     out.parameters = out.parameters && ok;

@@ -269,6 +269,9 @@ TEST_CASE("profile-likelihood intervals: +-sigma and +-2 sigma where the model i
       CHECK_FALSE(i.upper_open);
       CHECK(f.values[k] - i.lower == doctest::Approx(std::sqrt(d) * f.sigma[k]).epsilon(0.02));
       CHECK(i.upper - f.values[k] == doctest::Approx(std::sqrt(d) * f.sigma[k]).epsilon(0.02));
+      // The ends are where the profile has risen by d (the likelihood-ratio set's boundary).
+      CHECK(profile_chi2(p, f, k, i.lower) - f.chi2 == doctest::Approx(d).epsilon(0.02));
+      CHECK(profile_chi2(p, f, k, i.upper) - f.chi2 == doctest::Approx(d).epsilon(0.02));
     }
   }
 }

@@ -43,7 +43,12 @@ struct ProfileInterval {
   long evaluations = 0;
   bool contains(double x) const { return x >= lower && x <= upper; }
 };
-/// The interval of free parameter `k` of `f` (delta = 1: one sigma of one parameter; 9: three).
+/// chi2 with free parameter `k` of `f` held at `value` and the others refit (one start, from
+/// their values in `f`): the profile of chi2 at `value`. The likelihood-ratio confidence set at
+/// delta is {value : profile_chi2 <= f.chi2 + delta}; one refit decides whether a value is in it.
+double profile_chi2(const Problem& p, const Fitted& f, std::size_t k, double value);
+/// The interval of free parameter `k` of `f` (delta = 1: one sigma of one parameter; 9: three):
+/// the connected part of that set around the minimum.
 /// Where the Jacobian's sigma understate a ridge (a curved valley of chi2, or a flat one), this is
 /// the honest interval. Each point of the profile is a refit of the others (one start, from the
 /// last point's values); each side walks out from the minimum in steps doubling from the

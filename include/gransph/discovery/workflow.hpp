@@ -95,12 +95,13 @@ Report discover(const Problem& p, std::vector<std::string> candidates = {}, std:
 /// every fitted parameter `truth` names within max(3 sigma, 10%) of its true value, the final chi2/dof within
 /// 1 +- 3 sqrt(2/nu), and at least 80% of the starting excess misfit (chi2 - nu) removed.
 /// Given the problem, "3 sigma" of a parameter that misses the Jacobian's is also its
-/// profile-likelihood interval at delta chi2 = 9 (profile()): the Jacobian's sigma understate a
-/// ridge (cohesion with cap hardening at the point: chi2 within 1 of its minimum for A from 26
-/// to 30 MPa, while the Jacobian gave sigma 0.3 MPa).
+/// likelihood-ratio set at delta chi2 = 9: the truth is in it when chi2 with the parameter held
+/// at the truth and the others refit is within 9 of the minimum (profile_chi2(), one refit). The
+/// Jacobian's sigma understate a ridge (cohesion with cap hardening at the point: chi2 within 1
+/// of its minimum for A from 26 to 30 MPa, while the Jacobian gave sigma 0.3 MPa).
 struct Recovery {
   bool parameters = true, chi2 = false, excess = false;
-  int by_profile = 0;  ///< parameters within their profile interval only
+  int by_profile = 0;  ///< parameters within their likelihood-ratio set only
   bool all() const { return parameters && chi2 && excess; }
 };
 Recovery recovery(const Report& r, const Values& truth, const Problem* p = nullptr);
