@@ -364,8 +364,8 @@ std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const
 std::optional<double> apex_slip(double M_a, double M_b, const Arr3& dev, double two_G) {
   constexpr std::array<Surface, 3> planes{kP13, kP12, kP23};
   std::array<Arr3, 3> d{};  // dev(M) of each plane
+  const double mean = (M_a + M_b) / 3.0;
   for (std::size_t j = 0; j < 3; ++j) {
-    const double mean = (M_a + M_b) / 3.0;
     d[j] = {-mean, -mean, -mean};
     d[j][static_cast<std::size_t>(planes[j].a)] += M_a;
     d[j][static_cast<std::size_t>(planes[j].b)] += M_b;

@@ -7,7 +7,7 @@
 // added. Prints one row per effect or pair (tools/discovery_study).
 //   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]
 // (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
-// "3 sigma" of a parameter is also its profile-likelihood interval at delta chi2 = 9 where the
+// "3 sigma" of a parameter is also its likelihood-ratio set at delta chi2 = 9 where the
 // Jacobian's sigma miss the truth (discovery::recovery); the count in brackets is of those.
 // Seeds run in parallel (one model run per thread).
 #include <omp.h>
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   const std::string tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
-  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) (by profile) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
+  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     for (const auto* c : pool)
       if (detectability(reference, pool, c->name, truth_values(c->name, tier), 1000).power >= 0.95)
         seen_names.push_back(c->name);
-    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by profile) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
+    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     for (std::size_t a = 0; a < seen_names.size(); ++a)
       for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
