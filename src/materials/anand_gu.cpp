@@ -402,10 +402,12 @@ double hardened_friction(const Params& p, double mu_n, double slip, double eta) 
 /// The apex of the distortion cone, the tension limit of eq. 26: s1 = s2 = s3 = A = -p0(mu,
 /// c(eta)). The planes' flows (eqs. 12-14) remove the trial's deviator with the least total
 /// slip (apex_slip); mu hardens with that slip (eqs. 9-10, implicit) and so moves the apex;
-/// eta follows the whole plastic volume change (mean_trial - A)/K (eq. 25). What the planes'
-/// flow does not give of that volume change the tension cut-off gives, and a cut-off can only
-/// dilate: an apex that needs more compaction than a contractive flow (beta < 0, mu < mu_cv)
-/// provides is not a solution.
+/// eta follows the whole plastic volume change (mean_trial - A)/K (eq. 25). Beyond the tension
+/// limit (a dilation) the cut-off sets that change: it takes what the planes' flow does not
+/// give, and caps what a dilatant flow would give beyond it (a SiC trial of the 25 um cylinder,
+/// all three stresses tensile, needs the cap: requiring the cut-off's share to be >= 0 there
+/// left it without a return). Below the limit the apex compacts, which only a contractive flow
+/// (beta < 0, mu < mu_cv) can do, and by at least that much.
 std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                            double eta_n, Scope scope) {
   const double ftol = 1e-9 * stress_scale(p_, trial);
@@ -429,8 +431,8 @@ std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, 
   }
   if (!converged) return std::nullopt;
   apex_mean = -tension_limit(p_, mu, cohesion(p_, eta));
-  const double cut_off_volume = (mean_trial - apex_mean) / mod.K - plane_volume;
-  if (cut_off_volume < -ftol / mod.K) return std::nullopt;
+  const double volume = (mean_trial - apex_mean) / mod.K, vtol = ftol / mod.K;
+  if (volume < -vtol && plane_volume > volume + vtol) return std::nullopt;
   const Arr3 s{apex_mean, apex_mean, apex_mean};
   if (!(eta > 0 && eta < 1) || !admissible_F(all_F(p_, s, mu, eta, ftol), scope, ftol)) return std::nullopt;
   return AnandGu::Return{s, mu, eta, slip, 0.0, AnandGu::apex};

@@ -108,6 +108,31 @@ TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu 
   CHECK(r.mu == doctest::Approx(mu_n + r.dgamma1 * friction_hardening(p, r.mu, r.eta)).epsilon(1e-13));
 }
 
+TEST_CASE("Anand-Gu tension apex: a trial beyond the limit with dilatant flow returns to the apex, the cut-off capping the volume") {
+  // SiC (text reading, cases/materials/sic_text_mu_cv.toml) at eta = 0.816, mu = 0.535 > mu_cv: a
+  // trial of the 25 um cylinder (step 16551, particle 14471) with all three stresses tensile. The
+  // dilatant planes' flow that removes its deviator would dilate more than (mean - apex)/K; the
+  // cut-off caps it. Requiring the cut-off's own share to be >= 0 left this trial without a return.
+  Params p = rate_independent();
+  p.solid_density = 3210.0;
+  p.dense_youngs_modulus = 415e9;
+  p.dense_poisson_ratio = 0.16;
+  p.mu_cv = 0.5;
+  p.mu0 = 0.5;
+  const AnandGu law(p, 0.85);
+  const std::array<double, 3> trial{10863407.222997557, 7606092.0748971924, 4917225.3515346497};
+  const double mu_n = 0.53528569490965017, eta_n = 0.81560320206642389;
+  AnandGu::Return r;
+  REQUIRE_NOTHROW(r = law.return_map(trial, mu_n, eta_n));
+  CHECK(r.active == AnandGu::apex);
+  const double apex = -tension_limit(p, r.mu, cohesion(p, r.eta));
+  for (const double si : r.s) CHECK(si == doctest::Approx(apex).epsilon(1e-12));
+  const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
+  CHECK(mean > apex);  // a dilation: eta falls by eq. 25
+  CHECK(r.eta == doctest::Approx(eta_n * std::exp(-(mean - apex) / elastic_moduli(p, eta_n).K)).epsilon(1e-14));
+  CHECK(r.eta < eta_n);
+}
+
 TEST_CASE("Anand-Gu hydrostatic compaction: the pressure follows the cap apex p_c(eta)") {
   const Params p = rate_independent();
   const AnandGu law(p, 0.378);
