@@ -79,6 +79,24 @@ TEST_CASE("Anand-Gu return mapping: admissible over thousands of random trials, 
     CHECK(seen[a] > 0);
 }
 
+namespace {
+/// The return of `trial` from (mu_n, eta_n) checked to be the apex: no throw, s1 = s2 = s3 =
+/// -p0(mu, c(eta)) (eq. 26), and eta = eta_n exp(-(mean_trial - apex)/K) at the moduli of eta_n
+/// (eq. 25: the whole plastic volume change).
+AnandGu::Return apex_return_checked(const Params& p, double eta0, const std::array<double, 3>& trial, double mu_n,
+                                    double eta_n) {
+  const AnandGu law(p, eta0);
+  AnandGu::Return r;
+  REQUIRE_NOTHROW(r = law.return_map(trial, mu_n, eta_n));
+  CHECK(r.active == AnandGu::apex);
+  const double apex = -tension_limit(p, r.mu, cohesion(p, r.eta));
+  for (const double si : r.s) CHECK(si == doctest::Approx(apex).epsilon(1e-12));
+  const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
+  CHECK(r.eta == doctest::Approx(eta_n * std::exp(-(mean - apex) / elastic_moduli(p, eta_n).K)).epsilon(1e-14));
+  return r;
+}
+}  // namespace
+
 TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu and moves the apex (eqs. 9-10, 26)") {
   // A trial of the SS-9402 plate impact with mu(0) = 0.3 < mu_s (step 5441, particle 65), whose mean
   // lies 97 Pa below the apex at mu_n: with isochoric flow (h_beta = 0) no plane set is a solution
@@ -88,18 +106,11 @@ TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu 
   p.mu_cv = 0.5;
   p.h_beta = 0.0;
   p.mu0 = 0.3;
-  const AnandGu law(p, 0.378);
   const std::array<double, 3> trial{3454497.9408389465, 677152.19658559863, -2100314.9057950662};
   const double mu_n = 0.44121785011710996, eta_n = 0.48422174077577856;
-  AnandGu::Return r;
-  REQUIRE_NOTHROW(r = law.return_map(trial, mu_n, eta_n));
-  CHECK(r.active == AnandGu::apex);
-  const double apex = -tension_limit(p, r.mu, cohesion(p, r.eta));
-  for (const double si : r.s) CHECK(si == doctest::Approx(apex).epsilon(1e-12));
-  // eq. 25: the whole plastic volume change is (mean_trial - apex) / K at the moduli of eta_n.
+  const AnandGu::Return r = apex_return_checked(p, 0.378, trial, mu_n, eta_n);
   const Moduli m = elastic_moduli(p, eta_n);
   const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
-  CHECK(r.eta == doctest::Approx(eta_n * std::exp(-(mean - apex) / m.K)).epsilon(1e-14));
   // With beta = 0 every plane's flow is (e_a - e_b)/sqrt(2): the least slip removing the deviator
   // (d1, d2, d3) is sqrt(2) max(d1, -d3) / (2G).
   CHECK(r.dgamma1 == doctest::Approx(std::sqrt(2.0) * std::max(trial[0] - mean, mean - trial[2]) / (2.0 * m.G)).epsilon(1e-12));
@@ -119,17 +130,10 @@ TEST_CASE("Anand-Gu tension apex: a trial beyond the limit with dilatant flow re
   p.dense_poisson_ratio = 0.16;
   p.mu_cv = 0.5;
   p.mu0 = 0.5;
-  const AnandGu law(p, 0.85);
   const std::array<double, 3> trial{10863407.222997557, 7606092.0748971924, 4917225.3515346497};
   const double mu_n = 0.53528569490965017, eta_n = 0.81560320206642389;
-  AnandGu::Return r;
-  REQUIRE_NOTHROW(r = law.return_map(trial, mu_n, eta_n));
-  CHECK(r.active == AnandGu::apex);
-  const double apex = -tension_limit(p, r.mu, cohesion(p, r.eta));
-  for (const double si : r.s) CHECK(si == doctest::Approx(apex).epsilon(1e-12));
-  const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
-  CHECK(mean > apex);  // a dilation: eta falls by eq. 25
-  CHECK(r.eta == doctest::Approx(eta_n * std::exp(-(mean - apex) / elastic_moduli(p, eta_n).K)).epsilon(1e-14));
+  const AnandGu::Return r = apex_return_checked(p, 0.85, trial, mu_n, eta_n);
+  CHECK((trial[0] + trial[1] + trial[2]) / 3.0 > r.s[0]);  // a dilation: eta falls by eq. 25
   CHECK(r.eta < eta_n);
 }
 
