@@ -404,11 +404,7 @@ void Simulation::update_materials(double dt) {
   });
   material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (failed < p_.n_real) {
-    std::ostringstream m;
-    m << "step " << step_ << ", t = " << t_ << " s: particle " << failed << " of body '"
-      << p_.bodies[static_cast<std::size_t>(p_.body[failed])].name << "' at (" << p_.x[failed][0] << ", "
-      << p_.x[failed][1] << ") m: the material update failed: " << why;
-    throw NumericalError(m.str());
+    throw NumericalError(particle_at(failed) + ": the material update failed: " + why);
   }
 }
 
@@ -538,11 +534,14 @@ void Simulation::check_finite() const {
                            : !(p_.rho[i] > 0.0)        ? "density (not positive)"
                            : !std::isfinite(p_.e[i])   ? "internal energy"
                                                        : "state field '" + state_field + "' (NaN)";
+  throw NumericalError(particle_at(i) + " has a non-finite " + what);
+}
+
+std::string Simulation::particle_at(Index i) const {
   std::ostringstream m;
   m << "step " << step_ << ", t = " << t_ << " s: particle " << i << " of body '"
-    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' at (" << p_.x[i][0] << ", " << p_.x[i][1]
-    << ") m has a non-finite " << what;
-  throw NumericalError(m.str());
+    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' at (" << p_.x[i][0] << ", " << p_.x[i][1] << ") m";
+  return m.str();
 }
 
 analysis::Energies Simulation::energies() const {

@@ -15,6 +15,7 @@
 // The energy equation pairs exactly with the momentum sum (same gradient, A_i : G_i), so the
 // total kinetic + internal energy is conserved up to the time-integration error.
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "gransph/analysis/energy.hpp"
@@ -104,6 +105,8 @@ class Simulation {
   void update_materials(double dt);
   void set_rigid(double t, bool positions);
   void check_finite() const;
+  /// "step n, t = ... s: particle i of body 'b' at (x, y) m": where a failure message starts.
+  std::string particle_at(Index i) const;
   void build_faces();
   void build_loads();
   /// Contact and pressure-load forces at the current configuration into ext_force_.
