@@ -367,6 +367,12 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "gransph: run stopped: %s\n", e.what());
     return 3;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "gransph: output error: %s\n", e.what());
+    return 5;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "gransph: output error: %s\n", e.what());
+    return 5;
   } catch (const solver::Interrupted& e) {
     std::fprintf(stderr, "gransph: interrupted%s: %s\n", e.signal == SIGINT ? " (SIGINT)" : e.signal == SIGTERM ? " (SIGTERM)" : "",
                  e.what());

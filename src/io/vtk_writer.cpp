@@ -10,8 +10,6 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -32,17 +30,6 @@ vtkNew<vtkDoubleArray> make_array(const char* name, int comps, Index n) {
 }
 
 }  // namespace
-
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError("cannot write " + tmp);
-    f << text;
-    if (!f.flush()) throw InputError("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 void write_vtp(const std::string& path, const particles::ParticleSet& p) {
   const Index n = p.n_real;
@@ -121,19 +108,25 @@ void write_vtp(const std::string& path, const particles::ParticleSet& p) {
   }
   for (auto& [name, a] : state) pd->AddArray(a);
 
-  const std::string tmp = path + ".tmp";
+  // VTK encodes the frame in memory and our checked writer puts it on disk: VTK's own file
+  // output crashed (SIGSEGV inside vtkXMLWriter) on a full disk instead of reporting it.
   vtkNew<vtkXMLPolyDataWriter> w;
-  w->SetFileName(tmp.c_str());
   w->SetInputData(poly);
   w->SetDataModeToBinary();
   w->SetCompressorTypeToZLib();
-  if (w->Write() != 1) throw InputError("cannot write VTK frame " + tmp);
-  std::filesystem::rename(tmp, path);
+  w->WriteToOutputStringOn();
+  if (w->Write() != 1) throw IoError("VTK could not encode the frame " + path);
+  write_atomically(path, w->GetOutputString());
 }
 
 void PvdSeries::add(double time, const std::string& relative_frame) {
   frames_.emplace_back(time, relative_frame);
-  write();
+  try {
+    write();
+  } catch (...) {
+    frames_.pop_back();  // the series lists what its file lists
+    throw;
+  }
 }
 
 void PvdSeries::reset(std::vector<std::pair<double, std::string>> frames) {

@@ -266,9 +266,9 @@ class Runner {
     create_dir(dir_, lock_);
     write_setup(dir_, c_, sim_);
     open_streams(false);
-    hist_ << "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
-             "angular_momentum,closest_contact\n";
-    for (auto& p : probes_) p << "time,normal_stress,shear_stress,normal_velocity,shear_velocity\n";
+    hist_.append("time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+                 "angular_momentum,closest_contact\n");
+    for (auto& p : probes_) p.append("time,normal_stress,shear_stress,normal_velocity,shear_velocity\n");
     next_probe_.assign(c_.impedance_faces.size(), 0.0);
     write_history(0.0);
     write_probes();
@@ -283,7 +283,9 @@ class Runner {
   void resume(io::BinaryReader& r) {
     read_run_state(r);
     sim_.restore(r);
+    checkpoint_step_ = sim_.steps();
     std::error_code ec;
+    check_outputs();
     fs::remove(dir_ / "failure.txt", ec);
     for (const auto& e : fs::directory_iterator(dir_ / "frames")) {
       const std::string name = "frames/" + e.path().filename().string();
@@ -299,7 +301,50 @@ class Runner {
     open_streams(true);
   }
 
+  /// Before a restart touches anything: the files it appends to reach at least where the
+  /// checkpoint says and hold a complete row there, and every frame the checkpoint lists exists
+  /// (a histories.csv cut short was padded with NUL bytes and the restart exited 0).
+  void check_outputs() const {
+    const auto refuse = [&](const std::string& why) {
+      throw InputError(dir_.string() + ": " + why + "; the run cannot be continued from " +
+                       (dir_ / "checkpoint.bin").string() + " (start it again with --force)");
+    };
+    const auto appended = [&](const fs::path& f, std::uint64_t bytes) {
+      std::error_code ec;
+      if (!fs::is_regular_file(f, ec)) refuse(f.string() + " is missing");
+      const auto have = fs::file_size(f, ec);
+      if (ec || have < bytes)
+        refuse(f.string() + " holds " + std::to_string(have) + " bytes, its checkpoint says " + std::to_string(bytes) +
+               ": it was cut short or edited");
+      if (bytes > 0) {
+        std::ifstream in(f, std::ios::binary);
+        in.seekg(static_cast<std::streamoff>(bytes - 1));
+        if (in.get() != '\n') refuse(f.string() + " does not end a row at byte " + std::to_string(bytes) + ": it was edited");
+      }
+    };
+    appended(dir_ / "histories.csv", hist_bytes_);
+    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k) appended(probe_path(k), probe_bytes_[k]);
+    std::error_code ec;
+    if (!fs::is_directory(dir_ / "frames", ec)) refuse((dir_ / "frames").string() + " is missing");
+    for (const auto& f : pvd_frames_)
+      if (!fs::is_regular_file(dir_ / f.second, ec))
+        refuse("frame " + (dir_ / f.second).string() + ", listed at t = " + num(f.first) + " s, is missing");
+  }
+
+  /// The run to its end; an output that cannot be written stops it (IoError) with what is kept.
   RunSummary loop() {
+    try {
+      return advance();
+    } catch (const IoError& e) {
+      std::ostringstream m;
+      m << e.what() << "; the run stopped at step " << sim_.steps() << ". Kept: the frames the .pvd lists and "
+        << (checkpoint_step_ >= 0 ? "checkpoint.bin (step " + std::to_string(checkpoint_step_) + ")" : std::string("no checkpoint"))
+        << "; free space and continue with gransph run --restart " << dir_.string();
+      throw IoError(m.str());
+    }
+  }
+
+  RunSummary advance() {
     const SignalGuard signals;
     const auto t_loop = std::chrono::steady_clock::now();
     auto last_checkpoint = t_loop;
@@ -307,6 +352,8 @@ class Runner {
     bool last_frame_written = true;
     double dt = 0.0;
     snapshot_ = checkpoint_bytes();
+    // A run always has a checkpoint to continue from, however early its output fails.
+    if (checkpoint_step_ < 0) write_checkpoint(snapshot_, sim_.steps());
     while (!sim_.finished()) {
       try {
         dt = sim_.step();
@@ -338,7 +385,7 @@ class Runner {
       // One serialisation serves the snapshot, a due checkpoint and the one a stop writes.
       if (due || stop || sim_.steps() % kSnapshotEvery == 0) {
         snapshot_ = checkpoint_bytes();
-        if (due || stop) write_checkpoint(snapshot_);
+        if (due || stop) write_checkpoint(snapshot_, sim_.steps());
         if (due) last_checkpoint = now;
       }
       if (stop) {
@@ -352,7 +399,7 @@ class Runner {
     if (!last_frame_written) write_frame();
     write_history(dt);  // the final state (once)
     progress_.update(sim_.time(), sim_.steps(), true);
-    write_checkpoint(checkpoint_bytes());  // a finished run's state (its end can be extended)
+    write_checkpoint(checkpoint_bytes(), sim_.steps());  // a finished run's state (its end can be extended)
     const double loop_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_loop).count();
     RunSummary s;
     s.steps = sim_.steps();
@@ -378,26 +425,26 @@ class Runner {
   fs::path probe_path(std::size_t k) const { return dir_ / "probes" / (c_.impedance_faces[k].name + ".csv"); }
 
   void open_streams(bool append) {
-    const auto mode = append ? std::ios::app : std::ios::trunc;
-    hist_.open(dir_ / "histories.csv", std::ios::out | mode);
-    hist_ << std::setprecision(12);
-    if (!c_.impedance_faces.empty()) fs::create_directories(dir_ / "probes");
-    probes_.clear();
-    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k) {
-      probes_.emplace_back(probe_path(k), std::ios::out | mode);
-      probes_.back() << std::setprecision(10);
+    hist_ = io::AppendFile((dir_ / "histories.csv").string(), !append);
+    if (!c_.impedance_faces.empty() && !append) {
+      std::error_code ec;
+      fs::create_directories(dir_ / "probes", ec);
+      if (ec) throw IoError("cannot create " + (dir_ / "probes").string() + ": " + ec.message());
     }
+    probes_.clear();
+    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k) probes_.emplace_back(probe_path(k).string(), !append);
   }
 
   void write_history(double dt) {
     if (sim_.steps() == history_step_) return;
     history_step_ = sim_.steps();
     const auto E = sim_.energies();
-    hist_ << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
+    std::ostringstream row;
+    row << std::setprecision(12) << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
           << E.internal << ',' << E.total() << ',' << sim_.boundary_work() << ',' << E.momentum[0] << ','
           << E.momentum[1] << ',' << sim_.contact_work() << ',' << sim_.angular_momentum() << ','
           << (std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0) << '\n';
-    hist_.flush();
+    hist_.append(row.str());
   }
 
   // Probes: one CSV per impedance face, a row every probe_interval (0: every step).
@@ -406,8 +453,10 @@ class Runner {
     for (std::size_t k = 0; k < faces.size(); ++k) {
       if (sim_.time() < next_probe_[k] * (1.0 - 1e-12)) continue;
       const auto r = sim_.face_reading(k);
-      probes_[k] << sim_.time() << ',' << r.normal_stress << ',' << r.shear_stress << ',' << r.normal_velocity << ','
-                 << r.shear_velocity << '\n';
+      std::ostringstream row;
+      row << std::setprecision(10) << sim_.time() << ',' << r.normal_stress << ',' << r.shear_stress << ','
+          << r.normal_velocity << ',' << r.shear_velocity << '\n';
+      probes_[k].append(row.str());
       next_probe_[k] += faces[k].probe_interval;
       if (faces[k].probe_interval > 0)
         next_probe_[k] = advance_schedule(next_probe_[k], faces[k].probe_interval, sim_.time(), 0.0);
@@ -428,8 +477,6 @@ class Runner {
 
   /// The checkpoint file's bytes for the current state.
   std::string checkpoint_bytes() {
-    hist_.flush();
-    for (auto& p : probes_) p.flush();
     io::BinaryWriter w;
     w.put(kEndianProbe);
     w.put<std::uint32_t>(sizeof(Vec) * 100 + sizeof(Mat3));
@@ -450,9 +497,9 @@ class Runner {
       w.put(t);
       w.put(f);
     }
-    w.put<std::uint64_t>(static_cast<std::uint64_t>(hist_.tellp()));
+    w.put<std::uint64_t>(hist_.size());
     w.put<std::uint64_t>(probes_.size());
-    for (auto& p : probes_) w.put<std::uint64_t>(static_cast<std::uint64_t>(p.tellp()));
+    for (auto& p : probes_) w.put<std::uint64_t>(p.size());
     sim_.save(w);
     std::string bytes = std::string(kMagic) + w.bytes();
     const std::uint64_t h = io::fnv1a(bytes.data(), bytes.size());
@@ -481,19 +528,24 @@ class Runner {
     for (std::uint64_t k = 0; k < np; ++k) probe_bytes_.push_back(r.get<std::uint64_t>("probe bytes"));
   }
 
-  void write_checkpoint(const std::string& bytes) { io::write_durably((dir_ / "checkpoint.bin").string(), bytes); }
+  /// The checkpoint file, with the state of `step` (for the message of a failed write later).
+  void write_checkpoint(const std::string& bytes, long step) {
+    io::write_durably((dir_ / "checkpoint.bin").string(), bytes);
+    checkpoint_step_ = step;
+  }
 
   /// A step failed: the last good state (at most kSnapshotEvery steps back) becomes the
   /// checkpoint and the series' last frame; failure.txt holds the message; no summary.json.
   [[noreturn]] void fail(const std::string& what) {
     std::string msg = what;
     try {
-      write_checkpoint(snapshot_);
+      write_checkpoint(snapshot_, -1);
       CheckpointHeader h;
       io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
       Runner good(c_, o_, dir_, case_hash_, DirLock{});  // this run holds the lock
       good.read_run_state(r);
       good.sim_.restore(r);
+      checkpoint_step_ = good.sim_.steps();
       // Its frame joins the series unless a later (good) frame is already there.
       const bool newer = pvd_.frames().empty() || good.sim_.time() > pvd_.frames().back().first;
       if (newer) write_frame_of(good.sim_);
@@ -517,8 +569,8 @@ class Runner {
   Simulation sim_;
   io::PvdSeries pvd_;
   Progress progress_;
-  std::ofstream hist_;
-  std::vector<std::ofstream> probes_;
+  io::AppendFile hist_;
+  std::vector<io::AppendFile> probes_;
   std::vector<double> next_probe_;
   std::vector<std::pair<double, std::string>> pvd_frames_;  ///< read from a checkpoint
   std::uint64_t hist_bytes_ = 0;
@@ -527,6 +579,7 @@ class Runner {
   long history_step_ = -1;  ///< the step of the last history row
   double next_frame_ = 0, next_hist_ = 0, next_checkpoint_ = 0;
   std::string snapshot_;    ///< checkpoint bytes of the last good state
+  long checkpoint_step_ = -1;  ///< the step checkpoint.bin holds (-1: none written by this process)
 };
 
 /// summary.json, written last: its presence marks a finished run.

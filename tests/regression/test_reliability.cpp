@@ -29,28 +29,6 @@ using namespace gransph;
 
 using namespace gransph::testing;
 
-namespace {
-
-std::string slurp(const fs::path& p) { return io::read_file(p.string()); }
-
-/// Every file of run a is byte-identical in run b (checkpoint, histories, probes, frames, .pvd);
-/// summary.json (wall times) aside. Returns the number of files compared.
-int compare_runs(const fs::path& a, const fs::path& b) {
-  int n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(a)) {
-    if (!e.is_regular_file()) continue;
-    const auto rel = fs::relative(e.path(), a);
-    if (rel == "summary.json") continue;
-    CAPTURE(rel.string());
-    REQUIRE(fs::exists(b / rel));
-    CHECK(slurp(e.path()) == slurp(b / rel));
-    ++n;
-  }
-  return n;
-}
-
-}  // namespace
-
 TEST_CASE("restart_bit_identical") {
   // The SiC cylinder at 100 um to 3 us (granular law, copper, sector ghosts, contact, pressure
   // loads) and the SS-9402 plate to 0.2 us (impedance faces, probes): stopped at a step, then

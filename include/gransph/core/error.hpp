@@ -16,4 +16,11 @@ struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Output that could not be written: a full disk, a file-size limit, a directory removed or made
+/// read-only mid-run. The message names the file and the system's reason. Not the user's input
+/// and not the physics: its own exit code (README "Exit codes").
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace gransph

@@ -12,6 +12,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/types.hpp"
+#include "gransph/io/files.hpp"
 
 namespace gransph::io {
 
@@ -97,12 +98,5 @@ class BinaryReader {
   std::string buf_, what_;
   std::size_t pos_ = 0;
 };
-
-/// Write bytes to path durably: a temporary beside it, fsync, rename over path, fsync of the
-/// directory. A crash at any moment leaves either the old file or the new one, never a mixture.
-void write_durably(const std::string& path, const std::string& bytes);
-
-/// The whole file; throws InputError naming it if it cannot be read.
-std::string read_file(const std::string& path);
 
 }  // namespace gransph::io

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "gransph/io/files.hpp"
 #include "gransph/materials/material.hpp"
 #include "gransph/particles/particle_set.hpp"
 
@@ -31,8 +32,5 @@ class PvdSeries {
   std::string path_;
   std::vector<std::pair<double, std::string>> frames_;
 };
-
-/// Write `text` to path through a temporary file and a rename.
-void write_atomically(const std::string& path, const std::string& text);
 
 }  // namespace gransph::io
