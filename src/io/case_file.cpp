@@ -164,8 +164,13 @@ auto read_named(TableReader& top, const std::string& key, const std::string& wha
 
 /// A material table that names a `file`: the file's table with the keys given beside `file`
 /// put in (parameter studies, --set); each of them must be a key of the file.
+/// A material table's `file`, relative to the case file that names it.
+std::string material_file_path(const std::string& case_path, const std::string& file) {
+  return (std::filesystem::path(case_path).parent_path() / file).string();
+}
+
 toml::value merged_material_file(TableReader& t, const std::string& case_path) {
-  const auto path = (std::filesystem::path(case_path).parent_path() / t.string("file")).string();
+  const auto path = material_file_path(case_path, t.string("file"));
   if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
   if (!std::filesystem::is_regular_file(path)) t.fail("file", path + " is not a material file (a directory?)");
   toml::value root = parse_file(path);
@@ -497,6 +502,12 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
                                  [&](TableReader t) { return read_impedance_face(std::move(t), c.bodies); });
   if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);
   top.finish();
+  c.inputs.push_back(std::filesystem::absolute(path).lexically_normal().string());
+  if (root.contains("materials") && root.at("materials").is_array())
+    for (const auto& m : root.at("materials").as_array())
+      if (m.is_table() && m.contains("file") && m.at("file").is_string())
+        c.inputs.push_back(
+            std::filesystem::absolute(material_file_path(path, m.at("file").as_string())).lexically_normal().string());
   return c;
 }
 

@@ -211,21 +211,31 @@ class SignalGuard {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-constexpr char kMagic[] = "GRANSPH-CHECKPOINT-1\n";
+constexpr char kMagic[] = "GRANSPH-CHECKPOINT-2\n";
 constexpr std::uint64_t kEndianProbe = 0x0102030405060708ull;
 /// Steps between the in-memory copies of the state a failed step falls back to.
 constexpr long kSnapshotEvery = 10;  // about 0.5% of a step's cost
 
-std::uint64_t file_hash(const std::string& path) {
-  const std::string t = io::read_file(path);
-  return io::fnv1a(t.data(), t.size());
+/// An input file of the run and the FNV-1a hash of its text when the run started.
+struct InputFile {
+  std::string path;  ///< absolute
+  std::uint64_t hash = 0;
+};
+
+std::vector<InputFile> hash_inputs(const io::Case& c) {
+  std::vector<InputFile> out;
+  for (const auto& path : c.inputs) {
+    const std::string t = io::read_file(path);
+    out.push_back({path, io::fnv1a(t.data(), t.size())});
+  }
+  return out;
 }
 
-/// What a run's checkpoint says about the case it came from.
+/// What a run's checkpoint says about the case it came from: the case file (inputs[0]), the
+/// material files it reads, and the --set overrides.
 struct CheckpointHeader {
-  std::string case_path;
+  std::vector<InputFile> inputs;
   std::vector<std::string> overrides;
-  std::uint64_t case_hash = 0;
 };
 
 /// Check the file's frame (magic, layout, hash) and read its header; the reader is left at the
@@ -246,19 +256,25 @@ io::BinaryReader open_checkpoint(const std::string& path, CheckpointHeader& h) {
   const std::string version = r.get_string("version");
   if (version != GRANSPH_VERSION)
     throw InputError(path + ": checkpoint written by gransph " + version + ", this is " + GRANSPH_VERSION);
-  h.case_path = r.get_string("case_path");
+  const auto ni = r.get<std::uint64_t>("inputs");
+  for (std::uint64_t k = 0; k < ni; ++k) {
+    InputFile f;
+    f.path = r.get_string("input path");
+    f.hash = r.get<std::uint64_t>("input hash");
+    h.inputs.push_back(std::move(f));
+  }
+  if (h.inputs.empty()) r.fail("inputs", "lists no case file");
   const auto n = r.get<std::uint64_t>("overrides");
   for (std::uint64_t k = 0; k < n; ++k) h.overrides.push_back(r.get_string("override"));
-  h.case_hash = r.get<std::uint64_t>("case_hash");
   return r;
 }
 
 /// One run in one directory: its output streams, its output schedule and its checkpoints.
 class Runner {
  public:
-  /// case_hash: FNV-1a of the case file's text, recorded in every checkpoint.
-  Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::uint64_t case_hash, DirLock lock)
-      : c_(c), o_(o), dir_(std::move(dir)), case_hash_(case_hash), lock_(std::move(lock)), sim_(c),
+  /// inputs: the case's files and their hashes, recorded in every checkpoint.
+  Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::vector<InputFile> inputs, DirLock lock)
+      : c_(c), o_(o), dir_(std::move(dir)), inputs_(std::move(inputs)), lock_(std::move(lock)), sim_(c),
         pvd_((dir_ / (c.name + ".pvd")).string()), progress_(c.simulation.end_time, c.outputs.progress_interval) {}
 
   /// A fresh run: the directory emptied, setup.toml, the opening rows and frame.
@@ -481,10 +497,13 @@ class Runner {
     w.put(kEndianProbe);
     w.put<std::uint32_t>(sizeof(Vec) * 100 + sizeof(Mat3));
     w.put(std::string(GRANSPH_VERSION));
-    w.put(c_.path);
+    w.put<std::uint64_t>(inputs_.size());
+    for (const auto& f : inputs_) {
+      w.put(f.path);
+      w.put(f.hash);
+    }
     w.put<std::uint64_t>(o_.overrides.size());
     for (const auto& s : o_.overrides) w.put(s);
-    w.put(case_hash_);
     // The run's own state: output schedule, written frames, file lengths.
     w.put<std::int32_t>(frames_);
     w.put(next_frame_);
@@ -542,7 +561,7 @@ class Runner {
       write_checkpoint(snapshot_, -1);
       CheckpointHeader h;
       io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
-      Runner good(c_, o_, dir_, case_hash_, DirLock{});  // this run holds the lock
+      Runner good(c_, o_, dir_, inputs_, DirLock{});  // this run holds the lock
       good.read_run_state(r);
       good.sim_.restore(r);
       checkpoint_step_ = good.sim_.steps();
@@ -564,7 +583,7 @@ class Runner {
   const io::Case& c_;
   const RunOptions& o_;
   fs::path dir_;
-  std::uint64_t case_hash_;
+  std::vector<InputFile> inputs_;
   DirLock lock_;  ///< held for the life of the run
   Simulation sim_;
   io::PvdSeries pvd_;
@@ -653,7 +672,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   // The case's particles, bodies, surfaces and loads are built before anything is written: a
   // case that cannot be set up leaves no directory behind.
-  Runner r(c, o, dir, file_hash(c.path), std::move(lock));
+  Runner r(c, o, dir, hash_inputs(c), std::move(lock));
   for (const auto& w : interval_warnings(c, r.sim().next_dt())) std::fprintf(stderr, "gransph: warning: %s\n", w.c_str());
   r.start();
   return finish(r, dir, c, o, t_start);
@@ -672,13 +691,21 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
     throw InputError(run_dir + ": the run finished (summary.json); nothing to restart");
   CheckpointHeader h;
   io::BinaryReader reader = open_checkpoint(ck, h);
-  if (!fs::exists(h.case_path)) throw InputError(ck + ": its case file " + h.case_path + " no longer exists");
-  if (file_hash(h.case_path) != h.case_hash)
-    throw InputError(ck + ": case file " + h.case_path + " changed since the checkpoint; a restart needs the same case");
-  const io::Case c = io::read_case(h.case_path, h.overrides);
+  // Every file the case read, by the absolute path it had (a restart from another directory
+  // finds them), unchanged (an edited material file ran 1,288 steps where the case takes 1,218).
+  for (std::size_t k = 0; k < h.inputs.size(); ++k) {
+    const auto& f = h.inputs[k];
+    const std::string what = k == 0 ? "its case file " : "the case's material file ";
+    std::error_code ec;
+    if (!fs::is_regular_file(f.path, ec)) throw InputError(ck + ": " + what + f.path + " no longer exists");
+    const std::string t = io::read_file(f.path);
+    if (io::fnv1a(t.data(), t.size()) != f.hash)
+      throw InputError(ck + ": " + what + f.path + " changed since the checkpoint; a restart needs the same inputs");
+  }
+  const io::Case c = io::read_case(h.inputs[0].path, h.overrides);
   o.overrides = h.overrides;
   o.restart = true;
-  Runner r(c, o, dir, h.case_hash, std::move(lock));
+  Runner r(c, o, dir, hash_inputs(c), std::move(lock));
   r.resume(reader);
   return finish(r, dir, c, o, t_start);
 }

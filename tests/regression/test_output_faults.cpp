@@ -128,3 +128,43 @@ TEST_CASE("restart_checks_outputs") {
   CHECK(ok.code == 0);
   fs::remove_all(root);
 }
+
+TEST_CASE("restart_checks_inputs") {
+  // The SS-9402 case and its two material files copied to a scratch tree and run by a relative
+  // path, stopped at step 300: the restart from another working directory finds them (it said
+  // "case file ... no longer exists"); after either material file is edited the restart is
+  // refused naming it (an edited material file ran on, 1,288 steps where the case takes 1,218).
+  const fs::path root = fs::temp_directory_path() / "gransph_restart_inputs";
+  fs::remove_all(root);
+  const fs::path plate = root / "cases" / "plate_impact", mats = root / "cases" / "materials";
+  fs::create_directories(plate);
+  fs::create_directories(mats);
+  fs::copy_file(src() + "/cases/plate_impact/ss9402.toml", plate / "ss9402.toml");
+  fs::copy_file(src() + "/cases/plate_impact/hampden_steel.toml", plate / "hampden_steel.toml");
+  fs::copy_file(src() + "/cases/materials/al2o3_text_mu_cv.toml", mats / "al2o3_text_mu_cv.toml");
+  const fs::path stopped = root / "stopped";
+  const auto r = sh("cd " + plate.string() + " && " + bin() +
+                    " run ss9402.toml --threads 1 --set simulation.end_time=1e-7 --stop-at-step 300 --out ../../stopped");
+  CAPTURE(r.out);
+  REQUIRE(r.code == 4);
+  const auto copy = [&](const std::string& name) {
+    fs::copy(stopped, root / name, fs::copy_options::recursive);
+    return root / name;
+  };
+  const fs::path same = copy("same"), al2o3 = copy("al2o3_edited"), steel = copy("steel_edited");
+  const auto ok = sh("cd / && " + bin() + " run --threads 1 --restart " + same.string());
+  CAPTURE(ok.out);
+  CHECK(ok.code == 0);
+  for (const auto& [dir, file] : {std::pair{al2o3, mats / "al2o3_text_mu_cv.toml"}, std::pair{steel, plate / "hampden_steel.toml"}}) {
+    CAPTURE(file);
+    const std::string was = slurp(file);
+    std::ofstream(file, std::ios::app) << "# edited\n";
+    const auto e = sh("cd / && " + bin() + " run --threads 1 --restart " + dir.string());
+    CAPTURE(e.out);
+    CHECK(e.code == 2);
+    CHECK(e.out.find("material file " + fs::weakly_canonical(file).string() + " changed since the checkpoint") !=
+          std::string::npos);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << was;  // one edit at a time
+  }
+  fs::remove_all(root);
+}

@@ -55,6 +55,9 @@ struct OutputSettings {
 struct Case {
   std::string path;   ///< the case file
   std::string name;   ///< file stem
+  /// Every file the case was read from, as absolute paths: the case file, then its materials'
+  /// `file`s (a restart checks that none of them changed).
+  std::vector<std::string> inputs;
   SimulationSettings simulation;
   sph::Settings sph;
   double skin_over_h = 0.2;       ///< neighbour skin in units of the largest h
