@@ -27,7 +27,7 @@ foreach(name rings_energy wave_speed rotation_objectivity threads_determinism co
              plate_elastic_limit plate_granular_ss9402 cli_run
              sector_pressurised_ring sector_spinning_ring contact_bars contact_rigid_anvil cylinder_short
              restart_bit_identical restart_sigterm run_dir_lock interval_below_step guard_non_finite guard_law_failure bad_inputs
-             output_faults restart_checks_outputs restart_checks_inputs
+             output_faults restart_checks_outputs restart_checks_inputs guard_plausibility
              face_table_matches_probes discover_sph_hidden_effect)
   add_test(NAME regression.${name} COMMAND regression_tests --test-case=${name})
   # Each run uses every core (OpenMP): PROCESSORS keeps ctest -j from oversubscribing them.

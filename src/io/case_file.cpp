@@ -391,6 +391,16 @@ OutputSettings read_outputs(TableReader t) {
   return o;
 }
 
+GuardSettings read_guards(TableReader t) {
+  GuardSettings g;
+  g.speed_factor = t.non_negative("speed_factor", g.speed_factor);
+  if (g.speed_factor > 0 && g.speed_factor < 1) t.fail("speed_factor", "must be >= 1 (or 0: off)");
+  g.negative_energy = t.non_negative("negative_energy", g.negative_energy);
+  g.energy_balance = t.non_negative("energy_balance", g.energy_balance);
+  t.finish();
+  return g;
+}
+
 materials::PathSegment read_segment(TableReader t) {
   using materials::PathKind;
   static const std::vector<std::pair<std::string, PathKind>> kinds = {
@@ -501,6 +511,7 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   c.impedance_faces = read_named(top, "impedance_faces", "impedance face",
                                  [&](TableReader t) { return read_impedance_face(std::move(t), c.bodies); });
   if (auto o = top.optional_table("outputs")) c.outputs = read_outputs(*o);
+  if (auto g = top.optional_table("guards")) c.guards = read_guards(*g);
   top.finish();
   c.inputs.push_back(std::filesystem::absolute(path).lexically_normal().string());
   if (root.contains("materials") && root.at("materials").is_array())

@@ -630,7 +630,11 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
     << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << ", \"boundary_work\": " << sim.boundary_work()
     << ", \"contact_work\": " << sim.contact_work() << "},\n"
     << "  \"closest_contact_over_spacing\": " << (std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0)
-    << "\n"
+    << ",\n"
+    << "  \"guards_worst\": {\"speed_over_reference\": " << sim.plausibility().speed
+    << ", \"specific_energy_over_c_ref_squared\": "
+    << (std::isfinite(sim.plausibility().energy) ? sim.plausibility().energy : 0.0)
+    << ", \"energy_balance_error\": " << sim.plausibility().energy_balance << "}\n"
     << "}\n";
   io::write_atomically((dir / "summary.json").string(), j.str());
 }

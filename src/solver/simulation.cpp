@@ -145,6 +145,7 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   p_.a.resize(static_cast<std::size_t>(p_.size()), Vec::Zero());
   build_faces();
   build_loads();
+  set_plausibility_reference();
   check_finite();
   // The floor under the adaptive step: the case's dt_min, else a thousandth of the first step
   // (a step that falls that far is a run going unstable, not physics).
@@ -546,20 +547,82 @@ double Simulation::step() {
   ++step_;
   set_rigid(t_, false);
   check_finite();
+  if (step_ % 10 == 0) check_energy_balance();
   return dt;
 }
 
-void Simulation::check_finite() const {
+void Simulation::set_plausibility_reference() {
+  // The scales of the guards, from the state the case starts in (so a restored run, built from
+  // the same case, has the same ones).
+  c_ref_ = 0.0;
+  v_ref_ = 0.0;
+  for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
+    for (Index i = b.begin; i < b.end; ++i) {
+      c_ref_ = std::max(c_ref_, law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]));
+      v_ref_ = std::max(v_ref_, p_.v[i].norm());
+    }
+  });
+  energy0_ = deformable_energy();
+}
+
+double Simulation::deformable_energy() const {
+  double E = 0.0;  // serial: the same in any thread count
+  for (Index i = 0; i < p_.n_real; ++i)
+    if (!rigid_[p_.body[i]]) E += 0.5 * p_.m[i] * p_.v[i].squaredNorm() + p_.m[i] * p_.e[i];
+  return E;
+}
+
+void Simulation::check_energy_balance() {
+  const double limit = case_.guards.energy_balance;
+  double kin = 0.0, abs_internal = 0.0;
+  for (Index i = 0; i < p_.n_real; ++i)
+    if (!rigid_[p_.body[i]]) {
+      kin += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
+      abs_internal += p_.m[i] * std::abs(p_.e[i]);
+    }
+  const double work = boundary_work_ + contact_work_;
+  const double scale = std::abs(energy0_) + std::abs(boundary_work_) + std::abs(contact_work_) + kin + abs_internal;
+  if (!(scale > 0.0)) return;
+  const double E = deformable_energy();
+  const double error = std::abs(E - energy0_ - work) / scale;
+  plausibility_.energy_balance = std::max(plausibility_.energy_balance, error);
+  if (limit > 0.0 && error > limit) {
+    std::ostringstream m;
+    m << "step " << step_ << ", t = " << t_ << " s: the energy balance is off by " << error
+      << " of its scale (key 'guards.energy_balance' = " << limit << "): the bodies hold " << E << " J/m, they started with "
+      << energy0_ << " J/m and the faces, loads and contact did " << work << " J/m of work";
+    throw NumericalError(m.str());
+  }
+}
+
+void Simulation::check_finite() {
   const Index n = p_.n_real;
-  Index bad = n;
-#pragma omp parallel reduction(min : bad)
+  const auto& g = case_.guards;
+  // Plausibility (case [guards]): a speed no wave could carry, an internal energy that cannot
+  // be negative. Rigid bodies move as imposed.
+  const double v_max = g.speed_factor > 0 ? g.speed_factor * (c_ref_ + v_ref_) : HUGE_VAL;
+  const double e_min = g.negative_energy > 0 ? -g.negative_energy * c_ref_ * c_ref_ : -HUGE_VAL;
+  const char* rigid = rigid_.data();
+  Index bad = n, fast = n, cold = n;
+  double v_top = 0.0, e_low = HUGE_VAL;
+#pragma omp parallel reduction(min : bad, fast, cold, e_low) reduction(max : v_top)
   {
     const auto [b, e] = thread_block(n);
     for (Index i = b; i < e; ++i) {
       const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && p_.a[i].allFinite() && std::isfinite(p_.rho[i]) &&
                       std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
       if (!ok) bad = std::min(bad, i);
+      if (rigid[p_.body[i]]) continue;
+      const double v = p_.v[i].norm();
+      v_top = std::max(v_top, v);
+      e_low = std::min(e_low, p_.e[i]);
+      if (v > v_max) fast = std::min(fast, i);
+      if (p_.e[i] < e_min) cold = std::min(cold, i);
     }
+  }
+  if (c_ref_ > 0.0 && std::isfinite(v_top) && std::isfinite(e_low)) {
+    plausibility_.speed = std::max(plausibility_.speed, v_top / (c_ref_ + v_ref_));
+    plausibility_.energy = std::min(plausibility_.energy, e_low / (c_ref_ * c_ref_));
   }
   // The laws' own state (eta, mu, gamma1, temperature, ...): the first NaN of any field (an
   // infinity can be meant: a yield function far off its surface reports -inf).
@@ -576,6 +639,20 @@ void Simulation::check_finite() const {
           break;
         }
     }
+  }
+  if (bad == n && (fast < n || cold < n)) {
+    std::ostringstream m;
+    const Index i = std::min(fast, cold);
+    m << particle_at(i);
+    if (i == fast)
+      m << " moves at " << p_.v[i].norm() << " m/s, faster than key 'guards.speed_factor' = " << g.speed_factor
+        << " x (the largest initial wave speed " << c_ref_ << " m/s + the largest initial speed " << v_ref_
+        << " m/s) = " << v_max << " m/s";
+    else
+      m << " has a specific internal energy of " << p_.e[i] << " J/kg, below -(key 'guards.negative_energy' = "
+        << g.negative_energy << ") x c_ref^2 = " << e_min << " J/kg (c_ref = " << c_ref_ << " m/s)";
+    m << ": the run has gone unstable (a smaller cfl or more artificial viscosity may hold it)";
+    throw NumericalError(m.str());
   }
   if (bad == n) return;
   const Index i = bad;

@@ -148,7 +148,9 @@ TEST_CASE("guard_non_finite") {
   // snapshots) is the checkpoint and the series' last frame; there is no summary.json.
   const fs::path out = fs::temp_directory_path() / "gransph_guard";
   fs::remove_all(out);
-  const auto r = sh(bin() + " run " + src() + "/tests/data/unstable_ring.toml --threads 2 --out " + out.string());
+  // The plausibility guards off: they stop this run at step 10 (test_guards.cpp).
+  const auto r = sh(bin() + " run " + src() + "/tests/data/unstable_ring.toml --threads 2 --out " + out.string() +
+                    " --set guards.energy_balance=0 --set guards.speed_factor=0 --set guards.negative_energy=0");
   CAPTURE(r.out);
   CHECK(r.code == 3);
   for (const char* part : {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity",

@@ -52,6 +52,20 @@ struct OutputSettings {
   double checkpoint_wall_interval = 600.0; ///< wall-clock s between checkpoints (0: none on that clock)
 };
 
+/// [guards]: physical plausibility checks that stop a run (exit 3, like a non-finite value)
+/// which has gone wrong while staying finite. 0 switches a check off.
+struct GuardSettings {
+  /// A particle faster than speed_factor x (the largest initial wave speed + the largest
+  /// initial particle speed).
+  double speed_factor = 3.0;
+  /// A particle whose specific internal energy falls below -negative_energy x c_ref^2 (c_ref the
+  /// largest initial wave speed): beyond round-off of an energy that cannot be negative.
+  double negative_energy = 1e-3;
+  /// |E - E0 - W| above energy_balance x (|E0| + |W| + E_kinetic + sum m |e|): the total energy
+  /// of the deformable bodies against the work of faces, loads and contact (checked every 10 steps).
+  double energy_balance = 0.1;
+};
+
 struct Case {
   std::string path;   ///< the case file
   std::string name;   ///< file stem
@@ -69,6 +83,7 @@ struct Case {
   std::vector<contact::PressureLoad> pressure_loads;
   contact::Settings contact;      ///< [contact]: between bodies of different SPH groups
   OutputSettings outputs;
+  GuardSettings guards;
 };
 
 /// The numeric parameters of a material of the case at path, its `file` merged in (keys beside

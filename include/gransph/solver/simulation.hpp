@@ -14,6 +14,7 @@
 // force and the kick's mean velocity, which is exactly the kinetic energy the kicks give.
 // The energy equation pairs exactly with the momentum sum (same gradient, A_i : G_i), so the
 // total kinetic + internal energy is conserved up to the time-integration error.
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -75,6 +76,14 @@ class Simulation {
   /// restored): a diagnostic, not part of the checkpoint.
   long face_crossings() const { return face_crossings_; }
 
+  /// The worst the case's [guards] have seen so far, as fractions of their scales: the largest
+  /// particle speed over (c_ref + v_ref), the lowest specific internal energy over c_ref^2, the
+  /// largest energy-balance error over its scale (io::GuardSettings). Reported in summary.json.
+  struct Plausibility {
+    double speed = 0.0, energy = HUGE_VAL, energy_balance = 0.0;
+  };
+  const Plausibility& plausibility() const { return plausibility_; }
+
   /// The mean over a face's particles (area-weighted) of the traction on the body and the
   /// velocity, at the current time; in the face frame: normal_stress = -t.n (compression
   /// positive), shear_stress = -t.tangent (the body's traction on the half-space along tangent),
@@ -109,7 +118,13 @@ class Simulation {
   void prepare();                        ///< A, R, c for all particles (ghosts included)
   void update_materials(double dt);
   void set_rigid(double t, bool positions);
-  void check_finite() const;
+  /// Non-finite values and the per-particle guards (speed, negative energy); throws NumericalError.
+  void check_finite();
+  /// The energy guard: the deformable bodies' energy against the work done on them.
+  void check_energy_balance();
+  void set_plausibility_reference();
+  /// Kinetic plus internal energy of the bodies that are not rigid, J/m (serial sum).
+  double deformable_energy() const;
   /// "step n, t = ... s: particle i of body 'b' at (x, y) m": where a failure message starts.
   std::string particle_at(Index i) const;
   void build_faces();
@@ -158,6 +173,9 @@ class Simulation {
   std::vector<Vec> v_half_;         ///< scratch: v^{n+1/2} of the reals
   double contact_work_ = 0.0;
   long face_crossings_ = 0;
+  double c_ref_ = 0.0, v_ref_ = 0.0;  ///< largest initial wave speed and particle speed, m/s
+  double energy0_ = 0.0;              ///< deformable_energy() at the start, J/m
+  Plausibility plausibility_;
   double closest_contact_ = std::numeric_limits<double>::infinity();
 };
 
