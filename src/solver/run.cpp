@@ -634,7 +634,10 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
     << "  \"guards_worst\": {\"speed_over_reference\": " << sim.plausibility().speed
     << ", \"specific_energy_over_c_ref_squared\": "
     << (std::isfinite(sim.plausibility().energy) ? sim.plausibility().energy : 0.0)
-    << ", \"energy_balance_error\": " << sim.plausibility().energy_balance << "}\n"
+    << ", \"energy_balance_error\": ";
+  if (sim.energy_balance_closed()) j << sim.plausibility().energy_balance;
+  else j << "null";  // a rigid body in a deformable body's SPH group: not closed, not checked
+  j << "}\n"
     << "}\n";
   io::write_atomically((dir / "summary.json").string(), j.str());
 }

@@ -563,6 +563,13 @@ void Simulation::set_plausibility_reference() {
     }
   });
   energy0_ = deformable_energy();
+  // The balance closes when every force on the deformable bodies is counted: faces, loads and
+  // contact are; the SPH forces of a rigid body in a deformable body's group (a piston pushing
+  // the powder column) are not, so there the energy guard is off.
+  balance_closed_ = true;
+  for (std::size_t a = 0; a < p_.bodies.size(); ++a)
+    for (std::size_t b = 0; b < p_.bodies.size(); ++b)
+      if (rigid_[a] && !rigid_[b] && p_.bodies[a].group == p_.bodies[b].group) balance_closed_ = false;
 }
 
 double Simulation::deformable_energy() const {
@@ -573,6 +580,7 @@ double Simulation::deformable_energy() const {
 }
 
 void Simulation::check_energy_balance() {
+  if (!balance_closed_) return;
   const double limit = case_.guards.energy_balance;
   double kin = 0.0, abs_internal = 0.0;
   for (Index i = 0; i < p_.n_real; ++i)

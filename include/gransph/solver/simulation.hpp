@@ -83,6 +83,9 @@ class Simulation {
     double speed = 0.0, energy = HUGE_VAL, energy_balance = 0.0;
   };
   const Plausibility& plausibility() const { return plausibility_; }
+  /// Whether the energy balance closes (no rigid body shares an SPH group with a deformable
+  /// one, whose forces on it no account counts): the energy guard runs only then.
+  bool energy_balance_closed() const { return balance_closed_; }
 
   /// The mean over a face's particles (area-weighted) of the traction on the body and the
   /// velocity, at the current time; in the face frame: normal_stress = -t.n (compression
@@ -175,6 +178,7 @@ class Simulation {
   long face_crossings_ = 0;
   double c_ref_ = 0.0, v_ref_ = 0.0;  ///< largest initial wave speed and particle speed, m/s
   double energy0_ = 0.0;              ///< deformable_energy() at the start, J/m
+  bool balance_closed_ = true;
   Plausibility plausibility_;
   double closest_contact_ = std::numeric_limits<double>::infinity();
 };
