@@ -13,7 +13,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(GRANSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(GRANSPH_TESTS "Build the tests" ON)
-option(GRANSPH_FUZZ "Build the libFuzzer target of the case reader (clang; tools/fuzz)" OFF)
+option(GRANSPH_FUZZ "Build the libFuzzer targets of the readers (clang; tools/fuzz)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
@@ -52,10 +52,14 @@ add_executable(gransph src/app/main.cpp)
 target_link_libraries(gransph PRIVATE gransph_lib CLI11::CLI11)
 
 if(GRANSPH_FUZZ)
-  add_executable(fuzz_case_reader tests/fuzz/fuzz_case_reader.cpp)
-  target_link_libraries(fuzz_case_reader PRIVATE gransph_lib)
-  target_link_options(fuzz_case_reader PRIVATE -fsanitize=fuzzer)
-  target_compile_definitions(fuzz_case_reader PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # One libFuzzer target per reader, from one source (tests/fuzz/fuzz_readers.cpp).
+  foreach(reader case experiment data override)
+    add_executable(fuzz_${reader} tests/fuzz/fuzz_readers.cpp)
+    target_link_libraries(fuzz_${reader} PRIVATE gransph_lib)
+    target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(fuzz_${reader} PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                               GRANSPH_FUZZ_READER="${reader}")
+  endforeach()
 endif()
 
 if(GRANSPH_TESTS)
