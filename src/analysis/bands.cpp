@@ -20,7 +20,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/io/render.hpp"
 #include "gransph/io/toml_reader.hpp"
-#include "gransph/io/vtk_writer.hpp"
+#include "gransph/io/files.hpp"
 
 namespace fs = std::filesystem;
 

@@ -9,7 +9,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/toml_reader.hpp"
-#include "gransph/io/vtk_writer.hpp"
+#include "gransph/io/files.hpp"
 
 namespace gransph::discovery {
 

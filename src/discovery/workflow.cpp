@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "gransph/core/error.hpp"
-#include "gransph/io/vtk_writer.hpp"
+#include "gransph/io/files.hpp"
 
 namespace gransph::discovery {
 

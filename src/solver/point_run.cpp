@@ -10,7 +10,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/tensor.hpp"
-#include "gransph/io/vtk_writer.hpp"
+#include "gransph/io/files.hpp"
 
 namespace gransph::solver {
 

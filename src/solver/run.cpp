@@ -479,14 +479,13 @@ class Runner {
     }
   }
 
-  void write_frame() { write_frame_of(sim_); }
-  void write_frame_of(solver::Simulation& sim) {
+  void write_frame() {
     if (!o_.write_frames) return;
-    sim.derive_outputs();
-    const double t = sim.time();
+    sim_.derive_outputs();
+    const double t = sim_.time();
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%06d.vtp", frames_);
-    io::write_vtp((dir_ / name).string(), sim.particles());
+    io::write_vtp((dir_ / name).string(), sim_.particles());
     pvd_.add(t, name);
     ++frames_;
   }
@@ -559,17 +558,19 @@ class Runner {
     std::string msg = what;
     try {
       write_checkpoint(snapshot_, -1);
+      // The run ends here: its own Simulation and schedule go back to the last good state. A
+      // frame is written only if none came after that state, and then the frame count read
+      // back is the series' own.
       CheckpointHeader h;
       io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
-      Runner good(c_, o_, dir_, inputs_, DirLock{});  // this run holds the lock
-      good.read_run_state(r);
-      good.sim_.restore(r);
-      checkpoint_step_ = good.sim_.steps();
+      read_run_state(r);
+      sim_.restore(r);
+      checkpoint_step_ = sim_.steps();
       // Its frame joins the series unless a later (good) frame is already there.
-      const bool newer = pvd_.frames().empty() || good.sim_.time() > pvd_.frames().back().first;
-      if (newer) write_frame_of(good.sim_);
+      const bool newer = pvd_.frames().empty() || sim_.time() > pvd_.frames().back().first;
+      if (newer) write_frame();
       std::ostringstream m;
-      m << what << "; the last good state (step " << good.sim_.steps() << ", t = " << num(good.sim_.time())
+      m << what << "; the last good state (step " << sim_.steps() << ", t = " << num(sim_.time())
         << " s) is written as " << (o_.write_frames && newer ? "the series' last frame and " : "")
         << (dir_ / "checkpoint.bin").string();
       msg = m.str();
@@ -667,8 +668,24 @@ std::vector<std::string> interval_warnings(const io::Case& c, double dt) {
   return out;
 }
 
+namespace {
+/// The run's OpenMP thread count for its life, the caller's put back after (a library call
+/// leaves the process's setting as it found it).
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int n) : old_(omp_get_max_threads()) {
+    if (n > 0) omp_set_num_threads(n);
+  }
+  ~ScopedThreads() { omp_set_num_threads(old_); }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+ private:
+  int old_;
+};
+}  // namespace
+
 RunSummary run_case(const io::Case& c, const RunOptions& o) {
-  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const ScopedThreads threads(o.threads);
   const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
   // An existing directory is locked before it is judged (a run still writing it refuses this
   // one, --force or not); a new one when it is made (Runner::start).
@@ -686,7 +703,7 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
 }
 
 RunSummary restart_run(const std::string& run_dir, RunOptions o) {
-  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const ScopedThreads threads(o.threads);
   const fs::path dir(run_dir);
   const auto t_start = std::chrono::steady_clock::now();
   const std::string ck = (dir / "checkpoint.bin").string();

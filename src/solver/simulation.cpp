@@ -157,7 +157,7 @@ void Simulation::build_loads() {
   contact_force_.assign(static_cast<std::size_t>(p_.n_real), Vec::Zero());
   if (!case_.sph.surface_normals) return;
   sph::kinematics_pass(p_, nl_, case_.sph, kin_);
-  external_forces();  // fills normal_ (the pressure loads are still empty)
+  external_forces(t_);  // fills normal_ (the pressure loads are still empty)
   const auto surface = contact::find_surface(p_, nl_, normal_);
   for (const auto& l : case_.pressure_loads) {
     std::vector<Index> ids;
@@ -169,11 +169,11 @@ void Simulation::build_loads() {
                        "' has no surface particle whose normal points away from normal_away_from");
     loads_.push_back(std::move(ids));
   }
-  external_forces();
+  external_forces(t_);
   for (Index i = 0; i < p_.n_real; ++i) p_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i];
 }
 
-void Simulation::external_forces() {
+void Simulation::external_forces(double t) {
   const Index n = p_.n_real;
   normal_.resize(static_cast<std::size_t>(p_.size()));
   for (Index i = 0; i < n; ++i) normal_[i] = kin_.normal[i];
@@ -191,7 +191,7 @@ void Simulation::external_forces() {
         if (contact_force_[i][0] != 0.0 || contact_force_[i][1] != 0.0) force_.xsph[i] = Vec::Zero();
   }
   for (std::size_t k = 0; k < loads_.size(); ++k) {
-    const double pr = case_.pressure_loads[k].at(t_);
+    const double pr = case_.pressure_loads[k].at(t);
     for (const Index i : loads_[k])
       load_force_[i] = pr == 0.0 ? Vec::Zero() : Vec(-pr * contact::surface_area_vector(p_, nl_, i, normal_[i]));
   }
@@ -512,9 +512,7 @@ double Simulation::step() {
   // the closing kick; their work is counted over both half kicks like the faces'.
   const bool external = case_.sph.surface_normals;
   if (external) {
-    t_ += dt;
-    external_forces();
-    t_ -= dt;
+    external_forces(t_ + dt);
     parallel_for(n, [&](Index i) { force_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i]; });
   }
   if (external) v_half_.assign(p_.v.begin(), p_.v.begin() + n);  // for the closing kick's work

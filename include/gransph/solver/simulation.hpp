@@ -132,8 +132,9 @@ class Simulation {
   std::string particle_at(Index i) const;
   void build_faces();
   void build_loads();
-  /// Contact and pressure-load forces at the current configuration into ext_force_.
-  void external_forces();
+  /// Contact and pressure-load forces at the current configuration and time t into
+  /// contact_force_ and load_force_ (and the normals into normal_).
+  void external_forces(double t);
   /// Work of the load and contact forces over a half kick that starts at velocity v with the
   /// acceleration p_.a (mean velocity v + dt/4 a).
   void kick_work(double dt, const std::vector<Vec>& v);
