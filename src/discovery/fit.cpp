@@ -254,7 +254,10 @@ double profile_chi2(const Problem& p, const Fitted& f, std::size_t k, double val
 ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta) {
   const long e0 = p.evaluations();
   const FitParameter& par = f.parameters.at(k);
-  const auto [others, others_at] = others_of(f, k);
+  // Not a structured binding: a lambda below captures it (clang before 16 refuses that).
+  const auto split = others_of(f, k);
+  const auto& others = split.first;
+  const auto& others_at = split.second;
   const double target = f.chi2 + delta;
   auto chi2_at = [&](double z, std::vector<double>& start) { return refit_chi2(p, f, k, from_unit(par, z), others, start); };
   const double z0 = to_unit(par, f.values[k]);
