@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -206,14 +207,64 @@ void TableReader::finish() const {
   }
 }
 
+void check_nesting(const std::string& text, const std::string& name) {
+  int depth = 0;
+  long line = 1;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {  // a comment, to the end of the line
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      // A string: basic ("), literal ('), or either multi-line (three quotes); a basic string's
+      // backslash escapes the next character. A single-line string ends at the line's end
+      // (unterminated: toml11 reports it).
+      const std::string close(text.compare(i, 3, std::string(3, c)) == 0 ? 3 : 1, c);
+      i += close.size();
+      while (i < n && text.compare(i, close.size(), close) != 0) {
+        if (text[i] == '\n') {
+          if (close.size() == 1) break;
+          ++line;
+        }
+        if (c == '"' && text[i] == '\\' && i + 1 < n) {
+          ++i;
+          if (text[i] == '\n') ++line;
+        }
+        ++i;
+      }
+      if (i < n && text[i] == '\n') {
+        --i;  // the newline is counted by the loop
+        continue;
+      }
+      i += close.size() - 1;
+      // A multi-line string may end in one or two quotes of its own before its closing three.
+      for (int extra = 0; close.size() == 3 && extra < 2 && i + 1 < n && text[i + 1] == c; ++extra) ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        throw InputError(name + ":" + std::to_string(line) + ": arrays and inline tables nest deeper than " +
+                         std::to_string(kMaxNesting) + " levels");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
 toml::value parse_file(const std::string& path) {
   // A directory (or "") would be read as an empty stream and end in a bare bad_alloc.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": " + (std::filesystem::is_directory(path, ec) ? "is a directory" : "is not a file") +
                      ", not a TOML file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(std::string("cannot read case file ") + path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  check_nesting(text.str(), path);
   try {
-    return toml::parse(path);
+    std::istringstream in(text.str());
+    return toml::parse(in, path);
   } catch (const toml::syntax_error& e) {
     // file:line first, like every other input error; toml11's own report (with the line's
     // text and a caret) follows.
@@ -226,7 +277,9 @@ toml::value parse_file(const std::string& path) {
 namespace {
 toml::value parse_override_value(const std::string& key, const std::string& text) {
   const std::string name = "--set " + key;
-  std::istringstream in("value = " + text + "\n");
+  const std::string document = "value = " + text + "\n";
+  check_nesting(document, name);
+  std::istringstream in(document);
   try {
     return toml::find(toml::parse(in, name), "value");
   } catch (const std::exception&) {

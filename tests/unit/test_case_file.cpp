@@ -6,6 +6,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/io/toml_reader.hpp"
 
 using namespace gransph;
 namespace fs = std::filesystem;
@@ -102,6 +103,27 @@ TEST_CASE("--set overrides values, by body name or index, and parses TOML values
   CHECK(error_of(p, {"sph.h_over_dx"}).find("expected dotted.key=value") != std::string::npos);
   // An override that adds an unknown key is reported like one in the file.
   CHECK(error_of(p, {"sph.colour=3"}).find("--set sph.colour:1: key 'sph.colour': unknown key") != std::string::npos);
+  // Inline tables 5,000 deep overflowed the stack in toml11's recursive parser.
+  std::string deep;
+  for (int k = 0; k < 5000; ++k) deep += "{a = ";
+  deep += "1";
+  for (int k = 0; k < 5000; ++k) deep += "}";
+  CHECK(error_of(p, {"sph.x=" + deep}).find("--set sph.x:1: arrays and inline tables nest deeper than 64 levels") !=
+        std::string::npos);
+}
+
+TEST_CASE("nesting is counted outside strings and comments, and refused past 64 levels") {
+  const std::string open(64, '['), close(64, ']');
+  CHECK_NOTHROW(io::check_nesting("a = " + open + "1" + close + "\n", "f"));
+  CHECK_THROWS_WITH_AS(io::check_nesting("a = 1\nb = [" + open + "1" + close + "]\n", "f"),
+                       "f:2: arrays and inline tables nest deeper than 64 levels", InputError);
+  // Brackets in strings of every kind and in comments do not count; lines are still counted.
+  const std::string many(200, '[');
+  const std::string quoted = "a = \"" + many + "\\\"" + many + "\"  # " + many + "\n" + "b = '" + many + "'\n" +
+                             "c = \"\"\"\n" + many + "\n\"\"\"\"\n" + "d = '''" + many + "''''\n";
+  CHECK_NOTHROW(io::check_nesting(quoted, "f"));
+  CHECK_THROWS_WITH_AS(io::check_nesting(quoted + "e = [" + open + "]\n", "f"),
+                       "f:7: arrays and inline tables nest deeper than 64 levels", InputError);
 }
 
 TEST_CASE("bad case files are rejected with file, line and key") {

@@ -67,6 +67,15 @@ class TableReader {
   mutable std::set<std::string> used_;
 };
 
+/// Arrays and inline tables may nest this deep: toml11 parses them recursively, and 10,000
+/// levels (a 20 KB file, or a --set value) overflowed the stack.
+inline constexpr int kMaxNesting = 64;
+
+/// Throws an InputError "name:line: ..." where `text` (TOML) nests arrays or inline tables
+/// deeper than kMaxNesting: brackets and braces are counted outside strings and comments,
+/// before toml11 sees the text.
+void check_nesting(const std::string& text, const std::string& name);
+
 /// Parse a TOML file; syntax errors become InputError with toml11's file:line message.
 toml::value parse_file(const std::string& path);
 
