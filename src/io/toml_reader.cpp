@@ -1,6 +1,7 @@
 #include "gransph/io/toml_reader.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -275,22 +276,57 @@ toml::value parse_file(const std::string& path) {
 }
 
 namespace {
+/// The one value of "value = TEXT" parsed as a TOML document, if it parses to exactly that.
+std::optional<toml::value> parse_one_value(const std::string& document, const std::string& name) {
+  std::istringstream in(document);
+  toml::value doc;
+  try {
+    doc = toml::parse(in, name);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!doc.is_table() || doc.as_table().size() != 1 || !doc.contains("value")) return std::nullopt;
+  return doc.at("value");
+}
+
 toml::value parse_override_value(const std::string& key, const std::string& text) {
   const std::string name = "--set " + key;
+  // One value on one line: a newline would let the value's tail ("\n[evil]") parse as more
+  // TOML, which was then dropped without a word.
+  for (std::size_t k = 0; k < text.size(); ++k)
+    if (std::iscntrl(static_cast<unsigned char>(text[k])))
+      throw InputError(name + ": the value holds a control character (code " +
+                       std::to_string(static_cast<unsigned char>(text[k])) + ", a newline?) at position " +
+                       std::to_string(k) + ": an override is one TOML value on one line");
   const std::string document = "value = " + text + "\n";
   check_nesting(document, name);
-  std::istringstream in(document);
+  if (auto v = parse_one_value(document, name)) return *v;
+  // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.
+  const std::string quoted = "value = \"" + text + "\"\n";
+  if (auto v = parse_one_value(quoted, name)) return *v;
+  std::istringstream in(quoted);
   try {
-    return toml::find(toml::parse(in, name), "value");
-  } catch (const std::exception&) {
-    // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.
-    std::istringstream in2("value = \"" + text + "\"\n");
-    try {
-      return toml::find(toml::parse(in2, name), "value");
-    } catch (const std::exception& e) {
-      throw InputError(name + ": cannot parse value '" + text + "': " + e.what());
-    }
+    toml::parse(in, name);
+  } catch (const std::exception& e) {
+    throw InputError(name + ": cannot parse value '" + text + "': " + e.what());
   }
+  throw InputError(name + ": cannot parse value '" + text + "': not a single TOML value");
+}
+
+/// The element `seg` of an array in an override's key: by index, or by the `name` of a table.
+toml::value* array_element(toml::array& arr, const std::string& seg) {
+  if (seg.find_first_not_of("0123456789") == std::string::npos) {
+    // An index too large to read (bodies.99999999999999999999999) is simply not there.
+    std::size_t idx = arr.size();
+    std::from_chars(seg.data(), seg.data() + seg.size(), idx);
+    return idx < arr.size() ? &arr[idx] : nullptr;
+  }
+  toml::value* hit = nullptr;
+  for (auto& e : arr)
+    if (e.is_table() && e.as_table().count("name") && e.as_table().at("name").is_string() &&
+        e.as_table().at("name").as_string().str == seg)
+      hit = &e;
+  return hit;
 }
 }  // namespace
 
@@ -307,32 +343,21 @@ void apply_override(toml::value& root, const std::string& assignment) {
     parts.push_back(s);
   }
   toml::value* cur = &root;
-  std::string walked;
+  std::string walked;  // the key of *cur
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     const std::string& seg = parts[k];
-    walked += (walked.empty() ? "" : ".") + seg;
     if (cur->is_table()) {
       auto& t = cur->as_table();
       if (!t.count(seg)) t[seg] = toml::table{};
       cur = &t[seg];
     } else if (cur->is_array()) {
-      auto& arr = cur->as_array();
-      toml::value* hit = nullptr;
-      const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
-      if (numeric) {
-        const auto idx = std::stoul(seg);
-        if (idx < arr.size()) hit = &arr[idx];
-      } else {
-        for (auto& e : arr)
-          if (e.is_table() && e.as_table().count("name") && e.as_table().at("name").is_string() &&
-              e.as_table().at("name").as_string().str == seg)
-            hit = &e;
-      }
+      toml::value* hit = array_element(cur->as_array(), seg);
       if (!hit) throw InputError("--set " + assignment + ": no element '" + seg + "' in '" + walked + "'");
       cur = hit;
     } else {
       throw InputError("--set " + assignment + ": '" + walked + "' is not a table");
     }
+    walked += (walked.empty() ? "" : ".") + seg;
   }
   if (!cur->is_table())
     throw InputError("--set " + assignment + ": the parent of '" + parts.back() + "' is not a table");

@@ -103,6 +103,14 @@ TEST_CASE("--set overrides values, by body name or index, and parses TOML values
   CHECK(error_of(p, {"sph.h_over_dx"}).find("expected dotted.key=value") != std::string::npos);
   // An override that adds an unknown key is reported like one in the file.
   CHECK(error_of(p, {"sph.colour=3"}).find("--set sph.colour:1: key 'sph.colour': unknown key") != std::string::npos);
+  // An index too large to read is no element (it threw a bare std::out_of_range from stoul).
+  CHECK(error_of(p, {"bodies.99999999999999999999999.dx=1"})
+            .find("--set bodies.99999999999999999999999.dx=1: no element '99999999999999999999999' in 'bodies'") !=
+        std::string::npos);
+  // A value is one TOML value on one line: a newline's tail ("[evil]") was parsed and dropped.
+  CHECK(error_of(p, {"simulation.end_time=1e-6\n[evil]"})
+            .find("--set simulation.end_time: the value holds a control character (code 10, a newline?) at position 4") !=
+        std::string::npos);
   // Inline tables 5,000 deep overflowed the stack in toml11's recursive parser.
   std::string deep;
   for (int k = 0; k < 5000; ++k) deep += "{a = ";
