@@ -233,7 +233,7 @@ Setup read_setup(const std::string& run_dir) {
   const toml::value root = io::parse_file(path);
   io::TableReader t(root, "");
   Setup s;
-  s.copies = static_cast<int>(t.integer("sector_copies"));
+  s.copies = static_cast<int>(t.integer("sector_copies", 1, 3600));
   s.axis = t.vec("axis");
   t.string("case");
   s.case_file = t.string("case_file");
@@ -241,9 +241,10 @@ Setup read_setup(const std::string& run_dir) {
     SetupBody sb;
     sb.name = b.string("name");
     sb.model = b.string("model");
-    sb.first = b.integer("first_particle");
-    sb.count = b.integer("particles");
-    b.integer("id");
+    constexpr long kMax = std::numeric_limits<long>::max();
+    sb.first = b.integer("first_particle", 0, kMax);
+    sb.count = b.integer("particles", 1, kMax);
+    b.integer("id", 0, std::numeric_limits<int>::max());
     sb.material = b.string("material");
     sb.dx = b.number("dx");
     b.finish();

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
@@ -189,12 +190,10 @@ Experiment read_experiment(const std::string& path) {
   e.overrides = strings(ex, "set");
   e.derivative_step = ex.positive("derivative_step", e.tier == "sph" ? 1e-4 : 1e-6);
   if (!(e.derivative_step < 0.1)) ex.fail("derivative_step", "must be < 0.1 (a step on the unit scale of a range)");
-  e.starts = static_cast<int>(ex.integer("starts", 3));
-  if (e.starts < 1) ex.fail("starts", "must be >= 1");
-  e.max_iterations = static_cast<int>(ex.integer("max_iterations", 4));
-  if (e.max_iterations < 0) ex.fail("max_iterations", "must be >= 0");
-  e.budget = ex.integer("budget", 20000);
-  if (e.budget < 1) ex.fail("budget", "must be >= 1");
+  constexpr long kIntMax = std::numeric_limits<int>::max();
+  e.starts = static_cast<int>(ex.integer("starts", 1, kIntMax, 3));
+  e.max_iterations = static_cast<int>(ex.integer("max_iterations", 0, kIntMax, 4));
+  e.budget = ex.integer("budget", 1, std::numeric_limits<long>::max(), 20000);
   e.significance = ex.positive("significance", 0.01);
   if (!(e.significance < 0.5)) ex.fail("significance", "must be < 0.5");
   if (ex.has("candidates"))

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "gransph/io/toml_reader.hpp"
@@ -21,7 +22,7 @@ SimulationSettings read_simulation(TableReader t) {
     if (s.cfl > 1.0) t.fail("cfl", "must be <= 1");
   }
   s.dt_min = t.non_negative("dt_min", 0.0);
-  s.max_steps = t.integer("max_steps", -1);
+  s.max_steps = t.integer("max_steps", std::numeric_limits<long>::min(), std::numeric_limits<long>::max(), -1);
   if (s.max_steps == 0 || s.max_steps < -1) t.fail("max_steps", "must be a positive integer");
   t.finish();
   return s;
@@ -47,8 +48,7 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   }
   if (auto a = t.optional_table("artificial_stress")) {
     s.art_stress_epsilon = a->non_negative("epsilon", 0.3);
-    s.art_stress_exponent = static_cast<int>(a->integer("exponent", 4));
-    if (s.art_stress_exponent < 1 || s.art_stress_exponent > 12) a->fail("exponent", "must be in 1..12");
+    s.art_stress_exponent = static_cast<int>(a->integer("exponent", 1, 12, 4));
     a->finish();
   }
   t.finish();
@@ -251,8 +251,9 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
                   : ph == "scattered" ? particles::RowPhase::scattered
                   : ph == "mirrored"  ? particles::RowPhase::mirrored
                                       : particles::RowPhase::aligned;
-    b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1));
-    if (b.lattice_symmetry < 1) t.fail("lattice_symmetry", "must be >= 1");
+    // Every polar row holds a multiple of it points: past the sector's 3600 copies it only
+    // crowds the rows (and 2^32 + 1, wrapped into the int, was read as 1).
+    b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1, 3600, 1));
   }
   if (spacing > 0 && !t.has("dx")) b.dx = spacing;
   else b.dx = t.positive("dx");  // names the key when neither is given
@@ -453,8 +454,7 @@ PointCase read_point_case(const std::string& path, const std::vector<std::string
   PointCase c{path, std::filesystem::path(path).stem().string(), read_material(top.table("material"), path), {}, {}, 0.0, {}};
   TableReader pt = top.table("point");
   c.settings.dt = pt.positive("dt");
-  c.settings.output_every = pt.integer("output_every", 1);
-  if (c.settings.output_every < 1) pt.fail("output_every", "must be >= 1");
+  c.settings.output_every = pt.integer("output_every", 1, std::numeric_limits<long>::max(), 1);
   c.density = pt.positive("density", c.material.density());
   if (auto s = pt.optional_table("initial_stress")) c.initial_stress = read_stress(*s);
   pt.finish();

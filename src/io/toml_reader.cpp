@@ -97,13 +97,15 @@ double TableReader::non_negative(const std::string& key, double fallback) {
   return d;
 }
 
-long TableReader::integer(const std::string& key) {
+long TableReader::integer(const std::string& key, long lo, long hi) {
   const toml::value& x = raw(key);
   if (!x.is_integer()) fail(key, std::string("expected an integer, got ") + toml::stringize(x.type()));
-  return static_cast<long>(x.as_integer());
+  const auto v = x.as_integer();
+  if (v < lo || v > hi) fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+  return static_cast<long>(v);
 }
-long TableReader::integer(const std::string& key, long fallback) {
-  return has(key) ? integer(key) : fallback;
+long TableReader::integer(const std::string& key, long lo, long hi, long fallback) {
+  return has(key) ? integer(key, lo, hi) : fallback;
 }
 
 bool TableReader::boolean(const std::string& key, bool fallback) {

@@ -31,8 +31,10 @@ class TableReader {
   double positive(const std::string& key);
   double positive(const std::string& key, double fallback);
   double non_negative(const std::string& key, double fallback);
-  long integer(const std::string& key);
-  long integer(const std::string& key, long fallback);
+  /// An integer in lo..hi: the range of the C++ type it goes into, or tighter. A value beyond it
+  /// is refused, never wrapped (lattice_symmetry = 2^32 + 1 was read into an int as 1).
+  long integer(const std::string& key, long lo, long hi);
+  long integer(const std::string& key, long lo, long hi, long fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
