@@ -162,6 +162,20 @@ auto read_named(TableReader& top, const std::string& key, const std::string& wha
   return out;
 }
 
+/// Put the table `from` into the table `into` key by key: a table into a table merges, so a
+/// nested key (--set materials.copper.eos.sound_speed=...) changes that key alone (it replaced
+/// the whole [eos], which then missed its model). Each key must be one of `into`'s; `key` is
+/// from's dotted key, for messages.
+void merge_keys(toml::value& into, const toml::value& from, const std::string& key, const std::string& file) {
+  for (const auto& [k, v] : from.as_table()) {
+    const std::string at = key + "." + k;
+    if (!into.contains(k)) throw InputError(where(v) + ": key '" + at + "': not a key of the material file " + file);
+    toml::value& old = into.as_table()[k];
+    if (v.is_table() && old.is_table()) merge_keys(old, v, at, file);
+    else old = v;
+  }
+}
+
 /// A material table that names a `file`: the file's table with the keys given beside `file`
 /// put in (parameter studies, --set); each of them must be a key of the file.
 toml::value merged_material_file(TableReader& t, const std::string& case_path) {
@@ -172,7 +186,10 @@ toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   for (const auto& [key, value] : t.value().as_table()) {
     if (key == "name" || key == "file") continue;
     if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
-    root.as_table()[key] = t.raw(key);
+    const toml::value& v = t.raw(key);
+    toml::value& old = root.as_table()[key];
+    if (v.is_table() && old.is_table()) merge_keys(old, v, t.key_path(key), path);
+    else old = v;
   }
   return root;
 }

@@ -134,6 +134,28 @@ TEST_CASE("nesting is counted outside strings and comments, and refused past 64 
                        "f:7: arrays and inline tables nest deeper than 64 levels", InputError);
 }
 
+TEST_CASE("a nested key override changes that key alone") {
+  // The point case's copper comes from a material file: --set material.eos.sound_speed replaced
+  // the file's whole [eos] table ("unknown file:1: key 'eos.model': missing").
+  const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/point/copper_uniaxial_strain.toml";
+  const auto eos_of = [](const io::PointCase& c) { return std::get<materials::ZerilliArmstrong>(c.material.law).params().eos; };
+  const auto base = eos_of(io::read_point_case(path));
+  const auto over = eos_of(io::read_point_case(path, {"material.eos.sound_speed=3900"}));
+  CHECK(over.c == 3900.0);
+  CHECK(base.c != 3900.0);
+  CHECK(over.s1 == base.s1);
+  CHECK(over.gamma0 == base.gamma0);
+  CHECK(over.a == base.a);
+  // A nested key the file does not have is named with its whole path.
+  try {
+    io::read_point_case(path, {"material.eos.colour=1"});
+    FAIL("an unknown nested key was accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file") !=
+          std::string::npos);
+  }
+}
+
 TEST_CASE("bad case files are rejected with file, line and key") {
   struct Bad {
     std::string name, text, message;
