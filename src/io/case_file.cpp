@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <sstream>
 
 #include "gransph/io/toml_reader.hpp"
 
@@ -404,7 +405,10 @@ OutputSettings read_outputs(TableReader t) {
   return o;
 }
 
-materials::PathSegment read_segment(TableReader t) {
+/// A segment runs round(duration / dt) steps: more than this is refused before any is run.
+constexpr double kMaxPointSteps = 1e9;
+
+materials::PathSegment read_segment(TableReader t, double dt) {
   using materials::PathKind;
   static const std::vector<std::pair<std::string, PathKind>> kinds = {
       {"velocity_gradient", PathKind::velocity_gradient},
@@ -421,6 +425,14 @@ materials::PathSegment read_segment(TableReader t) {
   for (const auto& k : kinds)
     if (k.first == path) seg.kind = k.second;
   seg.duration = t.positive("duration");
+  // dt = 1e-300 overflowed the driver's lround into one step a segment (a wrong stress, rc 0), and
+  // duration = 1e300 into a non-finite stress at step 0.
+  if (const double steps = seg.duration / dt; !(steps <= kMaxPointSteps)) {
+    std::ostringstream m;
+    m << seg.duration << " s in steps of point.dt = " << dt << " s needs " << steps << " steps, more than "
+      << kMaxPointSteps << ": raise 'point.dt' or shorten the segment";
+    t.fail("duration", m.str());
+  }
   if (seg.kind == PathKind::velocity_gradient) {
     const toml::value& L = t.raw("L");
     if (!L.is_array() || L.as_array().size() != 3) t.fail("L", "expected a 3x3 array of numbers (1/s)");
@@ -475,7 +487,7 @@ PointCase read_point_case(const std::string& path, const std::vector<std::string
   c.density = pt.positive("density", c.material.density());
   if (auto s = pt.optional_table("initial_stress")) c.initial_stress = read_stress(*s);
   pt.finish();
-  for (auto& s : top.array_of_tables("segments")) c.segments.push_back(read_segment(std::move(s)));
+  for (auto& s : top.array_of_tables("segments")) c.segments.push_back(read_segment(std::move(s), c.settings.dt));
   if (c.segments.empty()) top.fail("", "no [[segments]] given");
   top.finish();
   return c;
