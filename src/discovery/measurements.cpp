@@ -139,6 +139,7 @@ toml::value with_base(const std::string& path, int depth) {
   if (depth >= 8) throw InputError(at + "bases nest deeper than 8 (a cycle?)");
   const auto base = (std::filesystem::path(path).parent_path() / b.as_string().str).lexically_normal().string();
   if (!std::filesystem::exists(base)) throw InputError(at + "file " + base + " does not exist");
+  if (!std::filesystem::is_regular_file(base)) throw InputError(at + base + " is not a file (a directory?), not an experiment");
   toml::value merged = with_base(base, depth + 1);
   if (!merged.is_table() || !merged.contains("experiment") || !merged.at("experiment").is_table())
     throw InputError(at + base + " has no [experiment] table");
