@@ -86,6 +86,10 @@ Dataset read_measurements(const std::string& path, const std::vector<std::string
       v[k - 1] = x;
     }
     if (!(v[2] > 0)) fail(no, "sigma", "must be > 0, got " + cells[3]);
+    // The misfit weighs a residual by 1/sigma^2: where that overflows (sigma = 1e-300) chi2 was
+    // infinite, its p-value nan, and the outcome "consistent".
+    if (!std::isfinite(1.0 / (v[2] * v[2])))
+      fail(no, "sigma", "must be at least 1.5e-154 (1/sigma^2 overflows: an infinite misfit), got " + cells[3]);
     if (header.size() == 5) {
       if (!(v[3] >= 0 && v[3] < 1)) fail(no, "correlated", "must be in [0, 1), got " + cells[4]);
       const auto ci = static_cast<std::size_t>(it - channels.begin());

@@ -20,6 +20,12 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   const auto n = static_cast<double>(f.w.size());
   const double k = static_cast<double>(f.parameters.size());
   d.chi2 = f.chi2;
+  // An infinite or nan misfit has no p-value (nan, which no test flagged: the outcome was
+  // "consistent"): it is an error, never a verdict.
+  if (!std::isfinite(d.chi2))
+    throw NumericalError("discover: the misfit chi2 = " + std::to_string(d.chi2) + " over " + std::to_string(f.w.size()) +
+                         " points is not finite (a model value that is not finite, or a sigma too small for its "
+                         "residual): the fit cannot be judged");
   d.dof = n - k;
   d.p_value = chi2_sf(d.chi2, d.dof);
   const std::vector<double> w(f.w.data(), f.w.data() + f.w.size());

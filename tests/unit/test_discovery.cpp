@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -90,6 +91,7 @@ TEST_CASE("measurement files: bad data is refused with file, line and column") {
       {"unsorted.csv", "channel,t,y,sigma\na,1e-6,1,1\na,0.5e-6,1,1\nb,0,1,1\n", ":3: column 't': times of channel 'a' must increase"},
       {"missing_sigma.csv", "channel,t,y,sigma\na,0,1,\nb,0,1,1\n", ":2: column 'sigma': missing value"},
       {"zero_sigma.csv", "channel,t,y,sigma\na,0,1,0\nb,0,1,1\n", ":2: column 'sigma': must be > 0"},
+      {"tiny_sigma.csv", "channel,t,y,sigma\na,0,1,1\nb,0,1,1e-300\n", ":3: column 'sigma': must be at least 1.5e-154"},
       {"nan.csv", "channel,t,y,sigma\na,0,nan,1\nb,0,1,1\n", ":2: column 'y': must be finite"},
       {"word.csv", "channel,t,y,sigma\na,0,1x,1\nb,0,1,1\n", ":2: column 'y': not a number"},
       {"unknown.csv", "channel,t,y,sigma\nc,0,1,1\n", ":2: column 'channel': unknown channel 'c'"},
@@ -218,6 +220,18 @@ TEST_CASE("effects are bitwise neutral when off") {
   const auto a = tab.column("active_set"), f1 = tab.column("phi1"), f2 = tab.column("phi2");
   for (const auto& r : tab.rows)
     if (r[a] != 0) CHECK(std::abs(std::max(r[f1], r[f2])) < 1e-6 * 5e8);  // s* = 500 MPa
+}
+
+TEST_CASE("a misfit that is not finite is an error, never consistent with noise") {
+  // chi2 = inf gave p = nan, which no test of the family flagged: the outcome was "consistent".
+  const Problem p = point_problem();
+  Fitted f;
+  f.w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.points()));
+  for (const double bad : {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    f.w[0] = bad;
+    f.chi2 = f.w.squaredNorm();
+    CHECK_THROWS_WITH_AS(detect(p, f, 0.01), doctest::Contains("is not finite"), NumericalError);
+  }
 }
 
 TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
