@@ -36,6 +36,9 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   s.h_over_dx = t.positive("h_over_dx");
   if (s.h_over_dx < 1.0 || s.h_over_dx > 3.0) t.fail("h_over_dx", "must be in [1, 3]");
   skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
+  // The search radius is (support + skin) h: past a skin of 2h the lists only grow, as its square
+  // (1e3 listed every pair, and check ran for minutes).
+  if (skin_over_h > 2.0) t.fail("neighbor_skin_over_h", "must be in [0, 2] (a skin of up to twice h: the lists grow as its square)");
   s.correct_gradient = t.boolean("correct_velocity_gradient", true);
   s.xsph_epsilon = t.non_negative("xsph", 0.0);
   if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
