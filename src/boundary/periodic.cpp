@@ -29,15 +29,19 @@ void make_ghosts(particles::ParticleSet& p, const std::vector<Periodic>& faces, 
       const Index src = i < p.n_real ? i : p.ghost_source[i - p.n_real];
       particles::GhostTransform base;
       if (i >= p.n_real) base = p.ghost_transform[i - p.n_real];
-      for (const double sgn : {1.0, -1.0}) {
-        const bool near = sgn > 0 ? c < f.lower + band : c >= f.upper - band;
-        if (!near) continue;
-        particles::GhostTransform t = base;
-        t.shift[f.axis] += sgn * f.period();
-        p.add_ghost(src, t);
-        // Position now, so that later axes can test it for corner images.
-        p.x.back() = t.Q * p.x[src] + t.shift;
-      }
+      for (const double sgn : {1.0, -1.0})
+        for (int k = 1;; ++k) {
+          // The image k periods away while it lies within `band` of the cell: a period shorter
+          // than the band (a strip a column or two wide) needs images beyond the next period.
+          const double reach = band - static_cast<double>(k - 1) * f.period();
+          const bool near = sgn > 0 ? c < f.lower + reach : c >= f.upper - reach;
+          if (!near) break;
+          particles::GhostTransform t = base;
+          t.shift[f.axis] += sgn * static_cast<double>(k) * f.period();
+          p.add_ghost(src, t);
+          // Position now, so that later axes can test it for corner images.
+          p.x.back() = t.Q * p.x[src] + t.shift;
+        }
     }
   }
   p.refresh_ghosts();

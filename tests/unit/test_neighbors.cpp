@@ -2,7 +2,10 @@
 // (many exactly equal distances at the cut-off) and with periodic ghost images.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "gransph/boundary/periodic.hpp"
 #include "gransph/neighbors/neighbor_list.hpp"
@@ -76,6 +79,35 @@ TEST_CASE("periodic ghosts: lists with images equal brute force and see across t
     CHECK(is_shift(d[0], 30 * dx));
     CHECK(is_shift(d[1], 10 * dx));
     CHECK(d.norm() > 5 * dx);
+  }
+}
+
+TEST_CASE("periodic ghosts: a cell narrower than the band has images beyond the next period") {
+  // A strip 1, 2 or 3 columns wide against a band of 3.2 dx: with one image a side a particle
+  // missed the neighbours two or more periods away (a 0.5 mm strip under a 1.5 mm support gave
+  // sigma_xx = -4.9 MPa where strips of 1 and 5 mm agree at +2.2 MPa).
+  const double dx = 1e-3;
+  for (const int columns : {1, 2, 3}) {
+    CAPTURE(columns);
+    particles::ParticleSet p;
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < columns; ++i) p.add(Vec((i + 0.5) * dx, (j + 0.5) * dx), 1.0, 1.0, 1.3 * dx, 0, 0, 0);
+    const double L = columns * dx;
+    boundary::make_ghosts(p, {{0, 0.0, L}, {1, 0.0, 10 * dx}}, 3.2 * dx);
+    const neighbors::SearchRadius r{2.0, 0.2 * dx};
+    require_equal(neighbors::build_kdtree(p, r), neighbors::build_brute_force(p, r));
+    // Every particle sees the infinite lattice: the interior count, 20.
+    const auto full = neighbors::build_kdtree(p, {2.0, 0.0});
+    for (Index i = 0; i < p.n_real; ++i) CHECK(full.of(i).size() == 20);
+    // Each image a whole number of periods from its source, none twice.
+    std::set<std::tuple<Index, long, long>> seen;
+    for (Index k = 0; k < p.n_ghost(); ++k) {
+      const Vec d = p.x[p.n_real + k] - p.x[p.ghost_source[k]];
+      const long a = std::lround(d[0] / L), b = std::lround(d[1] / (10 * dx));
+      CHECK(std::abs(d[0] - a * L) < 1e-15);
+      CHECK(std::abs(d[1] - b * 10 * dx) < 1e-15);
+      CHECK(seen.insert({p.ghost_source[k], a, b}).second);
+    }
   }
 }
 
