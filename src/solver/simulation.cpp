@@ -104,6 +104,28 @@ void check_memory(const io::Case& c) {
   }
 }
 
+/// A body with a particle outside a periodic box [lower, upper) would be wrapped into it, onto
+/// whatever lies there (a body entirely outside was wrapped exactly onto another: coincident
+/// particles, accepted): the case is refused, naming the body and the box.
+void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
+  for (std::size_t k = 0; k < c.periodic.size(); ++k) {
+    const auto& f = c.periodic[k];
+    for (std::size_t bi = 0; bi < p.bodies.size(); ++bi) {
+      const auto& b = p.bodies[bi];
+      for (Index i = b.begin; i < b.end; ++i) {
+        const double x = p.x[i][f.axis];
+        if (x >= f.lower && x < f.upper) continue;
+        std::ostringstream m;
+        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at (" << p.x[i][0]
+          << ", " << p.x[i][1] << ") m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
+          << (f.axis == 0 ? "x" : "y") << " of keys 'periodic[" << k << "].lower' and 'periodic[" << k
+          << "].upper': it would be wrapped onto whatever lies there; place the body inside the box";
+        throw InputError(m.str());
+      }
+    }
+  }
+}
+
 /// Bodies overlap where particles of two of them lie closer than half the finer one's spacing
 /// (touching bodies sit a spacing apart): the case is refused, naming both and the place.
 void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
@@ -135,6 +157,7 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
+  check_in_periodic_box(p_, case_);
   check_overlap(p_, case_);
   skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
   rebuild_neighbors();
