@@ -126,28 +126,33 @@ void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
   }
 }
 
-/// Bodies overlap where particles of two of them lie closer than half the finer one's spacing
-/// (touching bodies sit a spacing apart): the case is refused, naming both and the place.
+/// Bodies overlap where particles of two of them lie closer than half the coarser one's spacing:
+/// touching bodies sit half a spacing of each from their common face, and a finer body inside
+/// a coarser one (a small disc in a block) has particles within half the coarse spacing of the
+/// block's (half the finer spacing missed it). The case is refused, naming both and the place.
 void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
   if (p.bodies.size() < 2) return;
-  double dx_min = std::numeric_limits<double>::infinity();
-  for (const auto& b : p.bodies) dx_min = std::min(dx_min, b.dx);
-  particles::ParticleSet q;  // the positions alone, one group: the search then spans the bodies
+  double dx_max = 0.0;
+  for (const auto& b : p.bodies) dx_max = std::max(dx_max, b.dx);
+  // The positions alone, a group per body: the pairs of different bodies within half the
+  // coarsest spacing are then the search's contact list, and no pair within a body is kept.
+  particles::ParticleSet q;
   const auto n = static_cast<std::size_t>(p.n_real);
   q.x.assign(p.x.begin(), p.x.begin() + p.n_real);
   q.h.assign(n, 0.0);
-  q.group.assign(n, 0);
+  q.group.assign(p.body.begin(), p.body.begin() + p.n_real);
   q.n_real = p.n_real;
-  const auto nl = neighbors::build_kdtree(q, {0.0, 0.5 * dx_min, 0.0});
+  const auto nl = neighbors::build_kdtree(q, {0.0, 0.0, 0.5 * dx_max});
   for (Index i = 0; i < p.n_real; ++i)
-    for (const std::int32_t j : nl.of(i)) {
+    for (const std::int32_t j : nl.contacts_of(i)) {
       const auto& a = p.bodies[static_cast<std::size_t>(p.body[i])];
       const auto& b = p.bodies[static_cast<std::size_t>(p.body[j])];
-      if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::min(a.dx, b.dx)) continue;
+      if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::max(a.dx, b.dx)) continue;
       std::ostringstream m;
-      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' overlap: particles at (" << p.x[i][0] << ", "
-        << p.x[i][1] << ") and (" << p.x[j][0] << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm()
-        << " m apart, less than half a spacing (bodies may touch, not overlap)";
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << p.body[i] << "].geometry' and 'bodies["
+        << p.body[j] << "].geometry') overlap: particles at (" << p.x[i][0] << ", " << p.x[i][1] << ") and (" << p.x[j][0]
+        << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
+        << std::max(a.dx, b.dx) << " m (bodies may touch, not overlap)";
       throw InputError(m.str());
     }
 }
