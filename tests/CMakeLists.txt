@@ -16,7 +16,7 @@ target_link_libraries(regression_tests PRIVATE gransph_lib doctest::doctest)
 target_compile_definitions(regression_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GRANSPH_BINARY="$<TARGET_FILE:gransph>")
 foreach(name rings_energy wave_speed rotation_objectivity threads_determinism copper_hugoniot powder_column
-             plate_elastic_limit plate_granular_ss9402 cli_run
+             plate_elastic_limit plate_granular_ss9402 cli_run cli_bad_overrides
              sector_pressurised_ring sector_spinning_ring contact_bars contact_rigid_anvil cylinder_short
              restart_bit_identical restart_sigterm run_dir_lock interval_below_step guard_non_finite guard_law_failure bad_inputs
              face_table_matches_probes discover_sph_hidden_effect)

@@ -1,5 +1,6 @@
 // The command-line program end to end: a short run writes a complete output directory, a second
-// run into it is refused without --force, a bad case file fails with file:line and key.
+// run into it is refused without --force, a bad case file fails with file:line and key, and so
+// do bad overrides.
 #include <doctest/doctest.h>
 
 #include "shell.hpp"
@@ -7,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -56,4 +59,43 @@ TEST_CASE("cli_run") {
   CHECK(r.out.find("--set sph.kernel:1: key 'sph.kernel': unknown value \"gauss\"") != std::string::npos);
   r = sh(bin() + " --version");
   CHECK(r.out.find("gransph ") == 0);
+}
+
+TEST_CASE("cli_bad_overrides") {
+  // Overrides the bad-input manifest cannot express (it runs files): each exits 2 naming the
+  // override, where the old binary crashed, wrapped, ran or silently dropped part of the value.
+  const std::string rings = bin() + " check " + src() + "/cases/verification/rings.toml";
+  const std::string point = bin() + " point " + src() + "/cases/point/copper_uniaxial_strain.toml";
+  const std::string csv = (fs::temp_directory_path() / "gransph_cli_bad_overrides.csv").string();
+  fs::remove(csv);
+  std::string deep;  // inline tables 5,000 deep: a stack overflow (rc 139)
+  for (int k = 0; k < 5000; ++k) deep += "{a = ";
+  deep += "1" + std::string(5000, '}');
+  struct Bad {
+    std::string cmd, message;
+  };
+  const std::vector<Bad> bad = {
+      {rings + " --set 'sph.x=" + deep + "'", "--set sph.x:1: arrays and inline tables nest deeper than 64 levels"},
+      {rings + " --set bodies.99999999999999999999999.dx=1",
+       "--set bodies.99999999999999999999999.dx=1: no element '99999999999999999999999' in 'bodies'"},
+      {rings + " --set \"$(printf 'simulation.end_time=1e-6\\n[evil]')\"",
+       "--set simulation.end_time: the value holds a control character (code 10, a newline?)"},
+      {rings + " --set sph.artificial_stress.exponent=4294967300",
+       "--set sph.artificial_stress.exponent:1: key 'sph.artificial_stress.exponent': must be in 1..12, got 4294967300"},
+      {point + " --out " + csv + " --set point.dt=1e-300", "key 'segments[0].duration': 1e-06 s in steps of point.dt = 1e-300 s needs 1e+294 steps"},
+  };
+  for (const auto& b : bad) {
+    const auto r = sh(b.cmd);
+    CAPTURE(b.message);
+    CAPTURE(r.out);
+    CHECK(r.code == 2);
+    CHECK(r.out.find(b.message) != std::string::npos);
+    CHECK(!fs::exists(csv));
+  }
+  // A nested key changes that key alone: the old binary replaced the file's whole [eos] table.
+  const auto r = sh(point + " --out " + csv + " --set material.eos.sound_speed=3900");
+  CAPTURE(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(csv));
+  fs::remove(csv);
 }
