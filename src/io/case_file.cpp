@@ -135,7 +135,11 @@ materials::Law read_law(TableReader& t, const std::string& model) {
     // The law validates its own parameters and names the offending one first: point at it.
     const std::string msg = e.what();
     const std::string key = msg.substr(0, msg.find(' '));
-    t.fail(t.has(key) ? key : "", msg);
+    if (t.has(key)) t.fail(key, msg);
+    // An [eos] coefficient (sound_speed, s1, ...) is named in its table, where it was written
+    // (or overridden), not at the material's first line.
+    if (t.has("eos") && t.value().at("eos").is_table() && t.value().at("eos").contains(key)) t.table("eos").fail(key, msg);
+    t.fail("", msg);
   }
   t.fail("model", "unknown model \"" + model + "\"");
 }
