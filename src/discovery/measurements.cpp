@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
@@ -85,6 +86,10 @@ Dataset read_measurements(const std::string& path, const std::vector<std::string
       v[k - 1] = x;
     }
     if (!(v[2] > 0)) fail(no, "sigma", "must be > 0, got " + cells[3]);
+    // The misfit weighs a residual by 1/sigma^2: where that overflows (sigma = 1e-300) chi2 was
+    // infinite, its p-value nan, and the outcome "consistent".
+    if (!std::isfinite(1.0 / (v[2] * v[2])))
+      fail(no, "sigma", "must be at least 1.5e-154 (1/sigma^2 overflows: an infinite misfit), got " + cells[3]);
     if (header.size() == 5) {
       if (!(v[3] >= 0 && v[3] < 1)) fail(no, "correlated", "must be in [0, 1), got " + cells[4]);
       const auto ci = static_cast<std::size_t>(it - channels.begin());
@@ -138,6 +143,7 @@ toml::value with_base(const std::string& path, int depth) {
   if (depth >= 8) throw InputError(at + "bases nest deeper than 8 (a cycle?)");
   const auto base = (std::filesystem::path(path).parent_path() / b.as_string().str).lexically_normal().string();
   if (!std::filesystem::exists(base)) throw InputError(at + "file " + base + " does not exist");
+  if (!std::filesystem::is_regular_file(base)) throw InputError(at + base + " is not a file (a directory?), not an experiment");
   toml::value merged = with_base(base, depth + 1);
   if (!merged.is_table() || !merged.contains("experiment") || !merged.at("experiment").is_table())
     throw InputError(at + base + " has no [experiment] table");
@@ -189,12 +195,10 @@ Experiment read_experiment(const std::string& path) {
   e.overrides = strings(ex, "set");
   e.derivative_step = ex.positive("derivative_step", e.tier == "sph" ? 1e-4 : 1e-6);
   if (!(e.derivative_step < 0.1)) ex.fail("derivative_step", "must be < 0.1 (a step on the unit scale of a range)");
-  e.starts = static_cast<int>(ex.integer("starts", 3));
-  if (e.starts < 1) ex.fail("starts", "must be >= 1");
-  e.max_iterations = static_cast<int>(ex.integer("max_iterations", 4));
-  if (e.max_iterations < 0) ex.fail("max_iterations", "must be >= 0");
-  e.budget = ex.integer("budget", 20000);
-  if (e.budget < 1) ex.fail("budget", "must be >= 1");
+  constexpr long kIntMax = std::numeric_limits<int>::max();
+  e.starts = static_cast<int>(ex.integer("starts", 1, kIntMax, 3));
+  e.max_iterations = static_cast<int>(ex.integer("max_iterations", 0, kIntMax, 4));
+  e.budget = ex.integer("budget", 1, std::numeric_limits<long>::max(), 20000);
   e.significance = ex.positive("significance", 0.01);
   if (!(e.significance < 0.5)) ex.fail("significance", "must be < 0.5");
   if (ex.has("candidates"))

@@ -3,7 +3,9 @@
 #include <filesystem>
 #include <initializer_list>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <sstream>
 
 #include "gransph/io/toml_reader.hpp"
 
@@ -21,7 +23,7 @@ SimulationSettings read_simulation(TableReader t) {
     if (s.cfl > 1.0) t.fail("cfl", "must be <= 1");
   }
   s.dt_min = t.non_negative("dt_min", 0.0);
-  s.max_steps = t.integer("max_steps", -1);
+  s.max_steps = t.integer("max_steps", std::numeric_limits<long>::min(), std::numeric_limits<long>::max(), -1);
   if (s.max_steps == 0 || s.max_steps < -1) t.fail("max_steps", "must be a positive integer");
   t.finish();
   return s;
@@ -34,6 +36,9 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   s.h_over_dx = t.positive("h_over_dx");
   if (s.h_over_dx < 1.0 || s.h_over_dx > 3.0) t.fail("h_over_dx", "must be in [1, 3]");
   skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
+  // The search radius is (support + skin) h: past a skin of 2h the lists only grow, as its square
+  // (1e3 listed every pair, and check ran for minutes).
+  if (skin_over_h > 2.0) t.fail("neighbor_skin_over_h", "must be in [0, 2] (a skin of up to twice h: the lists grow as its square)");
   s.correct_gradient = t.boolean("correct_velocity_gradient", true);
   s.xsph_epsilon = t.non_negative("xsph", 0.0);
   if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
@@ -47,8 +52,7 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   }
   if (auto a = t.optional_table("artificial_stress")) {
     s.art_stress_epsilon = a->non_negative("epsilon", 0.3);
-    s.art_stress_exponent = static_cast<int>(a->integer("exponent", 4));
-    if (s.art_stress_exponent < 1 || s.art_stress_exponent > 12) a->fail("exponent", "must be in 1..12");
+    s.art_stress_exponent = static_cast<int>(a->integer("exponent", 1, 12, 4));
     a->finish();
   }
   t.finish();
@@ -131,7 +135,11 @@ materials::Law read_law(TableReader& t, const std::string& model) {
     // The law validates its own parameters and names the offending one first: point at it.
     const std::string msg = e.what();
     const std::string key = msg.substr(0, msg.find(' '));
-    t.fail(t.has(key) ? key : "", msg);
+    if (t.has(key)) t.fail(key, msg);
+    // An [eos] coefficient (sound_speed, s1, ...) is named in its table, where it was written
+    // (or overridden), not at the material's first line.
+    if (t.has("eos") && t.value().at("eos").is_table() && t.value().at("eos").contains(key)) t.table("eos").fail(key, msg);
+    t.fail("", msg);
   }
   t.fail("model", "unknown model \"" + model + "\"");
 }
@@ -162,6 +170,20 @@ auto read_named(TableReader& top, const std::string& key, const std::string& wha
   return out;
 }
 
+/// Put the table `from` into the table `into` key by key: a table into a table merges, so a
+/// nested key (--set materials.copper.eos.sound_speed=...) changes that key alone (it replaced
+/// the whole [eos], which then missed its model). Each key must be one of `into`'s; `key` is
+/// from's dotted key, for messages.
+void merge_keys(toml::value& into, const toml::value& from, const std::string& key, const std::string& file) {
+  for (const auto& [k, v] : from.as_table()) {
+    const std::string at = key + "." + k;
+    if (!into.contains(k)) throw InputError(where(v) + ": key '" + at + "': not a key of the material file " + file);
+    toml::value& old = into.as_table()[k];
+    if (v.is_table() && old.is_table()) merge_keys(old, v, at, file);
+    else old = v;
+  }
+}
+
 /// A material table that names a `file`: the file's table with the keys given beside `file`
 /// put in (parameter studies, --set); each of them must be a key of the file.
 /// A material table's `file`, relative to the case file that names it.
@@ -177,7 +199,10 @@ toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   for (const auto& [key, value] : t.value().as_table()) {
     if (key == "name" || key == "file") continue;
     if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
-    root.as_table()[key] = t.raw(key);
+    const toml::value& v = t.raw(key);
+    toml::value& old = root.as_table()[key];
+    if (v.is_table() && old.is_table()) merge_keys(old, v, t.key_path(key), path);
+    else old = v;
   }
   return root;
 }
@@ -256,8 +281,9 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
                   : ph == "scattered" ? particles::RowPhase::scattered
                   : ph == "mirrored"  ? particles::RowPhase::mirrored
                                       : particles::RowPhase::aligned;
-    b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1));
-    if (b.lattice_symmetry < 1) t.fail("lattice_symmetry", "must be >= 1");
+    // Every polar row holds a multiple of it points: past the sector's 3600 copies it only
+    // crowds the rows (and 2^32 + 1, wrapped into the int, was read as 1).
+    b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1, 3600, 1));
   }
   if (spacing > 0 && !t.has("dx")) b.dx = spacing;
   else b.dx = t.positive("dx");  // names the key when neither is given
@@ -401,7 +427,10 @@ GuardSettings read_guards(TableReader t) {
   return g;
 }
 
-materials::PathSegment read_segment(TableReader t) {
+/// A segment runs round(duration / dt) steps: more than this is refused before any is run.
+constexpr double kMaxPointSteps = 1e9;
+
+materials::PathSegment read_segment(TableReader t, double dt) {
   using materials::PathKind;
   static const std::vector<std::pair<std::string, PathKind>> kinds = {
       {"velocity_gradient", PathKind::velocity_gradient},
@@ -418,6 +447,14 @@ materials::PathSegment read_segment(TableReader t) {
   for (const auto& k : kinds)
     if (k.first == path) seg.kind = k.second;
   seg.duration = t.positive("duration");
+  // dt = 1e-300 overflowed the driver's lround into one step a segment (a wrong stress, rc 0), and
+  // duration = 1e300 into a non-finite stress at step 0.
+  if (const double steps = seg.duration / dt; !(steps <= kMaxPointSteps)) {
+    std::ostringstream m;
+    m << seg.duration << " s in steps of point.dt = " << dt << " s needs " << steps << " steps, more than "
+      << kMaxPointSteps << ": raise 'point.dt' or shorten the segment";
+    t.fail("duration", m.str());
+  }
   if (seg.kind == PathKind::velocity_gradient) {
     const toml::value& L = t.raw("L");
     if (!L.is_array() || L.as_array().size() != 3) t.fail("L", "expected a 3x3 array of numbers (1/s)");
@@ -468,12 +505,11 @@ PointCase read_point_case(const std::string& path, const std::vector<std::string
   PointCase c{path, std::filesystem::path(path).stem().string(), read_material(top.table("material"), path), {}, {}, 0.0, {}};
   TableReader pt = top.table("point");
   c.settings.dt = pt.positive("dt");
-  c.settings.output_every = pt.integer("output_every", 1);
-  if (c.settings.output_every < 1) pt.fail("output_every", "must be >= 1");
+  c.settings.output_every = pt.integer("output_every", 1, std::numeric_limits<long>::max(), 1);
   c.density = pt.positive("density", c.material.density());
   if (auto s = pt.optional_table("initial_stress")) c.initial_stress = read_stress(*s);
   pt.finish();
-  for (auto& s : top.array_of_tables("segments")) c.segments.push_back(read_segment(std::move(s)));
+  for (auto& s : top.array_of_tables("segments")) c.segments.push_back(read_segment(std::move(s), c.settings.dt));
   if (c.segments.empty()) top.fail("", "no [[segments]] given");
   top.finish();
   return c;

@@ -1,9 +1,11 @@
 #include "gransph/io/toml_reader.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -95,13 +97,15 @@ double TableReader::non_negative(const std::string& key, double fallback) {
   return d;
 }
 
-long TableReader::integer(const std::string& key) {
+long TableReader::integer(const std::string& key, long lo, long hi) {
   const toml::value& x = raw(key);
   if (!x.is_integer()) fail(key, std::string("expected an integer, got ") + toml::stringize(x.type()));
-  return static_cast<long>(x.as_integer());
+  const auto v = x.as_integer();
+  if (v < lo || v > hi) fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+  return static_cast<long>(v);
 }
-long TableReader::integer(const std::string& key, long fallback) {
-  return has(key) ? integer(key) : fallback;
+long TableReader::integer(const std::string& key, long lo, long hi, long fallback) {
+  return has(key) ? integer(key, lo, hi) : fallback;
 }
 
 bool TableReader::boolean(const std::string& key, bool fallback) {
@@ -206,14 +210,64 @@ void TableReader::finish() const {
   }
 }
 
+void check_nesting(const std::string& text, const std::string& name) {
+  int depth = 0;
+  long line = 1;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {  // a comment, to the end of the line
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      // A string: basic ("), literal ('), or either multi-line (three quotes); a basic string's
+      // backslash escapes the next character. A single-line string ends at the line's end
+      // (unterminated: toml11 reports it).
+      const std::string close(text.compare(i, 3, std::string(3, c)) == 0 ? 3 : 1, c);
+      i += close.size();
+      while (i < n && text.compare(i, close.size(), close) != 0) {
+        if (text[i] == '\n') {
+          if (close.size() == 1) break;
+          ++line;
+        }
+        if (c == '"' && text[i] == '\\' && i + 1 < n) {
+          ++i;
+          if (text[i] == '\n') ++line;
+        }
+        ++i;
+      }
+      if (i < n && text[i] == '\n') {
+        --i;  // the newline is counted by the loop
+        continue;
+      }
+      i += close.size() - 1;
+      // A multi-line string may end in one or two quotes of its own before its closing three.
+      for (int extra = 0; close.size() == 3 && extra < 2 && i + 1 < n && text[i + 1] == c; ++extra) ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        throw InputError(name + ":" + std::to_string(line) + ": arrays and inline tables nest deeper than " +
+                         std::to_string(kMaxNesting) + " levels");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
 toml::value parse_file(const std::string& path) {
   // A directory (or "") would be read as an empty stream and end in a bare bad_alloc.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": " + (std::filesystem::is_directory(path, ec) ? "is a directory" : "is not a file") +
                      ", not a TOML file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(std::string("cannot read case file ") + path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  check_nesting(text.str(), path);
   try {
-    return toml::parse(path);
+    std::istringstream in(text.str());
+    return toml::parse(in, path);
   } catch (const toml::syntax_error& e) {
     // file:line first, like every other input error; toml11's own report (with the line's
     // text and a caret) follows.
@@ -224,20 +278,57 @@ toml::value parse_file(const std::string& path) {
 }
 
 namespace {
+/// The one value of "value = TEXT" parsed as a TOML document, if it parses to exactly that.
+std::optional<toml::value> parse_one_value(const std::string& document, const std::string& name) {
+  std::istringstream in(document);
+  toml::value doc;
+  try {
+    doc = toml::parse(in, name);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!doc.is_table() || doc.as_table().size() != 1 || !doc.contains("value")) return std::nullopt;
+  return doc.at("value");
+}
+
 toml::value parse_override_value(const std::string& key, const std::string& text) {
   const std::string name = "--set " + key;
-  std::istringstream in("value = " + text + "\n");
+  // One value on one line: a newline would let the value's tail ("\n[evil]") parse as more
+  // TOML, which was then dropped without a word.
+  for (std::size_t k = 0; k < text.size(); ++k)
+    if (std::iscntrl(static_cast<unsigned char>(text[k])))
+      throw InputError(name + ": the value holds a control character (code " +
+                       std::to_string(static_cast<unsigned char>(text[k])) + ", a newline?) at position " +
+                       std::to_string(k) + ": an override is one TOML value on one line");
+  const std::string document = "value = " + text + "\n";
+  check_nesting(document, name);
+  if (auto v = parse_one_value(document, name)) return *v;
+  // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.
+  const std::string quoted = "value = \"" + text + "\"\n";
+  if (auto v = parse_one_value(quoted, name)) return *v;
+  std::istringstream in(quoted);
   try {
-    return toml::find(toml::parse(in, name), "value");
-  } catch (const std::exception&) {
-    // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.
-    std::istringstream in2("value = \"" + text + "\"\n");
-    try {
-      return toml::find(toml::parse(in2, name), "value");
-    } catch (const std::exception& e) {
-      throw InputError(name + ": cannot parse value '" + text + "': " + e.what());
-    }
+    toml::parse(in, name);
+  } catch (const std::exception& e) {
+    throw InputError(name + ": cannot parse value '" + text + "': " + e.what());
   }
+  throw InputError(name + ": cannot parse value '" + text + "': not a single TOML value");
+}
+
+/// The element `seg` of an array in an override's key: by index, or by the `name` of a table.
+toml::value* array_element(toml::array& arr, const std::string& seg) {
+  if (seg.find_first_not_of("0123456789") == std::string::npos) {
+    // An index too large to read (bodies.99999999999999999999999) is simply not there.
+    std::size_t idx = arr.size();
+    std::from_chars(seg.data(), seg.data() + seg.size(), idx);
+    return idx < arr.size() ? &arr[idx] : nullptr;
+  }
+  toml::value* hit = nullptr;
+  for (auto& e : arr)
+    if (e.is_table() && e.as_table().count("name") && e.as_table().at("name").is_string() &&
+        e.as_table().at("name").as_string().str == seg)
+      hit = &e;
+  return hit;
 }
 }  // namespace
 
@@ -254,32 +345,21 @@ void apply_override(toml::value& root, const std::string& assignment) {
     parts.push_back(s);
   }
   toml::value* cur = &root;
-  std::string walked;
+  std::string walked;  // the key of *cur
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     const std::string& seg = parts[k];
-    walked += (walked.empty() ? "" : ".") + seg;
     if (cur->is_table()) {
       auto& t = cur->as_table();
       if (!t.count(seg)) t[seg] = toml::table{};
       cur = &t[seg];
     } else if (cur->is_array()) {
-      auto& arr = cur->as_array();
-      toml::value* hit = nullptr;
-      const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
-      if (numeric) {
-        const auto idx = std::stoul(seg);
-        if (idx < arr.size()) hit = &arr[idx];
-      } else {
-        for (auto& e : arr)
-          if (e.is_table() && e.as_table().count("name") && e.as_table().at("name").is_string() &&
-              e.as_table().at("name").as_string().str == seg)
-            hit = &e;
-      }
+      toml::value* hit = array_element(cur->as_array(), seg);
       if (!hit) throw InputError("--set " + assignment + ": no element '" + seg + "' in '" + walked + "'");
       cur = hit;
     } else {
       throw InputError("--set " + assignment + ": '" + walked + "' is not a table");
     }
+    walked += (walked.empty() ? "" : ".") + seg;
   }
   if (!cur->is_table())
     throw InputError("--set " + assignment + ": the parent of '" + parts.back() + "' is not a table");

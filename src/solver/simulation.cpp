@@ -104,28 +104,55 @@ void check_memory(const io::Case& c) {
   }
 }
 
-/// Bodies overlap where particles of two of them lie closer than half the finer one's spacing
-/// (touching bodies sit a spacing apart): the case is refused, naming both and the place.
+/// A body with a particle outside a periodic box [lower, upper) would be wrapped into it, onto
+/// whatever lies there (a body entirely outside was wrapped exactly onto another: coincident
+/// particles, accepted): the case is refused, naming the body and the box.
+void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
+  for (std::size_t k = 0; k < c.periodic.size(); ++k) {
+    const auto& f = c.periodic[k];
+    for (std::size_t bi = 0; bi < p.bodies.size(); ++bi) {
+      const auto& b = p.bodies[bi];
+      for (Index i = b.begin; i < b.end; ++i) {
+        const double x = p.x[i][f.axis];
+        if (x >= f.lower && x < f.upper) continue;
+        std::ostringstream m;
+        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at (" << p.x[i][0]
+          << ", " << p.x[i][1] << ") m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
+          << (f.axis == 0 ? "x" : "y") << " of keys 'periodic[" << k << "].lower' and 'periodic[" << k
+          << "].upper': it would be wrapped onto whatever lies there; place the body inside the box";
+        throw InputError(m.str());
+      }
+    }
+  }
+}
+
+/// Bodies overlap where particles of two of them lie closer than half the coarser one's spacing:
+/// touching bodies sit half a spacing of each from their common face, and a finer body inside
+/// a coarser one (a small disc in a block) has particles within half the coarse spacing of the
+/// block's (half the finer spacing missed it). The case is refused, naming both and the place.
 void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
   if (p.bodies.size() < 2) return;
-  double dx_min = std::numeric_limits<double>::infinity();
-  for (const auto& b : p.bodies) dx_min = std::min(dx_min, b.dx);
-  particles::ParticleSet q;  // the positions alone, one group: the search then spans the bodies
+  double dx_max = 0.0;
+  for (const auto& b : p.bodies) dx_max = std::max(dx_max, b.dx);
+  // The positions alone, a group per body: the pairs of different bodies within half the
+  // coarsest spacing are then the search's contact list, and no pair within a body is kept.
+  particles::ParticleSet q;
   const auto n = static_cast<std::size_t>(p.n_real);
   q.x.assign(p.x.begin(), p.x.begin() + p.n_real);
   q.h.assign(n, 0.0);
-  q.group.assign(n, 0);
+  q.group.assign(p.body.begin(), p.body.begin() + p.n_real);
   q.n_real = p.n_real;
-  const auto nl = neighbors::build_kdtree(q, {0.0, 0.5 * dx_min, 0.0});
+  const auto nl = neighbors::build_kdtree(q, {0.0, 0.0, 0.5 * dx_max});
   for (Index i = 0; i < p.n_real; ++i)
-    for (const std::int32_t j : nl.of(i)) {
+    for (const std::int32_t j : nl.contacts_of(i)) {
       const auto& a = p.bodies[static_cast<std::size_t>(p.body[i])];
       const auto& b = p.bodies[static_cast<std::size_t>(p.body[j])];
-      if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::min(a.dx, b.dx)) continue;
+      if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::max(a.dx, b.dx)) continue;
       std::ostringstream m;
-      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' overlap: particles at (" << p.x[i][0] << ", "
-        << p.x[i][1] << ") and (" << p.x[j][0] << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm()
-        << " m apart, less than half a spacing (bodies may touch, not overlap)";
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << p.body[i] << "].geometry' and 'bodies["
+        << p.body[j] << "].geometry') overlap: particles at (" << p.x[i][0] << ", " << p.x[i][1] << ") and (" << p.x[j][0]
+        << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
+        << std::max(a.dx, b.dx) << " m (bodies may touch, not overlap)";
       throw InputError(m.str());
     }
 }
@@ -135,6 +162,7 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
 Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
+  check_in_periodic_box(p_, case_);
   check_overlap(p_, case_);
   skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
   rebuild_neighbors();

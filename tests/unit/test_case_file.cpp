@@ -6,6 +6,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/io/toml_reader.hpp"
 
 using namespace gransph;
 namespace fs = std::filesystem;
@@ -102,6 +103,65 @@ TEST_CASE("--set overrides values, by body name or index, and parses TOML values
   CHECK(error_of(p, {"sph.h_over_dx"}).find("expected dotted.key=value") != std::string::npos);
   // An override that adds an unknown key is reported like one in the file.
   CHECK(error_of(p, {"sph.colour=3"}).find("--set sph.colour:1: key 'sph.colour': unknown key") != std::string::npos);
+  // An index too large to read is no element (it threw a bare std::out_of_range from stoul).
+  CHECK(error_of(p, {"bodies.99999999999999999999999.dx=1"})
+            .find("--set bodies.99999999999999999999999.dx=1: no element '99999999999999999999999' in 'bodies'") !=
+        std::string::npos);
+  // A value is one TOML value on one line: a newline's tail ("[evil]") was parsed and dropped.
+  CHECK(error_of(p, {"simulation.end_time=1e-6\n[evil]"})
+            .find("--set simulation.end_time: the value holds a control character (code 10, a newline?) at position 4") !=
+        std::string::npos);
+  // Inline tables 5,000 deep overflowed the stack in toml11's recursive parser.
+  std::string deep;
+  for (int k = 0; k < 5000; ++k) deep += "{a = ";
+  deep += "1";
+  for (int k = 0; k < 5000; ++k) deep += "}";
+  CHECK(error_of(p, {"sph.x=" + deep}).find("--set sph.x:1: arrays and inline tables nest deeper than 64 levels") !=
+        std::string::npos);
+}
+
+TEST_CASE("nesting is counted outside strings and comments, and refused past 64 levels") {
+  const std::string open(64, '['), close(64, ']');
+  CHECK_NOTHROW(io::check_nesting("a = " + open + "1" + close + "\n", "f"));
+  CHECK_THROWS_WITH_AS(io::check_nesting("a = 1\nb = [" + open + "1" + close + "]\n", "f"),
+                       "f:2: arrays and inline tables nest deeper than 64 levels", InputError);
+  // Brackets in strings of every kind and in comments do not count; lines are still counted.
+  const std::string many(200, '[');
+  const std::string quoted = "a = \"" + many + "\\\"" + many + "\"  # " + many + "\n" + "b = '" + many + "'\n" +
+                             "c = \"\"\"\n" + many + "\n\"\"\"\"\n" + "d = '''" + many + "''''\n";
+  CHECK_NOTHROW(io::check_nesting(quoted, "f"));
+  CHECK_THROWS_WITH_AS(io::check_nesting(quoted + "e = [" + open + "]\n", "f"),
+                       "f:7: arrays and inline tables nest deeper than 64 levels", InputError);
+}
+
+TEST_CASE("a nested key override changes that key alone") {
+  // The point case's copper comes from a material file: --set material.eos.sound_speed replaced
+  // the file's whole [eos] table ("unknown file:1: key 'eos.model': missing").
+  const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/point/copper_uniaxial_strain.toml";
+  const auto eos_of = [](const io::PointCase& c) { return std::get<materials::ZerilliArmstrong>(c.material.law).params().eos; };
+  const auto base = eos_of(io::read_point_case(path));
+  const auto over = eos_of(io::read_point_case(path, {"material.eos.sound_speed=3900"}));
+  CHECK(over.c == 3900.0);
+  CHECK(base.c != 3900.0);
+  CHECK(over.s1 == base.s1);
+  CHECK(over.gamma0 == base.gamma0);
+  CHECK(over.a == base.a);
+  // A bad coefficient is named where the override put it.
+  try {
+    io::read_point_case(path, {"material.eos.sound_speed=0"});
+    FAIL("sound_speed = 0 was accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("--set material.eos.sound_speed:1: key 'eos.sound_speed': sound_speed = 0 must be > 0") !=
+          std::string::npos);
+  }
+  // A nested key the file does not have is named with its whole path.
+  try {
+    io::read_point_case(path, {"material.eos.colour=1"});
+    FAIL("an unknown nested key was accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file") !=
+          std::string::npos);
+  }
 }
 
 TEST_CASE("bad case files are rejected with file, line and key") {

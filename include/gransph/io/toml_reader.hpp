@@ -31,8 +31,10 @@ class TableReader {
   double positive(const std::string& key);
   double positive(const std::string& key, double fallback);
   double non_negative(const std::string& key, double fallback);
-  long integer(const std::string& key);
-  long integer(const std::string& key, long fallback);
+  /// An integer in lo..hi: the range of the C++ type it goes into, or tighter. A value beyond it
+  /// is refused, never wrapped (lattice_symmetry = 2^32 + 1 was read into an int as 1).
+  long integer(const std::string& key, long lo, long hi);
+  long integer(const std::string& key, long lo, long hi, long fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
@@ -66,6 +68,15 @@ class TableReader {
   std::string path_;
   mutable std::set<std::string> used_;
 };
+
+/// Arrays and inline tables may nest this deep: toml11 parses them recursively, and 10,000
+/// levels (a 20 KB file, or a --set value) overflowed the stack.
+inline constexpr int kMaxNesting = 64;
+
+/// Throws an InputError "name:line: ..." where `text` (TOML) nests arrays or inline tables
+/// deeper than kMaxNesting: brackets and braces are counted outside strings and comments,
+/// before toml11 sees the text.
+void check_nesting(const std::string& text, const std::string& name);
 
 /// Parse a TOML file; syntax errors become InputError with toml11's file:line message.
 toml::value parse_file(const std::string& path);
