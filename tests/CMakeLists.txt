@@ -8,8 +8,7 @@ target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOUR
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
 
-# Regression tests: small runs of the verification cases with stated tolerances. One ctest
-# entry per doctest test case, so ctest's summary names each.
+# Regression tests: small runs of the verification cases with stated tolerances.
 file(GLOB REG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 add_executable(regression_tests ${REG_SOURCES})
 target_link_libraries(regression_tests PRIVATE gransph_lib doctest::doctest)
@@ -23,16 +22,15 @@ target_link_libraries(full_disk PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(regression_tests PRIVATE GRANSPH_FULL_DISK="$<TARGET_FILE:full_disk>")
 add_dependencies(regression_tests full_disk)
 
-foreach(name rings_energy wave_speed rotation_objectivity threads_determinism copper_hugoniot powder_column
-             plate_elastic_limit plate_granular_ss9402 cli_run cli_bad_overrides
-             sector_pressurised_ring sector_spinning_ring contact_bars contact_rigid_anvil cylinder_short
-             restart_bit_identical restart_sigterm run_dir_lock interval_below_step guard_non_finite guard_law_failure bad_inputs
-             output_faults restart_checks_outputs restart_checks_inputs guard_plausibility
-             face_table_matches_probes discover_sph_hidden_effect)
-  add_test(NAME regression.${name} COMMAND regression_tests --test-case=${name})
-  # Each run uses every core (OpenMP): PROCESSORS keeps ctest -j from oversubscribing them.
-  set_tests_properties(regression.${name} PROPERTIES LABELS regression PROCESSORS 2)
-endforeach()
+# One ctest entry per doctest test case (discovered from the binary after each build, so a new
+# TEST_CASE needs no line here). Each run uses every core (OpenMP): PROCESSORS keeps ctest -j
+# from oversubscribing them.
+# (Not in a sanitizer build: tools/sanitize runs the binaries itself, and the listing run would
+# meet LeakSanitizer without its suppressions.)
+if(NOT GRANSPH_SANITIZE)
+  include(doctest)
+  doctest_discover_tests(regression_tests TEST_PREFIX "regression." PROPERTIES LABELS regression PROCESSORS 2)
+endif()
 
 # Benchmarks: built, never run by ctest (tools/bench runs them and prints their figures).
 add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
