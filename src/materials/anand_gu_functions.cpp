@@ -42,7 +42,8 @@ void validate(const Params& p) {
 }
 
 Moduli elastic_moduli(const Params& p, double eta) {
-  // eq. 3 with E(1) = E_dense and nu(1) = nu_dense (MODEL_NOTES): E1 = E_dense exp(-E2), nu1 = nu_dense exp(nu2).
+  // eq. 3 with E(1) = E_dense and nu(1) = nu_dense, Table 3's values read as the fully dense ones
+  // (cases/materials/README.md): E1 = E_dense exp(-E2), nu1 = nu_dense exp(nu2).
   const double E = p.dense_youngs_modulus * std::exp(p.e2 * (eta - 1.0));
   const double nu = p.dense_poisson_ratio * std::exp(-p.nu2 * (eta - 1.0));
   const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
@@ -174,11 +175,11 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
       out.P = {a, 0.0, -a};
       out.N = {sn2, 0.0, cs2};
       break;
-    case Corner::lower_edge:  // s2 = s3, eqs. 18-19 without the leading 1/2 (MODEL_NOTES)
+    case Corner::lower_edge:  // s2 = s3: P of eq. 18; N of eq. 19 without its leading 1/2 (trace 1)
       out.P = {a, -0.5 * a, -0.5 * a};
       out.N = {sn2, 0.5 * cs2, 0.5 * cs2};
       break;
-    case Corner::upper_edge:  // s1 = s2, eqs. 20-21 without the leading 1/2 (MODEL_NOTES)
+    case Corner::upper_edge:  // s1 = s2: P of eq. 20; N of eq. 21 without its leading 1/2 (trace 1)
       out.P = {0.5 * a, 0.5 * a, -a};
       out.N = {0.5 * sn2, 0.5 * sn2, cs2};
       break;

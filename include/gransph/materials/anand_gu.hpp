@@ -1,12 +1,13 @@
 #pragma once
 // The Anand-Gu two-mechanism granular law with Duvaut-Lions rate dependence, Gailly & Espinosa
-// (2001) eqs. 1-29 as read in ../shared/MODEL_NOTES.md, written to the material-point contract.
+// (2001) eqs. 1-29, read as documented in cases/materials/README.md, written to the
+// material-point contract.
 //
 // Return mapping (rate independent) in the principal frame of the trial stress, which isotropic
 // elasticity and the coaxial flow tensors keep fixed. The distortion mechanism acts on the planes
 // of principal pairs (1,3), (1,2) and (2,3) (sorted s1 >= s2 >= s3): the main plane is (1,3); at
 // the edge s1 = s2 the planes (1,3) and (2,3) are active together, at s2 = s3 the planes (1,3)
-// and (1,2) (their combined flow is the trace-1 corner form of MODEL_NOTES when the two
+// and (1,2) (their combined flow is the trace-1 corner form of eqs. 18-21 when the two
 // multipliers are equal); beyond the tension limit the stress returns to the apex
 // s1 = s2 = s3 = -p0 (eq. 26). The cap (eqs. 22-24) acts alone or with the distortion planes.
 // Each active set is solved by Newton's method for the principal stresses, the multipliers

@@ -1,9 +1,10 @@
 #pragma once
-// The pieces of the Anand-Gu two-mechanism granular model as read in Gailly & Espinosa (2001),
-// Section 2, with ../shared/MODEL_NOTES.md: density-dependent elasticity, cohesion, friction
-// saturation and hardening, dilatancy, the consolidation cap, the tension limit, and the two
-// yield functions with their flow tensors in the principal frame. Pure functions of validated
-// parameters; the return mapping (issue 3) builds on them. Stresses tension positive, Pa.
+// The pieces of the Anand-Gu two-mechanism granular model of Gailly & Espinosa (2001),
+// Section 2, with the paper's misprints read as documented in cases/materials/README.md:
+// density-dependent elasticity, cohesion, friction saturation and hardening, dilatancy, the
+// consolidation cap, the tension limit, and the two yield functions with their flow tensors in
+// the principal frame. Pure functions of validated parameters; the return mapping (anand_gu.hpp)
+// builds on them. Stresses tension positive, Pa.
 #include <array>
 #include <cmath>
 #include <limits>
@@ -21,12 +22,12 @@ struct Params {
   double cap_n = 5.0;                  ///< n, eq. 23
   double eta_m = 0.3;                  ///< eta_m, eqs. 8 and 23
   double cap_shape = 0.6;              ///< M, eq. 22
-  double cohesion_a = 10e6;            ///< A, Pa, eq. 8 (MODEL_NOTES: c(1) = 10 MPa)
+  double cohesion_a = 10e6;            ///< A, Pa, eq. 8 (not in Table 3: c(1) = 10 MPa, Section 3.1.2)
   double cohesion_m = 3.0;             ///< m, eq. 8
   double s_star = 500e6;               ///< s*, Pa, eq. 4 (Section 3.1.2)
   double h_mu = 300.0;                 ///< h_mu, eq. 10
   double p_exp = 1.88;                 ///< p, eq. 10
-  double mu_cv = 0.05;                 ///< mu_cv, eq. 11 (Table 3; disputed, MODEL_NOTES)
+  double mu_cv = 0.05;                 ///< mu_cv, eq. 11 (Table 3; disputed: cases/materials/README.md)
   double b = 0.071;                    ///< b, eq. 11
   double q = 1.0;                      ///< q, eq. 11
   double eta_cr = 0.3;                 ///< eta_cr, eq. 11
@@ -68,7 +69,7 @@ inline TanhSech2 tanh_sech2(double x) {
 }
 /// s(sigma) = c + s* tanh(mu sigma / s*), eq. 4; sigma the plane's normal stress, compression positive.
 double shear_strength(const Params& p, double sigma, double mu, double c);
-/// p0 = -(s*/mu) atanh(c/s*), eq. 26 as read in MODEL_NOTES (the root of s(sigma) = 0): the mean
+/// p0 = -(s*/mu) atanh(c/s*), eq. 26 with atanh for its printed tan^-1 (the root of s(sigma) = 0): the mean
 /// stress is limited to -p0 in tension, where the distortion surface closes. Pa (<= 0).
 double tension_limit(const Params& p, double mu, double c);
 

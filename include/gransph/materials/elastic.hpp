@@ -1,6 +1,6 @@
 #pragma once
 // Hypoelastic isotropic law, the simplest law written to the material-point contract
-// (DESIGN.md): validated Params, per-particle State, pure update(state0, D, W, dt) const.
+// (README "Method"): validated Params, per-particle State, pure update(state0, D, W, dt) const.
 #include <string_view>
 
 #include "gransph/core/types.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-// Mie-Grueneisen equation of state in the LS-DYNA form (EOS_GRUNEISEN), as read in
-// ../shared/MODEL_NOTES.md for the copper of Gailly & Espinosa (2001), Table 5.
+// Mie-Grueneisen equation of state in the LS-DYNA form (EOS_GRUNEISEN), the form of the copper's
+// EOS in Gailly & Espinosa (2001), Table 5 (read as documented in cases/materials/README.md).
 namespace gransph::materials {
 
 struct MieGruneisen {

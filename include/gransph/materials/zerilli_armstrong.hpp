@@ -1,5 +1,5 @@
 #pragma once
-// Copper of Gailly & Espinosa (2001), Table 5, as read in ../shared/MODEL_NOTES.md:
+// Copper of Gailly & Espinosa (2001), Table 5, read as documented in cases/materials/README.md:
 // Zerilli-Armstrong (1987) FCC flow stress with J2 plasticity (radial return), temperature from
 // adiabatic heating of plastic work, and the Mie-Grueneisen EOS for the pressure.
 #include <algorithm>

@@ -34,7 +34,7 @@ struct Body {
 };
 
 /// Named scalar state fields of one body's material law, one array per field (SoA), indexed by
-/// (particle - body.begin). Filled by the law (issue: granular state eta, mu, gamma1, ...).
+/// (particle - body.begin). Filled by the law (e.g. the granular state eta, mu, gamma1, ...).
 struct StateBlock {
   std::vector<std::string> names;
   std::vector<std::vector<double>> fields;
