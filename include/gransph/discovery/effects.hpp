@@ -1,5 +1,5 @@
 #pragma once
-// The registry of candidate effects (issue 6): switchable terms of the laws, each with its
+// The registry of candidate effects: switchable terms of the laws, each with its
 // physical meaning, its parameters (bounds, scale) and the off values at which the law is, bit for
 // bit, the law without the term (unit test "effects are bitwise neutral when off"). A term can
 // have several parameters, each with its off value; the term is off when all are, and the first

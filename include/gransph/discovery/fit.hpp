@@ -1,5 +1,5 @@
 #pragma once
-// Weighted least squares over bounded law parameters (issue 6): chi^2 = |w|^2 of the whitened
+// Weighted least squares over bounded law parameters: chi^2 = |w|^2 of the whitened
 // residuals, minimised by NLopt (BOBYQA, derivative free, bounded) from several starts on the
 // unit cube of the parameters' scales, then polished by Gauss-Newton steps; the covariance is
 // (J^T J)^-1 with J the whitened Jacobian.

@@ -1,5 +1,5 @@
 #pragma once
-// Measured data and the experiment that produced it (issue 6): a CSV of channel,t,y,sigma
+// Measured data and the experiment that produced it: a CSV of channel,t,y,sigma
 // (optionally a per-channel fully correlated fraction of sigma) and a TOML naming the case file
 // that simulates the experiment, the model quantity each channel compares with, the time windows
 // (phases) the misfit is tested in, the parameters always fitted and the candidate effects.

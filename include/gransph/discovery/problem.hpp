@@ -1,5 +1,5 @@
 #pragma once
-// The misfit between an experiment's data and its simulation (issue 6): the model evaluated
+// The misfit between an experiment's data and its simulation: the model evaluated
 // for named values of the law's parameters, the residuals whitened by the data's covariance,
 // and the time windows they are tested in. Point tier: the experiment's material-point case,
 // driven by the same update the SPH loop calls. SPH tier: the experiment's SPH case run in

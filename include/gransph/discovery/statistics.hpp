@@ -1,5 +1,5 @@
 #pragma once
-// The tests the discrepancy workflow applies to whitened residuals (issue 6). Each returns its
+// The tests the discrepancy workflow applies to whitened residuals. Each returns its
 // statistic and a p-value (the probability of a value at least as extreme under the null).
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // `gransph discover`: find where simulation and measurement disagree, name the missing effect,
-// add it, and show the gap shrink (issue 6). README "Discrepancy workflow" states every test,
+// add it, and show the gap shrink. README "Discrepancy workflow" states every test,
 // threshold and formula used here.
 #include <cstdio>
 #include <string>
@@ -91,7 +91,7 @@ Values off_values(const std::vector<const Effect*>& pool);
 /// the budget is spent. A line per step goes to `log` when one is given.
 Report discover(const Problem& p, std::vector<std::string> candidates = {}, std::FILE* log = nullptr);
 
-/// How well a report on synthetic data recovered the truth it was made with (issue 6, section 5):
+/// How well a report on synthetic data recovered the truth it was made with (the recovery criteria):
 /// every fitted parameter `truth` names within max(3 sigma, 10%) of its true value, the final chi2/dof within
 /// 1 +- 3 sqrt(2/nu), and at least 80% of the starting excess misfit (chi2 - nu) removed.
 /// Given the problem, "3 sigma" of a parameter that misses the Jacobian's is also its
