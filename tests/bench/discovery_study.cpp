@@ -1,10 +1,10 @@
-// The discrepancy workflow's statistics (issue 6, section 5) on one experiment: for each of its
-// candidate effects hidden alone in synthetic data, over seeds, how often the right name and
-// nothing else is added, the parameter recovered within max(3 sigma, 10%), the final chi2/dof
-// within 1 +- 3 sqrt(2/nu) and at least 80% of the excess misfit removed; and for data with
-// nothing hidden, how often nothing is added; for changes outside the registry, how often the
-// answer is "unexplained"; for two effects hidden together, how often both and nothing else are
-// added. Prints one row per effect or pair (tools/discovery_study).
+// The discrepancy workflow's statistics (its recovery criteria, README "Discrepancy workflow")
+// on one experiment: for each of its candidate effects hidden alone in synthetic data, over
+// seeds, how often the right name and nothing else is added, the parameter recovered within
+// max(3 sigma, 10%), the final chi2/dof within 1 +- 3 sqrt(2/nu) and at least 80% of the excess
+// misfit removed; and for data with nothing hidden, how often nothing is added; for changes
+// outside the registry, how often the answer is "unexplained"; for two effects hidden together,
+// how often both and nothing else are added. Prints one row per effect or pair (tools/discovery_study).
 //   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]
 // (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
 // "3 sigma" of a parameter is also its likelihood-ratio set at delta chi2 = 9 where the
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   if (only == "pairs" || (only.empty() && tier == "point")) {
-    // Two effects hidden together (issue 6: "both named, no third"), every pair of the
+    // Two effects hidden together (the criterion "both named, no third"), every pair of the
     // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
     std::vector<std::string> seen_names;
     for (const auto* c : pool)

@@ -1,4 +1,4 @@
-// The discrepancy workflow's SPH tier (issue 6): the plate impact of
+// The discrepancy workflow's SPH tier: the plate impact of
 // cases/discovery/ss9402_experiment.toml as the model. The in-memory readings are the run's own
 // probes, and one effect hidden in synthetic data is named, fitted and the gap closed.
 #include <doctest/doctest.h>
@@ -67,7 +67,7 @@ TEST_CASE("face_table_matches_probes") {
 TEST_CASE("discover_sph_hidden_effect") {
   // Rate dependence (T_R = 3e-10 s, not one of the score's probes 6.3e-11, 1e-9, 1.6e-8 s)
   // hidden in the plate impact's rear-anvil velocities (seed 11); the analysis starts with every
-  // candidate off and never reads the truth. Issue 6's criteria: the right name alone, T_R
+  // candidate off and never reads the truth. The recovery criteria: the right name alone, T_R
   // within max(3 sigma, 10%), chi2/dof within 1 +- 3 sqrt(2/nu), >= 80% of the excess misfit
   // removed. (tools/discovery_study sph runs every candidate over 3 seeds: README.)
   // One thread: the 70-particle cell gains nothing from two, and a barrier every pass costs.

@@ -19,7 +19,7 @@ std::string plate_case(const std::string& name) {
 TEST_CASE("plate_elastic_limit") {
   // A fully dense layer of the anvils' own steel: nothing reflects, so the rear face carries the
   // incoming wave, (1/2)(rho c_l) V0 cos(22 deg) normal and (1/2)(rho c_s) V0 sin(22 deg) shear
-  // (MODEL_NOTES: 3.06 GPa and 0.675 GPa for SS-9402); plateaus within 2% (issue 4), averaged
+  // (3.06 GPa and 0.675 GPa for SS-9402 with Table 2's impedances); plateaus within 2%, averaged
   // over 70-100 ns (after the shear front, 37 ns behind the normal one, has crossed). Energy:
   // kinetic + strain + internal - work through the faces within 1% of that work; momentum
   // change equal to the faces' impulse is implied by the same kicks (checked through energy).

@@ -36,7 +36,7 @@ TEST_CASE("restart_bit_identical") {
   // run's byte for byte (the checkpoint holds the full state, so equal checkpoints mean equal
   // states). The cylinder also stops 1, 60 and 300 steps after its first particle crossed a
   // sector face (found here by stepping a Simulation: the crossing is asserted): a restart that
-  // wrapped the face particles again rotated their velocities (4.4 m/s off, issue 17).
+  // wrapped the face particles again rotated their velocities (4.4 m/s off, a bug found and fixed).
   struct Job { std::string file; std::vector<std::string> sets; std::vector<long> stops; bool after_crossing; };
   const std::vector<Job> jobs = {
       {"cases/cylinder_collapse/sic.toml", {"spacing=100e-6", "simulation.end_time=3e-6", "outputs.vtk_interval=1e-6"}, {437}, true},

@@ -191,7 +191,7 @@ TEST_CASE("copper_hugoniot") {
 TEST_CASE("powder_column") {
   // Al2O3 powder compacted in uniaxial strain by a rigid piston (SPH, 0.2 mm spacing, to 60 us):
   // the interior's stress at its relative density matches the material-point driver's
-  // uniaxial-strain path at the same eta within 3% (issue 3, section 5); and the law's eta and
+  // uniaxial-strain path at the same eta within 3%; and the law's eta and
   // the SPH density agree to the elastic volume change.
   io::Case c = io::read_case(case_path("powder_column.toml"),
                              {"simulation.end_time=6e-5", "bodies.piston.dx=2e-4", "bodies.powder.dx=2e-4",

@@ -1,4 +1,4 @@
-// The Anand-Gu model's pieces against MODEL_NOTES.md's tables and closed forms.
+// The Anand-Gu model's pieces against the check values of cases/materials/README.md and closed forms.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@
 
 using namespace gransph::materials::anand_gu;
 
-TEST_CASE("Anand-Gu moduli, fully dense reading (MODEL_NOTES table)") {
+TEST_CASE("Anand-Gu moduli, fully dense reading (check values of cases/materials/README.md)") {
   const Params p;
   struct Row { double eta, E, nu; };
   for (const Row r : {Row{0.378, 38.3e9, 0.246}, Row{0.84, 208e9, 0.2265}, Row{0.85, 216e9, 0.2261}, Row{1.0, 374e9, 0.22}}) {
@@ -24,7 +24,7 @@ TEST_CASE("Anand-Gu moduli, fully dense reading (MODEL_NOTES table)") {
   }
 }
 
-TEST_CASE("cap pressure eq. 23 (MODEL_NOTES table) and the other density functions") {
+TEST_CASE("cap pressure eq. 23 (check values of cases/materials/README.md) and the other density functions") {
   const Params p;
   struct Row { double eta, pc; };
   for (const Row r : {Row{0.378, 0.48e6}, Row{0.5, 6.25e6}, Row{0.7, 112e6}, Row{0.84, 706e6}, Row{0.85, 813e6},
@@ -39,7 +39,7 @@ TEST_CASE("cap pressure eq. 23 (MODEL_NOTES table) and the other density functio
           doctest::Approx((cap_pressure(p, eta + h) - cap_pressure(p, eta - h)) / (2 * h)).epsilon(1e-6));
   }
   CHECK(std::isinf(cap_pressure(p, 1.0)));
-  CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));       // c(1) = A (MODEL_NOTES)
+  CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));       // c(1) = A = 10 MPa, the text's c (Section 3.1.2)
   CHECK(cohesion(p, 0.3) == 0.0);
   CHECK(saturation_friction(p, 1.0) == doctest::Approx(0.05 + 0.071 * 0.7));
   CHECK(friction_hardening(p, saturation_friction(p, 0.8), 0.8) == doctest::Approx(0.0));
@@ -155,7 +155,7 @@ TEST_CASE("the main plane (1,3) bounds the others: phi1 on (1,2) and (2,3) never
   }
 }
 
-TEST_CASE("flow tensors: P traceless, N of trace 1 in all three cases (MODEL_NOTES corner forms)") {
+TEST_CASE("flow tensors: P traceless, N of trace 1 in all three cases (eqs. 19 and 21 without their leading 1/2)") {
   const Params p;
   for (const auto corner : {Corner::none, Corner::lower_edge, Corner::upper_edge}) {
     const auto d = distortion(p, {-1e8, -5e8, -5e8}, 0.3, 1e6, corner);

@@ -1,4 +1,5 @@
-// Copper (Zerilli-Armstrong + Mie-Grueneisen) against closed forms and MODEL_NOTES.md's numbers.
+// Copper (Zerilli-Armstrong + Mie-Grueneisen) against closed forms and the check values of
+// cases/materials/README.md ("Copper").
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -27,7 +28,7 @@ ZerilliArmstrong copper() {
 }
 }  // namespace
 
-TEST_CASE("Zerilli-Armstrong flow stress at 298 K and 1e4/s: 214, 421, 576 MPa (MODEL_NOTES.md)") {
+TEST_CASE("Zerilli-Armstrong flow stress at 298 K and 1e4/s: 214, 421, 576 MPa (cases/materials/README.md)") {
   const auto cu = copper();
   CHECK(cu.flow_stress(0.1, 298.0, 1e4) == doctest::Approx(214e6).epsilon(0.005));
   CHECK(cu.flow_stress(0.5, 298.0, 1e4) == doctest::Approx(421e6).epsilon(0.005));

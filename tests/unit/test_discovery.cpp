@@ -1,4 +1,4 @@
-// The discrepancy workflow's pieces (issue 6): the tests' distributions, the measurement reader's
+// The discrepancy workflow's pieces: the tests' distributions, the measurement reader's
 // refusals, the effects' neutrality when off, the fit, and one hidden effect found.
 #include <doctest/doctest.h>
 
@@ -306,7 +306,7 @@ Report hidden(const Values& hidden_values, unsigned long seed) {
   return hidden_in("al2o3_point_experiment.toml", hidden_values, seed);
 }
 
-/// The recovery criteria of issue 6 (discovery::recovery), each checked apart.
+/// The recovery criteria (discovery::recovery, README "Discrepancy workflow"), each checked apart.
 void check_recovery(const Report& r, const Values& truth) {
   const Recovery ok = recovery(r, truth);
   for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
@@ -377,7 +377,7 @@ TEST_CASE("an effect outside the library is reported as unexplained") {
 
 namespace {
 
-/// Issue 6: under monotonic loading a confounded pair is reported as ambiguous (the right one of
+/// Under monotonic loading a confounded pair is reported as ambiguous (the right one of
 /// the pair), or the right one is named by a clear margin: every other try's chi2 at least 9
 /// (three sigma) above it. Never the wrong one.
 void check_confounded(const Report& r, const std::string& right) {

@@ -60,8 +60,9 @@ std::array<double, 4> differences(const AnandGu::State& a, const AnandGu::State&
 }  // namespace
 
 TEST_CASE("Duvaut-Lions uniaxial compaction: first-order convergence in dt at fixed T_R, eta within the strain's bound") {
-  // The path of the physics-correctness issue: L_xx = -2e6 1/s, here for 1e-7 s (ln V/V0 = -0.2),
-  // T_R = 1e-10 s; dt/T_R from 1e2 down to 1e-1 against a reference at dt = T_R/100.
+  // The path on which the paper's exponential eq. 28 overshot eta: L_xx = -2e6 1/s, here for
+  // 1e-7 s (ln V/V0 = -0.2), T_R = 1e-10 s; dt/T_R from 1e2 down to 1e-1 against a reference
+  // at dt = T_R/100.
   const double TR = 1e-10, rate = -2e6, duration = 1e-7;
   const Params p = text_reading(TR);
   const Compaction ref = compact(p, TR / 100, rate, duration);
