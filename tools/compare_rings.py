@@ -4,7 +4,9 @@
 Usage: tools/compare_rings.py RUN_DIR [REFERENCE_CSV]
 
 RUN_DIR holds histories.csv of `gransph run cases/verification/rings.toml`; the reference is
-../shared/reference/pysph_rings_energy.csv (t, kinetic, strain, thermal, total every 1e-6 s).
+cases/verification/pysph_rings_energy.csv (t, kinetic, strain, thermal, total every 1e-6 s to
+5e-5 s), PySPH 1.0b1's own run of the same rings (its examples/solid_mech/rings.py at full
+resolution, 2 threads).
 PySPH does not integrate viscous heating, so only its kinetic column is comparable. Prints the
 largest |KE_gransph - KE_pysph| over the reference times as a share of the initial kinetic energy
 and writes RUN_DIR/rings_energy.png.
@@ -21,7 +23,7 @@ def main():
         return 2
     run = sys.argv[1]
     here = os.path.dirname(os.path.abspath(__file__))
-    ref_path = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "..", "shared", "reference",
+    ref_path = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "cases", "verification",
                                                                    "pysph_rings_energy.csv")
     ours = np.genfromtxt(os.path.join(run, "histories.csv"), delimiter=",", names=True)
     if not os.path.exists(ref_path):

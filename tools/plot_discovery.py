@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot a discrepancy report written by `gransph discover` (issue 6).
+"""Plot a discrepancy report written by `gransph discover`.
 
 Usage: tools/plot_discovery.py REPORT_DIR
 
