@@ -1,9 +1,11 @@
 #include "gransph/io/toml_reader.hpp"
 
+#include <cstdio>
 #include <algorithm>
 #include <charconv>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -210,6 +212,39 @@ void TableReader::finish() const {
   }
 }
 
+void check_utf8(const std::string& text, const std::string& name) {
+  // RFC 3629: 1 to 4 bytes, no overlong form, no surrogate, nothing above U+10FFFF. toml11
+  // 3.7.1 read past its buffer (ASan: heap-buffer-overflow in location::reset) on an invalid
+  // byte inside a literal string, found by tools/fuzz on the experiment reader.
+  long line = 1;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b == '\n') ++line;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    const int len = b >= 0xC2 && b <= 0xDF ? 2 : b >= 0xE0 && b <= 0xEF ? 3 : b >= 0xF0 && b <= 0xF4 ? 4 : 0;
+    bool ok = len > 0 && i + static_cast<std::size_t>(len) <= n;
+    for (int k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+    if (ok && len >= 3) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      if (b == 0xE0) ok = c1 >= 0xA0;        // overlong
+      else if (b == 0xED) ok = c1 < 0xA0;    // a surrogate
+      else if (b == 0xF0) ok = c1 >= 0x90;   // overlong
+      else if (b == 0xF4) ok = c1 < 0x90;    // above U+10FFFF
+    }
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(b));
+      throw InputError(name + ":" + std::to_string(line) + ": not valid UTF-8 (byte " + hex +
+                       " at offset " + std::to_string(i) + "): TOML files are UTF-8 text");
+    }
+    i += static_cast<std::size_t>(len);
+  }
+}
+
 void check_nesting(const std::string& text, const std::string& name) {
   int depth = 0;
   long line = 1;
@@ -264,6 +299,7 @@ toml::value parse_file(const std::string& path) {
   if (!file) throw InputError(std::string("cannot read case file ") + path);
   std::ostringstream text;
   text << file.rdbuf();
+  check_utf8(text.str(), path);
   check_nesting(text.str(), path);
   try {
     std::istringstream in(text.str());
@@ -301,6 +337,7 @@ toml::value parse_override_value(const std::string& key, const std::string& text
                        std::to_string(static_cast<unsigned char>(text[k])) + ", a newline?) at position " +
                        std::to_string(k) + ": an override is one TOML value on one line");
   const std::string document = "value = " + text + "\n";
+  check_utf8(document, name);
   check_nesting(document, name);
   if (auto v = parse_one_value(document, name)) return *v;
   // A bare word (e.g. --set sph.kernel=wendland_c2) is taken as a string.

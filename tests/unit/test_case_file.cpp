@@ -134,6 +134,17 @@ TEST_CASE("nesting is counted outside strings and comments, and refused past 64 
                        "f:7: arrays and inline tables nest deeper than 64 levels", InputError);
 }
 
+TEST_CASE("text that is not UTF-8 is refused with its line, valid UTF-8 of every length passes") {
+  // Valid: ASCII, 2-byte (e acute), 3-byte (the micro sign's CJK neighbour U+4E2D), 4-byte (U+1F600).
+  CHECK_NOTHROW(io::check_utf8("a = 'x'\nb = '\xC3\xA9 \xE4\xB8\xAD \xF0\x9F\x98\x80'\n", "f"));
+  // A lone continuation byte, a truncated sequence, an overlong '/', a surrogate, above U+10FFFF.
+  for (const std::string bad : {"\xAD", "\xE4\xB8", "\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80"}) {
+    CAPTURE(bad.size());
+    CHECK_THROWS_WITH_AS(io::check_utf8("a = 1\n# ok\nb = '" + bad + "'\n", "f"),
+                         doctest::Contains("f:3: not valid UTF-8 (byte 0x"), InputError);
+  }
+}
+
 TEST_CASE("a nested key override changes that key alone") {
   // The point case's copper comes from a material file: --set material.eos.sound_speed replaced
   // the file's whole [eos] table ("unknown file:1: key 'eos.model': missing").

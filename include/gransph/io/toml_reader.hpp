@@ -77,6 +77,9 @@ inline constexpr int kMaxNesting = 64;
 /// deeper than kMaxNesting: brackets and braces are counted outside strings and comments,
 /// before toml11 sees the text.
 void check_nesting(const std::string& text, const std::string& name);
+/// Refuse text that is not valid UTF-8 (TOML is UTF-8; toml11 reads past its buffer on some
+/// invalid bytes): InputError "name:line: not valid UTF-8 (byte 0x.. at offset k)".
+void check_utf8(const std::string& text, const std::string& name);
 
 /// Parse a TOML file; syntax errors become InputError with toml11's file:line message.
 toml::value parse_file(const std::string& path);
