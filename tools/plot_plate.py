@@ -9,7 +9,7 @@ Usage:
                                                    time (RUN_DIR/eta.png)
   tools/plot_plate.py --overlay OUT.png COLUMN TITLE LABEL=RUN_DIR ...
                                                    one probe column of several runs on one plot
-The probe CSV (probes/rear_anvil.csv) holds time, normal_stress, shear_stress (compression and
+The probe CSV (probes/rear_anvil.csv, else the run's only probe file) holds time, normal_stress, shear_stress (compression and
 the drag on the anvil positive, Pa), normal_velocity, shear_velocity (m/s).
 """
 import os
@@ -19,7 +19,17 @@ import numpy as np
 
 
 def load_probe(run):
-    return np.genfromtxt(os.path.join(run, "probes", "rear_anvil.csv"), delimiter=",", names=True)
+    """The run's rear-anvil probe: probes/rear_anvil.csv, else the run's only probe file."""
+    folder = os.path.join(run, "probes")
+    names = sorted(f for f in os.listdir(folder) if f.endswith(".csv")) if os.path.isdir(folder) else []
+    if "rear_anvil.csv" in names:
+        name = "rear_anvil.csv"
+    elif len(names) == 1:
+        name = names[0]
+    else:
+        sys.exit(f"plot_plate.py: {run} has {len(names)} probe files ({', '.join(names) or 'none'}) and none "
+                 "named rear_anvil.csv: which face to plot is not clear")
+    return np.genfromtxt(os.path.join(folder, name), delimiter=",", names=True)
 
 
 def plt_module():
