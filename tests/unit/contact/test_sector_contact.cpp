@@ -174,7 +174,7 @@ TEST_CASE("contact pair force: minus the gradient of U = (k/2) w (l - g)^2, so f
       const double g = d.dot(n), u = (d - g * n).norm() / l, w = 1 - 3 * u * u + 2 * u * u * u;
       return (u < 1 && g < l) ? 0.5 * k * w * (l - g) * (l - g) : 0.0;
     };
-    for (const Vec xa : {Vec(0, 0), Vec(0.2e-4, 0.03e-4), Vec(-0.4e-4, 0.1e-4)}) {
+    for (const Vec& xa : {Vec(0, 0), Vec(0.2e-4, 0.03e-4), Vec(-0.4e-4, 0.1e-4)}) {
       CAPTURE(rigid_b);
       CAPTURE(xa[0]);
       const contact::Side a{xa, Vec(0, 0), na, l, Ma, false}, b{xb, Vec(0, 0), nb, l, Mb, rigid_b};
