@@ -46,15 +46,17 @@ void write_whole(const std::string& path, const std::string& bytes, bool durable
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("creating", tmp, errno);
+  // The first step that fails, and the file it names (the rename names the target).
   int err = 0;
   const char* what = "writing";
+  const std::string* on = &tmp;
   if (!write_all(fd, bytes.data(), bytes.size())) err = errno;
   else if (durable && ::fsync(fd) != 0) err = errno, what = "syncing";
   if (::close(fd) != 0 && err == 0) err = errno, what = "closing";
-  if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno, what = "renaming onto";
+  if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno, what = "renaming onto", on = &path;
   if (err != 0) {
     ::unlink(tmp.c_str());
-    fail(what, std::string(what)[0] == 'r' ? path : tmp, err);
+    fail(what, *on, err);
   }
   if (!durable) return;
   const auto dir = std::filesystem::path(path).parent_path();
@@ -111,8 +113,9 @@ void AppendFile::append(const std::string& record) {
     return;
   }
   const int err = errno;
-  // Take the partial record back; if even that fails the restart's length check will see it.
+  // Take the partial record back (ftruncate's result must be used: a cast does not do it).
   if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
+    // Nothing more can be done here: a restart's length check sees the file as it is.
   }
   fail("writing", path_, err);
 }
