@@ -222,12 +222,14 @@ struct InputFile {
   std::uint64_t hash = 0;
 };
 
+std::uint64_t file_hash(const std::string& path) {
+  const std::string t = io::read_file(path);
+  return io::fnv1a(t.data(), t.size());
+}
+
 std::vector<InputFile> hash_inputs(const io::Case& c) {
   std::vector<InputFile> out;
-  for (const auto& path : c.inputs) {
-    const std::string t = io::read_file(path);
-    out.push_back({path, io::fnv1a(t.data(), t.size())});
-  }
+  for (const auto& path : c.inputs) out.push_back({path, file_hash(path)});
   return out;
 }
 
@@ -720,16 +722,15 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
   for (std::size_t k = 0; k < h.inputs.size(); ++k) {
     const auto& f = h.inputs[k];
     const std::string what = k == 0 ? "its case file " : "the case's material file ";
-    std::error_code ec;
     if (!fs::is_regular_file(f.path, ec)) throw InputError(ck + ": " + what + f.path + " no longer exists");
-    const std::string t = io::read_file(f.path);
-    if (io::fnv1a(t.data(), t.size()) != f.hash)
+    if (file_hash(f.path) != f.hash)
       throw InputError(ck + ": " + what + f.path + " changed since the checkpoint; a restart needs the same inputs");
   }
   const io::Case c = io::read_case(h.inputs[0].path, h.overrides);
   o.overrides = h.overrides;
   o.restart = true;
-  Runner r(c, o, dir, hash_inputs(c), std::move(lock));
+  // The inputs just checked are the case's (read_case lists the same files): not hashed again.
+  Runner r(c, o, dir, std::move(h.inputs), std::move(lock));
   r.resume(reader);
   return finish(r, dir, c, o, t_start);
 }
