@@ -588,7 +588,7 @@ void Simulation::set_plausibility_reference() {
       v_ref_ = std::max(v_ref_, p_.v[i].norm());
     }
   });
-  energy0_ = deformable_energy();
+  energy0_ = deformable_energy().total();
   // The balance closes when every force on the deformable bodies is counted: faces, loads and
   // contact are; the SPH forces of a rigid body in a deformable body's group (a piston pushing
   // the powder column) are not, so there the energy guard is off.
@@ -598,26 +598,25 @@ void Simulation::set_plausibility_reference() {
       if (rigid_[a] && !rigid_[b] && p_.bodies[a].group == p_.bodies[b].group) balance_closed_ = false;
 }
 
-double Simulation::deformable_energy() const {
-  double E = 0.0;  // serial: the same in any thread count
+Simulation::DeformableEnergy Simulation::deformable_energy() const {
+  DeformableEnergy d;  // serial sums: the same in any thread count
   for (Index i = 0; i < p_.n_real; ++i)
-    if (!rigid_[p_.body[i]]) E += 0.5 * p_.m[i] * p_.v[i].squaredNorm() + p_.m[i] * p_.e[i];
-  return E;
+    if (!rigid_[p_.body[i]]) {
+      d.kinetic += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
+      d.internal += p_.m[i] * p_.e[i];
+      d.abs_internal += p_.m[i] * std::abs(p_.e[i]);
+    }
+  return d;
 }
 
 void Simulation::check_energy_balance() {
   if (!balance_closed_) return;
   const double limit = case_.guards.energy_balance;
-  double kin = 0.0, abs_internal = 0.0;
-  for (Index i = 0; i < p_.n_real; ++i)
-    if (!rigid_[p_.body[i]]) {
-      kin += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
-      abs_internal += p_.m[i] * std::abs(p_.e[i]);
-    }
+  const DeformableEnergy d = deformable_energy();
   const double work = boundary_work_ + contact_work_;
-  const double scale = std::abs(energy0_) + std::abs(boundary_work_) + std::abs(contact_work_) + kin + abs_internal;
+  const double scale = std::abs(energy0_) + std::abs(boundary_work_) + std::abs(contact_work_) + d.kinetic + d.abs_internal;
   if (!(scale > 0.0)) return;
-  const double E = deformable_energy();
+  const double E = d.total();
   const double error = std::abs(E - energy0_ - work) / scale;
   plausibility_.energy_balance = std::max(plausibility_.energy_balance, error);
   if (limit > 0.0 && error > limit) {

@@ -126,8 +126,13 @@ class Simulation {
   /// The energy guard: the deformable bodies' energy against the work done on them.
   void check_energy_balance();
   void set_plausibility_reference();
-  /// Kinetic plus internal energy of the bodies that are not rigid, J/m (serial sum).
-  double deformable_energy() const;
+  /// The energy of the bodies that are not rigid, J/m (serial sums): kinetic, internal
+  /// (sum m e) and sum m |e| (the balance's scale).
+  struct DeformableEnergy {
+    double kinetic = 0.0, internal = 0.0, abs_internal = 0.0;
+    double total() const { return kinetic + internal; }
+  };
+  DeformableEnergy deformable_energy() const;
   /// "step n, t = ... s: particle i of body 'b' at (x, y) m": where a failure message starts.
   std::string particle_at(Index i) const;
   void build_faces();
@@ -178,7 +183,7 @@ class Simulation {
   double contact_work_ = 0.0;
   long face_crossings_ = 0;
   double c_ref_ = 0.0, v_ref_ = 0.0;  ///< largest initial wave speed and particle speed, m/s
-  double energy0_ = 0.0;              ///< deformable_energy() at the start, J/m
+  double energy0_ = 0.0;              ///< deformable_energy().total() at the start, J/m
   bool balance_closed_ = true;
   Plausibility plausibility_;
   double closest_contact_ = std::numeric_limits<double>::infinity();
