@@ -158,21 +158,13 @@ TEST_CASE("a nested key override changes that key alone") {
   CHECK(over.gamma0 == base.gamma0);
   CHECK(over.a == base.a);
   // A bad coefficient is named where the override put it.
-  try {
-    io::read_point_case(path, {"material.eos.sound_speed=0"});
-    FAIL("sound_speed = 0 was accepted");
-  } catch (const InputError& e) {
-    CHECK(std::string(e.what()).find("--set material.eos.sound_speed:1: key 'eos.sound_speed': sound_speed = 0 must be > 0") !=
-          std::string::npos);
-  }
+  CHECK_THROWS_WITH_AS(
+      io::read_point_case(path, {"material.eos.sound_speed=0"}),
+      doctest::Contains("--set material.eos.sound_speed:1: key 'eos.sound_speed': sound_speed = 0 must be > 0"), InputError);
   // A nested key the file does not have is named with its whole path.
-  try {
-    io::read_point_case(path, {"material.eos.colour=1"});
-    FAIL("an unknown nested key was accepted");
-  } catch (const InputError& e) {
-    CHECK(std::string(e.what()).find("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file") !=
-          std::string::npos);
-  }
+  CHECK_THROWS_WITH_AS(
+      io::read_point_case(path, {"material.eos.colour=1"}),
+      doctest::Contains("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file"), InputError);
 }
 
 TEST_CASE("bad case files are rejected with file, line and key") {
