@@ -133,7 +133,7 @@ TEST_CASE("restart_checks_inputs") {
   // The SS-9402 case and its two material files copied to a scratch tree and run by a relative
   // path, stopped at step 300: the restart from another working directory finds them (it said
   // "case file ... no longer exists"); after either material file is edited the restart is
-  // refused naming it (an edited material file ran on, 1,288 steps where the case takes 1,218).
+  // refused naming it (a review found a run that went on with an edited material file: 1,288 steps where the case takes 1,218).
   const fs::path root = fs::temp_directory_path() / "gransph_restart_inputs";
   fs::remove_all(root);
   const fs::path plate = root / "cases" / "plate_impact", mats = root / "cases" / "materials";
