@@ -718,7 +718,8 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
   CheckpointHeader h;
   io::BinaryReader reader = open_checkpoint(ck, h);
   // Every file the case read, by the absolute path it had (a restart from another directory
-  // finds them), unchanged (a review found a run that went on with an edited material file: 1,288 steps where the case takes 1,218).
+  // finds them), unchanged (a review found a run that went on with an edited material file:
+  // 1,288 steps where the case takes 1,218).
   for (std::size_t k = 0; k < h.inputs.size(); ++k) {
     const auto& f = h.inputs[k];
     const std::string what = k == 0 ? "its case file " : "the case's material file ";
