@@ -381,10 +381,10 @@ void Simulation::prepare() {
   pre_.c.resize(static_cast<std::size_t>(n));
   const double eps = case_.sph.art_stress_epsilon;
   parallel_for(n, [&](Index i) {
-    const sph::Sym2 s = sph::Sym2::from(p_.stress[i]);
+    const sph::SymD s = sph::SymD::from(p_.stress[i]);
     const double inv_r2 = 1.0 / (p_.rho[i] * p_.rho[i]);
     pre_.A[i] = s * inv_r2;
-    pre_.R[i] = eps > 0.0 ? sph::artificial_stress(s, p_.rho[i], eps) : sph::Sym2{};
+    pre_.R[i] = eps > 0.0 ? sph::artificial_stress(s, p_.rho[i], eps) : sph::SymD{};
   });
   const bool contact = case_.contact.enabled;
   if (contact) {

@@ -79,8 +79,7 @@ void gradient_factors(const particles::ParticleSet& p, const neighbors::Neighbor
     Index id = nl.first_pair[i];
     for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
       const std::int32_t j = nl.index[k];
-      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
-      const double r = std::sqrt(std::max(rx * rx + ry * ry, kTiny));
+      const double r = std::sqrt(std::max((xi - x[j]).squaredNorm(), kTiny));
       const double inv_h = ph.inv_h(hi, h[j]);
       tf[id] = ph.grad(inv_h) * K::dshape(r * inv_h) / r;  // (norm/h) f'(q)/r; zero beyond the support
     }
@@ -101,27 +100,24 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
   parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
     // G = sum_j m_j (v_j - v_i) (x) g and Bm = sum_j m_j (x_j - x_i) (x) g (symmetric: g || r).
-    double g00 = 0, g01 = 0, g10 = 0, g11 = 0, b00 = 0, b01 = 0, b11 = 0, nx = 0, ny = 0;
+    MatD G = MatD::Zero();
+    SymD Bm;
+    Vec nrm = Vec::Zero();
     for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
-      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
-      const double mf = m[j] * tf[nl.pair[k]];
-      const double gx = mf * rx, gy = mf * ry;  // m_j grad_i W
-      const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
-      g00 -= vx * gx; g01 -= vx * gy; g10 -= vy * gx; g11 -= vy * gy;
-      b00 -= rx * gx; b01 -= rx * gy; b11 -= ry * gy;
-      if (normals) {
-        const double inv_rho = 1.0 / rho[j];
-        nx -= gx * inv_rho;
-        ny -= gy * inv_rho;
-      }
+      const Vec r = xi - x[j];
+      const Vec g = (m[j] * tf[nl.pair[k]]) * r;  // m_j grad_i W
+      const Vec vij = vi - v[j];
+      for (int a = 0; a < dim; ++a)
+        for (int b = 0; b < dim; ++b) G(a, b) -= vij[a] * g[b];
+      for (int a = 0; a < dim; ++a)
+        for (int b = a; b < dim; ++b) Bm(a, b) -= r[a] * g[b];
+      if (normals) nrm -= g * (1.0 / rho[j]);
     }
-    if (normals) out.normal[i] = Vec(nx, ny);
-    MatD G, B;
-    G << g00, g01, g10, g11;
-    B << b00, b01, b01, b11;
+    if (normals) out.normal[i] = nrm;
+    const MatD B = Bm.full();
     // Continuity: drho_i/dt = sum_j m_j v_ij . g = -tr G.
-    out.drho[i] = -(g00 + g11);
+    out.drho[i] = -G.trace();
     out.G[i] = G;
     // Corrected gradient L = G Bm^-1: exact for any linear velocity field (Randles & Libersky
     // 1996; the mass weights, like volume weights, cancel for a linear field). Uncorrected:
@@ -164,8 +160,8 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
     Index id = nl.first_pair[i];
     for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
       const std::int32_t j = nl.index[k];
-      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
-      const double r2 = std::max(rx * rx + ry * ry, kTiny);
+      const Vec rij = xi - x[j];
+      const double r2 = std::max(rij.squaredNorm(), kTiny);
       const double r = std::sqrt(r2);
       const double inv_h = ph.inv_h(hi, h[j]);
       const double hij = UniformH ? 1.0 / ph.inv_h0 : 0.5 * (hi + h[j]);
@@ -180,7 +176,7 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
       out.fn = art ? pow_n(K::shape(q) * inv_wdp, nexp) : 0.0;
       out.w = inv_rho_bar * ph.w(inv_h) * K::shape(q);
       // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
-      const double vr = (vi[0] - v[j][0]) * rx + (vi[1] - v[j][1]) * ry;
+      const double vr = (vi - v[j]).dot(rij);
       out.mu = visc.mu(vr, hij, r * rho_sum * inv);
       out.pi = visc.pi(out.mu, 0.5 * (ci + c[j]), inv_rho_bar);
     }
@@ -193,47 +189,39 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
   const double* m = p.m.data();
-  const Sym2* A = pre.A.data();
-  const Sym2* R = pre.R.data();
+  const SymD* A = pre.A.data();
+  const SymD* R = pre.R.data();
   const bool art = s.art_stress_epsilon > 0.0;
   const bool xsph = s.xsph_epsilon > 0.0;
   const PairTerm* pt = t.data();
 
   parallel_for(n, [&](Index i) {
     const Vec xi = x[i], vi = v[i];
-    const Sym2 Ai = A[i], Ri = R[i];
-    double ax = 0, ay = 0, dvx = 0, dvy = 0, heat = 0, mu_min = 0;
+    const SymD Ai = A[i], Ri = R[i];
+    Vec acc = Vec::Zero(), dv = Vec::Zero();
+    double heat = 0, mu_min = 0;
     for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
       const PairTerm& tij = pt[nl.pair[k]];
-      const double rx = xi[0] - x[j][0], ry = xi[1] - x[j][1];
-      const double vx = vi[0] - v[j][0], vy = vi[1] - v[j][1];
-      const double gx = tij.f * rx, gy = tij.f * ry;  // grad_i W
+      const Vec vij = vi - v[j];
+      const Vec g = tij.f * (xi - x[j]);  // grad_i W
       // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
-      const Sym2 T = Ai + A[j];
-      double fx = T.xx * gx + T.xy * gy, fy = T.xy * gx + T.yy * gy;
+      Vec f = (Ai + A[j]).dot(g);
       if (art) {
         // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
-        const Sym2 Rs = Ri + R[j];
-        const double fax = tij.fn * (Rs.xx * gx + Rs.xy * gy), fay = tij.fn * (Rs.xy * gx + Rs.yy * gy);
-        fx += fax;
-        fy += fay;
-        heat -= 0.5 * m[j] * (vx * fax + vy * fay);
+        const Vec fa = tij.fn * (Ri + R[j]).dot(g);
+        f += fa;
+        heat -= 0.5 * m[j] * vij.dot(fa);
       }
       // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
-      fx -= tij.pi * gx;
-      fy -= tij.pi * gy;
-      heat += 0.5 * m[j] * tij.pi * (vx * gx + vy * gy);
+      f -= tij.pi * g;
+      heat += 0.5 * m[j] * tij.pi * vij.dot(g);
       mu_min = std::min(mu_min, tij.mu);
-      ax += m[j] * fx;
-      ay += m[j] * fy;
-      if (xsph) {  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
-        dvx -= m[j] * tij.w * vx;
-        dvy -= m[j] * tij.w * vy;
-      }
+      acc += m[j] * f;
+      if (xsph) dv -= (m[j] * tij.w) * vij;  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
     }
-    out.a[i] = Vec(ax, ay);
-    out.xsph[i] = s.xsph_epsilon * Vec(dvx, dvy);
+    out.a[i] = acc;
+    out.xsph[i] = s.xsph_epsilon * dv;
     out.heat[i] = heat;
     out.mu_max[i] = -mu_min;
   });

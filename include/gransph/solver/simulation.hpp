@@ -163,7 +163,7 @@ class Simulation {
   std::vector<Vec> x0_;      ///< initial positions (rigid bodies)
   std::vector<Vec> rigid_center_;  ///< per body
   std::vector<char> rigid_;        ///< per body: 1 if its motion is imposed
-  std::vector<sph::Sym2> A_old_;
+  std::vector<sph::SymD> A_old_;
   double t_ = 0.0;
   long step_ = 0;
   long rebuilds_ = 0;

@@ -33,8 +33,8 @@ struct Settings {
 
 /// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
 struct Prepared {
-  std::vector<Sym2> A;       ///< sigma / rho^2 (in-plane)
-  std::vector<Sym2> R;       ///< artificial stress (zero when off)
+  std::vector<SymD> A;       ///< sigma / rho^2 (in-plane)
+  std::vector<SymD> R;       ///< artificial stress (zero when off)
   std::vector<double> c;     ///< bulk sound speed for viscosity, m/s
 };
 

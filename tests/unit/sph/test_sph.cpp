@@ -95,7 +95,7 @@ TEST_CASE("momentum sum with stress, viscosity and artificial stress conserves l
     s << nrm(rng), nrm(rng), 0, 0, nrm(rng), 0, 0, 0, nrm(rng);
     s(1, 0) = s(0, 1);
     t.p.stress[i] = s;
-    const sph::Sym2 s2 = sph::Sym2::from(s);
+    const sph::SymD s2 = sph::SymD::from(s);
     t.pre.A[i] = s2 * (1.0 / (t.p.rho[i] * t.p.rho[i]));
     t.pre.R[i] = sph::artificial_stress(s2, t.p.rho[i], 0.3);
   }
@@ -113,21 +113,21 @@ TEST_CASE("momentum sum with stress, viscosity and artificial stress conserves l
 TEST_CASE("artificial stress: -epsilon sigma/rho^2 on tensile principal stresses only") {
   const double rho = 2.0, eps = 0.3;
   // Uniaxial tension along x: R_xx = -eps s/rho^2, the rest zero.
-  auto R = sph::artificial_stress({4.0, 0.0, -1.0}, rho, eps);
-  CHECK(R.xx == doctest::Approx(-eps * 4.0 / 4.0));
-  CHECK(R.yy == doctest::Approx(0.0));
-  CHECK(R.xy == doctest::Approx(0.0));
+  auto R = sph::artificial_stress({{4.0, 0.0, -1.0}}, rho, eps);
+  CHECK(R(0, 0) == doctest::Approx(-eps * 4.0 / 4.0));
+  CHECK(R(1, 1) == doctest::Approx(0.0));
+  CHECK(R(0, 1) == doctest::Approx(0.0));
   // Pure compression: nothing.
-  R = sph::artificial_stress({-4.0, 0.5, -2.0}, rho, eps);
-  CHECK(R.xx == 0.0);
-  CHECK(R.xy == 0.0);
-  CHECK(R.yy == 0.0);
+  R = sph::artificial_stress({{-4.0, 0.5, -2.0}}, rho, eps);
+  CHECK(R(0, 0) == 0.0);
+  CHECK(R(0, 1) == 0.0);
+  CHECK(R(1, 1) == 0.0);
   // A rotated tensile state gives the rotated R (frame indifference of the construction).
   const double th = 0.4, c = std::cos(th), sn = std::sin(th), s1 = 3.0, s2 = -1.0;
-  const sph::Sym2 S{c * c * s1 + sn * sn * s2, c * sn * (s1 - s2), sn * sn * s1 + c * c * s2};
+  const sph::SymD S{{c * c * s1 + sn * sn * s2, c * sn * (s1 - s2), sn * sn * s1 + c * c * s2}};
   R = sph::artificial_stress(S, rho, eps);
   const double r1 = -eps * s1 / (rho * rho);
-  CHECK(R.xx == doctest::Approx(c * c * r1));
-  CHECK(R.xy == doctest::Approx(c * sn * r1));
-  CHECK(R.yy == doctest::Approx(sn * sn * r1));
+  CHECK(R(0, 0) == doctest::Approx(c * c * r1));
+  CHECK(R(0, 1) == doctest::Approx(c * sn * r1));
+  CHECK(R(1, 1) == doctest::Approx(sn * sn * r1));
 }
