@@ -25,6 +25,8 @@
 namespace fs = std::filesystem;
 
 namespace gransph::analysis {
+static_assert(dim == 2, "analysis/bands: the bands are found in the plane of the ring (polar angle about the axis); a "
+                        "3D build needs a section of the tube here");
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;

@@ -47,13 +47,13 @@ Vec pair_force(const Side& a, const Side& b, double friction) {
 
 double contact_forces(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                       const std::vector<Vec>& normal, const std::vector<double>& modulus,
-                      const std::vector<double>& spacing, const std::vector<char>& rigid, const Settings& s,
+                      const std::vector<double>& spacing, const Settings& s,
                       std::vector<Vec>& force) {
   const Index n = p.n_real;
   force.assign(static_cast<std::size_t>(n), Vec::Zero());
   if (!s.enabled || nl.contact_offsets.empty()) return std::numeric_limits<double>::infinity();
   auto side = [&](Index i) {
-    return Side{p.x[i], p.v[i], normal[i], spacing[i], modulus[i], rigid[p.body[i]] != 0};
+    return Side{p.x[i], p.v[i], normal[i], spacing[i], modulus[i], (p.flags[i] & particles::kRigid) != 0};
   };
   double closest = std::numeric_limits<double>::infinity();
 #pragma omp parallel reduction(min : closest)
@@ -72,51 +72,6 @@ double contact_forces(const particles::ParticleSet& p, const neighbors::Neighbor
     }
   }
   return closest;
-}
-
-double PressureLoad::at(double t) const {
-  if (t <= time.front()) return pressure.front();
-  if (t >= time.back()) return pressure.back();
-  const auto it = std::upper_bound(time.begin(), time.end(), t);
-  const std::size_t k = static_cast<std::size_t>(it - time.begin());
-  const double u = (t - time[k - 1]) / (time[k] - time[k - 1]);
-  return (1 - u) * pressure[k - 1] + u * pressure[k];
-}
-
-std::vector<Index> find_surface(particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                                const std::vector<Vec>& normal) {
-  std::vector<Index> out;
-  for (Index i = 0; i < p.n_real; ++i) {
-    const Vec& ni = normal[static_cast<std::size_t>(i)];
-    if (!(ni.norm() * p.h[i] > 0.2)) continue;
-    const Vec u = ni.normalized();
-    const double half = 0.5 * std::sqrt(p.m[i] / p.rho[i]);
-    bool outermost = true;
-    for (const std::int32_t j : nl.of(i))
-      if ((p.x[j] - p.x[i]).dot(u) > half) { outermost = false; break; }
-    if (!outermost) continue;
-    p.flags[i] |= particles::kSurface;
-    out.push_back(i);
-  }
-  p.refresh_ghosts();  // images carry the flag
-  return out;
-}
-
-Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i,
-                        const Vec& normal) {
-  const Vec u = normal.normalized();
-  const Vec t(-u[1], u[0]);
-  Vec plus = p.x[i], minus = p.x[i];
-  double dp = std::numeric_limits<double>::infinity(), dm = dp;
-  for (const std::int32_t j : nl.of(i)) {
-    if (!(p.flags[j] & particles::kSurface) || p.body[j] != p.body[i]) continue;
-    const Vec d = p.x[j] - p.x[i];
-    const double r = d.norm(), along = d.dot(t);
-    if (along > 0 && r < dp) { dp = r; plus = p.x[j]; }
-    if (along < 0 && r < dm) { dm = r; minus = p.x[j]; }
-  }
-  const Vec chord = plus - minus;       // along +t
-  return 0.5 * Vec(chord[1], -chord[0]);  // t x z: outward for a chord along +t
 }
 
 }  // namespace gransph::contact

@@ -332,8 +332,8 @@ boundary::Sector read_sector(TableReader t) {
   return s;
 }
 
-contact::PressureLoad read_pressure_load(TableReader t, const std::vector<BodySpec>& bodies) {
-  contact::PressureLoad l;
+boundary::PressureLoad read_pressure_load(TableReader t, const std::vector<BodySpec>& bodies) {
+  boundary::PressureLoad l;
   l.name = t.identifier("name");
   const std::string body = t.string("body");
   l.body = index_by_name(bodies, body);

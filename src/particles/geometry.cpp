@@ -24,6 +24,9 @@ Round as_round(const Shape& s) {
   return {q.center, q.inner_radius, q.outer_radius, q.start_angle, q.end_angle, false};
 }
 
+static_assert(dim == 2, "particles/geometry: the shapes and their lattices are 2D (rectangles, discs, annuli and "
+                        "their sectors); a 3D build needs its own shapes here");
+
 bool in_angle(double t, double t0, double t1) {
   // Angle of the point measured from t0 into [0, 2 pi).
   double u = std::fmod(t - t0, 2 * pi);

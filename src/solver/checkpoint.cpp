@@ -50,10 +50,8 @@ void Simulation::save(io::BinaryWriter& w) const {
   w.put_prefix(force_.mu_max, n);
   w.put(load_force_);
   w.put(contact_force_);
-  w.put<std::uint64_t>(loads_.size());
-  for (const auto& ids : loads_) w.put(ids);
-  w.put<std::uint64_t>(faces_.size());
-  for (const auto& f : faces_) w.put(f.force);
+  loads_.save(w);
+  faces_.save(w);
 }
 
 void Simulation::restore(io::BinaryReader& r) {
@@ -101,15 +99,8 @@ void Simulation::restore(io::BinaryReader& r) {
   r.get_prefix(force_.mu_max, n, "mu_max");
   r.get_prefix(load_force_, n, "load_force");
   r.get_prefix(contact_force_, n, "contact_force");
-  const auto n_loads = r.get<std::uint64_t>("pressure loads");
-  if (n_loads != loads_.size()) r.fail("pressure loads", "do not match the case's");
-  for (auto& ids : loads_) {
-    ids = r.get_vector<Index>("pressure-load particles");
-    for (const Index i : ids)
-      if (i < 0 || i >= p_.n_real) r.fail("pressure-load particles", "names a particle outside the set");
-  }
-  if (r.get<std::uint64_t>("faces") != faces_.size()) r.fail("faces", "do not match the case's impedance faces");
-  for (auto& f : faces_) r.get_prefix(f.force, f.ids.size(), "face force");
+  loads_.restore(r, p_.n_real);
+  faces_.restore(r);
   if (!r.at_end()) r.fail("end", "is followed by bytes the simulation state does not hold");
 
   // The neighbour list (and with it the ghosts and the pair order) as the saved run built it: at

@@ -1,6 +1,5 @@
 #include "gransph/solver/run.hpp"
 
-#include <fcntl.h>
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -19,6 +18,9 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/binary.hpp"
+#include "gransph/io/checkpoint_file.hpp"
+#include "gransph/io/progress.hpp"
+#include "gransph/io/run_dir.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/solver/simulation.hpp"
 
@@ -41,87 +43,6 @@ double advance_schedule(double next, double interval, double t, double slack) {
 }
 
 
-/// Refuse an output directory that cannot take the run, writing nothing.
-/// An exclusive lock (fcntl) on RUN_DIR/.lock for the life of a run: a second run, a --force or a
-/// --restart on the same directory is refused while the first runs (two runs 50 ms apart on one
-/// --out each ended rc 0 with the other's files mixed in). The file stays empty, so finished runs
-/// compare byte for byte; --force clears everything else.
-class DirLock {
- public:
-  DirLock() = default;
-  explicit DirLock(const fs::path& dir) {
-    const fs::path f = dir / ".lock";
-    fd_ = ::open(f.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError("output directory " + dir.string() + ": cannot open its lock file: " + std::strerror(errno));
-    struct flock l {};
-    l.l_type = F_WRLCK;
-    l.l_whence = SEEK_SET;
-    if (::fcntl(fd_, F_SETLK, &l) == 0) return;
-    struct flock q {};
-    q.l_type = F_WRLCK;
-    q.l_whence = SEEK_SET;
-    const bool known = ::fcntl(fd_, F_GETLK, &q) == 0 && q.l_type != F_UNLCK;
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError(dir.string() + " is in use by " + (known ? "pid " + std::to_string(q.l_pid) : std::string("another run")));
-  }
-  DirLock(DirLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
-  DirLock& operator=(DirLock&& o) noexcept {
-    std::swap(fd_, o.fd_);
-    return *this;
-  }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
-  ~DirLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  bool held() const { return fd_ >= 0; }
-
- private:
-  int fd_ = -1;
-};
-
-/// Whether the directory holds anything but its lock file.
-bool holds_files(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename() != ".lock") return true;
-  return false;
-}
-
-void check_dir(const fs::path& dir, bool force) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) {
-    // The nearest existing ancestor must be a writable directory.
-    fs::path up = fs::absolute(dir).parent_path();
-    while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
-    if (!fs::is_directory(up, ec))
-      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not a directory");
-    if (::access(up.c_str(), W_OK) != 0)
-      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not writable");
-    return;
-  }
-  if (!fs::is_directory(dir)) throw InputError("output path " + dir.string() + " exists and is not a directory");
-  if (::access(dir.c_str(), W_OK) != 0) throw InputError("output directory " + dir.string() + " is not writable");
-  if (holds_files(dir) && !force)
-    throw InputError("output directory " + dir.string() +
-                     " holds a previous run; choose another --out, pass --force to replace it, or --restart it");
-}
-
-/// Empty (or create) the checked output directory, locked for this run (its lock file kept).
-void create_dir(const fs::path& dir, DirLock& lock) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create output directory " + dir.string() + ": " + ec.message());
-  if (!lock.held()) lock = DirLock(dir);
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename() != ".lock") {
-      fs::remove_all(e.path(), ec);
-      if (ec) throw InputError("cannot clear output directory " + dir.string() + ": " + ec.message());
-    }
-  fs::create_directories(dir / "frames", ec);
-  if (ec) throw InputError("cannot create output directory " + dir.string() + ": " + ec.message());
-}
-
 /// The process's peak resident set size (getrusage), bytes.
 long peak_memory_bytes() {
   rusage u{};
@@ -137,33 +58,6 @@ std::string json_escape(const std::string& s) {
   }
   return o;
 }
-
-class Progress {
- public:
-  Progress(double end_time, double interval) : end_(end_time), interval_(interval),
-    tty_(isatty(STDERR_FILENO) != 0), start_(clock::now()), last_(start_) {}
-  void update(double t, long step, bool final = false) {
-    const auto now = clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!final && since < (tty_ ? 0.25 : interval_)) return;
-    last_ = now;
-    const double wall = std::chrono::duration<double>(now - start_).count();
-    const double frac = std::min(1.0, t / end_);
-    const double rate = wall > 0 ? static_cast<double>(step) / wall : 0.0;
-    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
-    char line[200];
-    std::snprintf(line, sizeof line, "[%5.1f%%] t = %.4e s  step %ld  %.0f steps/s  ETA %.0f s", 100.0 * frac, t,
-                  step, rate, eta);
-    if (tty_) std::fprintf(stderr, "\r%s   %s", line, final ? "\n" : "");
-    else std::fprintf(stderr, "%s\n", line);
-    std::fflush(stderr);
-  }
- private:
-  using clock = std::chrono::steady_clock;
-  double end_, interval_;
-  bool tty_;
-  clock::time_point start_, last_;
-};
 
 /// setup.toml: what a post-processor (gransph bands) needs to know of the run beyond the frames:
 /// the bodies' names, ids, materials and spacings, and the axis of a rotational periodicity.
@@ -211,77 +105,20 @@ class SignalGuard {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-constexpr char kMagic[] = "GRANSPH-CHECKPOINT-2\n";
-constexpr std::uint64_t kEndianProbe = 0x0102030405060708ull;
 /// Steps between the in-memory copies of the state a failed step falls back to.
 constexpr long kSnapshotEvery = 10;  // about 0.5% of a step's cost
-
-/// An input file of the run and the FNV-1a hash of its text when the run started.
-struct InputFile {
-  std::string path;  ///< absolute
-  std::uint64_t hash = 0;
-};
-
-std::uint64_t file_hash(const std::string& path) {
-  const std::string t = io::read_file(path);
-  return io::fnv1a(t.data(), t.size());
-}
-
-std::vector<InputFile> hash_inputs(const io::Case& c) {
-  std::vector<InputFile> out;
-  for (const auto& path : c.inputs) out.push_back({path, file_hash(path)});
-  return out;
-}
-
-/// What a run's checkpoint says about the case it came from: the case file (inputs[0]), the
-/// material files it reads, and the --set overrides.
-struct CheckpointHeader {
-  std::vector<InputFile> inputs;
-  std::vector<std::string> overrides;
-};
-
-/// Check the file's frame (magic, layout, hash) and read its header; the reader is left at the
-/// run's state.
-io::BinaryReader open_checkpoint(const std::string& path, CheckpointHeader& h) {
-  std::string bytes = io::read_file(path);
-  const std::size_t m = sizeof kMagic - 1;
-  if (bytes.size() < m + 8 || bytes.compare(0, m, kMagic) != 0)
-    throw InputError(path + ": not a gransph checkpoint (wrong magic)");
-  std::uint64_t stored;
-  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-  if (io::fnv1a(bytes.data(), bytes.size() - 8) != stored)
-    throw InputError(path + ": checkpoint is corrupt (its hash does not match its contents)");
-  bytes.resize(bytes.size() - 8);
-  io::BinaryReader r(bytes.substr(m), path);
-  if (r.get<std::uint64_t>("endianness") != kEndianProbe || r.get<std::uint32_t>("layout") != sizeof(Vec) * 100 + sizeof(Mat3))
-    throw InputError(path + ": checkpoint written on a machine with another byte order or layout");
-  const std::string version = r.get_string("version");
-  if (version != GRANSPH_VERSION)
-    throw InputError(path + ": checkpoint written by gransph " + version + ", this is " + GRANSPH_VERSION);
-  const auto ni = r.get<std::uint64_t>("inputs");
-  for (std::uint64_t k = 0; k < ni; ++k) {
-    InputFile f;
-    f.path = r.get_string("input path");
-    f.hash = r.get<std::uint64_t>("input hash");
-    h.inputs.push_back(std::move(f));
-  }
-  if (h.inputs.empty()) r.fail("inputs", "lists no case file");
-  const auto n = r.get<std::uint64_t>("overrides");
-  for (std::uint64_t k = 0; k < n; ++k) h.overrides.push_back(r.get_string("override"));
-  return r;
-}
 
 /// One run in one directory: its output streams, its output schedule and its checkpoints.
 class Runner {
  public:
   /// inputs: the case's files and their hashes, recorded in every checkpoint.
-  Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::vector<InputFile> inputs, DirLock lock)
-      : c_(c), o_(o), dir_(std::move(dir)), inputs_(std::move(inputs)), lock_(std::move(lock)), sim_(c),
+  Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::vector<io::InputFile> inputs, io::DirLock lock)
+      : o_(o), dir_(std::move(dir)), inputs_(std::move(inputs)), lock_(std::move(lock)), sim_(c), c_(sim_.config()),
         pvd_((dir_ / (c.name + ".pvd")).string()), progress_(c.simulation.end_time, c.outputs.progress_interval) {}
 
   /// A fresh run: the directory emptied, setup.toml, the opening rows and frame.
   void start() {
-    create_dir(dir_, lock_);
+    io::create_run_dir(dir_, lock_);
     write_setup(dir_, c_, sim_);
     open_streams(false);
     hist_.append("time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
@@ -495,16 +332,7 @@ class Runner {
   /// The checkpoint file's bytes for the current state.
   std::string checkpoint_bytes() {
     io::BinaryWriter w;
-    w.put(kEndianProbe);
-    w.put<std::uint32_t>(sizeof(Vec) * 100 + sizeof(Mat3));
-    w.put(std::string(GRANSPH_VERSION));
-    w.put<std::uint64_t>(inputs_.size());
-    for (const auto& f : inputs_) {
-      w.put(f.path);
-      w.put(f.hash);
-    }
-    w.put<std::uint64_t>(o_.overrides.size());
-    for (const auto& s : o_.overrides) w.put(s);
+    io::put_checkpoint_header(w, {inputs_, o_.overrides});
     // The run's own state: output schedule, written frames, file lengths.
     w.put<std::int32_t>(frames_);
     w.put(next_frame_);
@@ -521,10 +349,7 @@ class Runner {
     w.put<std::uint64_t>(probes_.size());
     for (auto& p : probes_) w.put<std::uint64_t>(p.size());
     sim_.save(w);
-    std::string bytes = std::string(kMagic) + w.bytes();
-    const std::uint64_t h = io::fnv1a(bytes.data(), bytes.size());
-    bytes.append(reinterpret_cast<const char*>(&h), sizeof h);
-    return bytes;
+    return io::seal_checkpoint(w);
   }
 
   void read_run_state(io::BinaryReader& r) {
@@ -563,8 +388,8 @@ class Runner {
       // The run ends here: its own Simulation and schedule go back to the last good state. A
       // frame is written only if none came after that state, and then the frame count read
       // back is the series' own.
-      CheckpointHeader h;
-      io::BinaryReader r = open_checkpoint((dir_ / "checkpoint.bin").string(), h);
+      io::CheckpointHeader h;
+      io::BinaryReader r = io::open_checkpoint((dir_ / "checkpoint.bin").string(), h);
       read_run_state(r);
       sim_.restore(r);
       checkpoint_step_ = sim_.steps();
@@ -583,14 +408,14 @@ class Runner {
     throw NumericalError(msg);
   }
 
-  const io::Case& c_;
   const RunOptions& o_;
   fs::path dir_;
-  std::vector<InputFile> inputs_;
-  DirLock lock_;  ///< held for the life of the run
+  std::vector<io::InputFile> inputs_;
+  io::DirLock lock_;  ///< held for the life of the run
   Simulation sim_;
+  const io::Case& c_;  ///< the Simulation's configuration (the run's one copy of the case)
   io::PvdSeries pvd_;
-  Progress progress_;
+  io::Progress progress_;
   io::AppendFile hist_;
   std::vector<io::AppendFile> probes_;
   std::vector<double> next_probe_;
@@ -691,14 +516,14 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
   // An existing directory is locked before it is judged (a run still writing it refuses this
   // one, --force or not); a new one when it is made (Runner::start).
-  DirLock lock;
+  io::DirLock lock;
   std::error_code ec;
-  if (fs::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0) lock = DirLock(dir);
-  check_dir(dir, o.force);
+  if (fs::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0) lock = io::DirLock(dir);
+  io::check_run_dir(dir, o.force);
   const auto t_start = std::chrono::steady_clock::now();
   // The case's particles, bodies, surfaces and loads are built before anything is written: a
   // case that cannot be set up leaves no directory behind.
-  Runner r(c, o, dir, hash_inputs(c), std::move(lock));
+  Runner r(c, o, dir, io::hash_inputs(c.inputs), std::move(lock));
   for (const auto& w : interval_warnings(c, r.sim().next_dt())) std::fprintf(stderr, "gransph: warning: %s\n", w.c_str());
   r.start();
   return finish(r, dir, c, o, t_start);
@@ -711,12 +536,12 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
   const std::string ck = (dir / "checkpoint.bin").string();
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(run_dir + ": not a run directory");
-  DirLock lock(dir);  // before anything is read: the run may still be writing it
+  io::DirLock lock(dir);  // before anything is read: the run may still be writing it
   if (!fs::exists(ck)) throw InputError(run_dir + ": no checkpoint.bin to restart from");
   if (fs::exists(dir / "summary.json"))
     throw InputError(run_dir + ": the run finished (summary.json); nothing to restart");
-  CheckpointHeader h;
-  io::BinaryReader reader = open_checkpoint(ck, h);
+  io::CheckpointHeader h;
+  io::BinaryReader reader = io::open_checkpoint(ck, h);
   // Every file the case read, by the absolute path it had (a restart from another directory
   // finds them), unchanged (a review found a run that went on with an edited material file:
   // 1,288 steps where the case takes 1,218).
@@ -724,7 +549,7 @@ RunSummary restart_run(const std::string& run_dir, RunOptions o) {
     const auto& f = h.inputs[k];
     const std::string what = k == 0 ? "its case file " : "the case's material file ";
     if (!fs::is_regular_file(f.path, ec)) throw InputError(ck + ": " + what + f.path + " no longer exists");
-    if (file_hash(f.path) != f.hash)
+    if (io::file_hash(f.path) != f.hash)
       throw InputError(ck + ": " + what + f.path + " changed since the checkpoint; a restart needs the same inputs");
   }
   const io::Case c = io::read_case(h.inputs[0].path, h.overrides);

@@ -21,7 +21,12 @@
 namespace gransph::solver {
 namespace {
 
-Vec perp(const Vec& d) { return Vec(-d[1], d[0]); }  // z x d, for a spin about z
+/// z x d: the velocity of a spin about z (the bodies' initial and rigid spins are in the plane).
+Vec perp(const Vec& d) {
+  static_assert(dim == 2, "solver: a body's spin is a rate about z (angular_velocity, rigid motion); a 3D build needs "
+                          "an angular velocity vector");
+  return Vec(-d[1], d[0]);
+}
 
 /// f(b, law) once per body with the body's law (serial; for set-up and diagnostics).
 template <class F>
@@ -116,8 +121,8 @@ void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
         const double x = p.x[i][f.axis];
         if (x >= f.lower && x < f.upper) continue;
         std::ostringstream m;
-        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at (" << p.x[i][0]
-          << ", " << p.x[i][1] << ") m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
+        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at " << Point{p.x[i]}
+          << " m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
           << (f.axis == 0 ? "x" : "y") << " of keys 'periodic[" << k << "].lower' and 'periodic[" << k
           << "].upper': it would be wrapped onto whatever lies there; place the body inside the box";
         throw InputError(m.str());
@@ -150,8 +155,8 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
       if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::max(a.dx, b.dx)) continue;
       std::ostringstream m;
       m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << p.body[i] << "].geometry' and 'bodies["
-        << p.body[j] << "].geometry') overlap: particles at (" << p.x[i][0] << ", " << p.x[i][1] << ") and (" << p.x[j][0]
-        << ", " << p.x[j][1] << ") m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
+        << p.body[j] << "].geometry') overlap: particles at " << Point{p.x[i]} << " and " << Point{p.x[j]}
+        << " m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
         << std::max(a.dx, b.dx) << " m (bodies may touch, not overlap)";
       throw InputError(m.str());
     }
@@ -159,8 +164,8 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
 
 }  // namespace
 
-Simulation::Simulation(io::Case c) : case_(std::move(c)) {
-  case_.sph.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
+Simulation::Simulation(io::Case c) : case_(std::move(c)), sph_(case_.sph) {
+  sph_.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
   build_particles();
   check_in_periodic_box(p_, case_);
   check_overlap(p_, case_);
@@ -168,10 +173,10 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
   rebuild_neighbors();
   force_.resize(p_.n_real);
   kin_.resize(p_.n_real);
-  sph::force_pass(p_, nl_, case_.sph, pre_, force_);
-  p_.a = force_.a;
-  p_.a.resize(static_cast<std::size_t>(p_.size()), Vec::Zero());
-  build_faces();
+  p_.a.assign(static_cast<std::size_t>(p_.size()), Vec::Zero());
+  sph::force_pass(p_, nl_, sph_, pre_, force_, p_.a);
+  faces_ = boundary::ImpedanceFaces(case_.impedance_faces, p_, t_, case_.path);
+  faces_.add_accelerations(p_, p_.a);
   build_loads();
   set_plausibility_reference();
   check_finite();
@@ -183,61 +188,44 @@ Simulation::Simulation(io::Case c) : case_(std::move(c)) {
 void Simulation::build_loads() {
   load_force_.assign(static_cast<std::size_t>(p_.n_real), Vec::Zero());
   contact_force_.assign(static_cast<std::size_t>(p_.n_real), Vec::Zero());
-  if (!case_.sph.surface_normals) return;
-  sph::kinematics_pass(p_, nl_, case_.sph, kin_);
-  external_forces(t_);  // fills normal_ (the pressure loads are still empty)
-  const auto surface = contact::find_surface(p_, nl_, normal_);
-  for (const auto& l : case_.pressure_loads) {
-    std::vector<Index> ids;
-    for (const Index i : surface)
-      if (p_.body[i] == l.body && normal_[i].dot(p_.x[i] - l.away_from) > 0) ids.push_back(i);
-    if (ids.empty())
-      throw InputError(case_.path + ": pressure load '" + l.name + "': body '" +
-                       p_.bodies[static_cast<std::size_t>(l.body)].name +
-                       "' has no surface particle whose normal points away from normal_away_from");
-    loads_.push_back(std::move(ids));
-  }
+  if (!sph_.surface_normals) return;
+  sph::kinematics_pass(p_, nl_, sph_, kin_);
+  external_forces(t_);  // the contact's (the pressure loads are still empty)
+  const auto surface = boundary::find_surface(p_, nl_, kin_.normal);
+  loads_ = boundary::PressureLoads(case_.pressure_loads, p_, surface, kin_.normal, case_.path);
   external_forces(t_);
   for (Index i = 0; i < p_.n_real; ++i) p_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i];
 }
 
 void Simulation::external_forces(double t) {
   const Index n = p_.n_real;
-  normal_.resize(static_cast<std::size_t>(p_.size()));
-  for (Index i = 0; i < n; ++i) normal_[i] = kin_.normal[i];
-  for (Index k = 0; k < p_.n_ghost(); ++k)
-    normal_[n + k] = p_.ghost_transform[k].Q * kin_.normal[p_.ghost_source[k]];
   if (case_.contact.enabled) {
     closest_contact_ = std::min(closest_contact_,
-                                contact::contact_forces(p_, nl_, normal_, modulus_, spacing_, rigid_, case_.contact, contact_force_));
+                                contact::contact_forces(p_, nl_, kin_.normal, modulus_, spacing_, case_.contact, contact_force_));
     // A particle in contact drifts with its own velocity, without XSPH: the contact force is a
     // function of the positions, and its work on the particle is F.v only if the particle moves
     // by v (with XSPH the foot of a Taylor bar ran into the anvil faster than it moved, and the
     // contact gave back energy it had never taken: +537 J/m of 30,307 J/m by 3 us).
     if (force_.xsph.size() >= static_cast<std::size_t>(n))
       for (Index i = 0; i < n; ++i)
-        if (contact_force_[i][0] != 0.0 || contact_force_[i][1] != 0.0) force_.xsph[i] = Vec::Zero();
+        if (contact_force_[i] != Vec::Zero()) force_.xsph[i] = Vec::Zero();
   }
-  for (std::size_t k = 0; k < loads_.size(); ++k) {
-    const double pr = case_.pressure_loads[k].at(t);
-    for (const Index i : loads_[k])
-      load_force_[i] = pr == 0.0 ? Vec::Zero() : Vec(-pr * contact::surface_area_vector(p_, nl_, i, normal_[i]));
-  }
+  loads_.forces(p_, nl_, kin_.normal, t, load_force_);
 }
 
 void Simulation::kick_work(double dt, const std::vector<Vec>& v) {
   // Serial sums: the same in any thread count.
   const auto& a = p_.a;
-  for (const auto& ids : loads_)
-    for (const Index i : ids) boundary_work_ += 0.5 * dt * load_force_[i].dot(v[i] + 0.25 * dt * a[i]);
+  loads_.add_kick_work(load_force_, v, a, dt, boundary_work_);
   if (!case_.contact.enabled) return;
   // A rigid body's particles do not take their force (their motion is imposed): no work on them.
   for (Index i = 0; i < p_.n_real; ++i)
-    if (!rigid_[p_.body[i]] && (contact_force_[i][0] != 0.0 || contact_force_[i][1] != 0.0))
+    if (!(p_.flags[i] & particles::kRigid) && contact_force_[i] != Vec::Zero())
       contact_work_ += 0.5 * dt * contact_force_[i].dot(v[i] + 0.25 * dt * a[i]);
 }
 
 double Simulation::angular_momentum() const {
+  static_assert(dim == 2, "Simulation::angular_momentum: the component about z; a 3D build returns a vector");
   const Vec c = case_.sector.center;
   double L = 0.0;
   for (Index i = 0; i < p_.n_real; ++i) {
@@ -247,44 +235,8 @@ double Simulation::angular_momentum() const {
   return L;
 }
 
-void Simulation::build_faces() {
-  face_of_.assign(static_cast<std::size_t>(p_.n_real), -1);
-  for (std::size_t k = 0; k < case_.impedance_faces.size(); ++k) {
-    const auto& f = case_.impedance_faces[k];
-    const auto& b = p_.bodies[static_cast<std::size_t>(f.body)];
-    FaceSet fs;
-    auto rows = boundary::face_particles(p_, b, f.normal);
-    fs.ids = std::move(rows.ids);
-    for (const Index i : fs.ids) {
-      if (face_of_[i] >= 0)
-        throw InputError(case_.path + ": impedance faces '" + case_.impedance_faces[static_cast<std::size_t>(face_of_[i])].name +
-                         "' and '" + f.name + "' share particle " + std::to_string(i) + " of body '" + b.name + "'");
-      face_of_[i] = static_cast<int>(k);
-      // The particle's share of the face: its volume over the row spacing normal to the face.
-      fs.area.push_back(p_.m[i] / p_.rho[i] / rows.row_spacing);
-      fs.force.push_back(fs.area.back() * boundary::face_traction(f, p_.v[i], t_));
-      p_.a[i] += fs.force.back() / p_.m[i];
-    }
-    faces_.push_back(std::move(fs));
-  }
-}
-
-Simulation::FaceReading Simulation::face_reading(std::size_t k) const {
-  const auto& f = case_.impedance_faces[k];
-  const auto& fs = faces_[k];
-  Vec F = Vec::Zero(), mv = Vec::Zero();
-  double A = 0.0;
-  for (std::size_t j = 0; j < fs.ids.size(); ++j) {
-    F += fs.force[j];
-    mv += fs.area[j] * p_.v[fs.ids[j]];
-    A += fs.area[j];
-  }
-  const Vec t = F / A, v = mv / A;
-  return {-t.dot(f.normal), -t.dot(f.tangent), v.dot(f.normal), v.dot(f.tangent)};
-}
-
 void Simulation::build_particles() {
-  const auto& S = case_.sph;
+  const auto& S = sph_;
   check_memory(case_);
   int body_id = 0;
   std::vector<std::string> groups;
@@ -304,6 +256,7 @@ void Simulation::build_particles() {
     b.material = spec.material_index;
     b.group = group_id;
     b.dx = spec.dx;
+    b.rigid = spec.motion == io::Motion::rigid;
     Vec centroid = Vec::Zero();
     for (const auto& q : pts) {
       p_.add(q.x, spec.density * q.area, spec.density, S.h_over_dx * spec.dx, body_id, spec.material_index,
@@ -313,10 +266,11 @@ void Simulation::build_particles() {
     b.end = p_.n_real;
     centroid /= static_cast<double>(pts.size());
     const Vec c0 = spec.has_rotation_center ? spec.rotation_center : centroid;
-    rigid_center_.push_back(c0);
+    b.center = c0;
     for (Index i = b.begin; i < b.end; ++i) {
       p_.v[i] = spec.velocity + spec.angular_velocity * perp(p_.x[i] - c0);
       p_.stress[i] = spec.initial_stress;
+      if (b.rigid) p_.flags[i] |= particles::kRigid;
     }
     p_.bodies.push_back(b);
     ++body_id;
@@ -325,7 +279,6 @@ void Simulation::build_particles() {
     std::visit([&](const auto& law) { p_.state.push_back(materials::initial_block(law, b.size())); },
                case_.materials[static_cast<std::size_t>(b.material)].law);
   x0_ = p_.x;
-  for (const auto& spec : case_.bodies) rigid_.push_back(spec.motion == io::Motion::rigid ? 1 : 0);
   // A prestress holds stored energy: it is part of the specific internal energy from the start.
   for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
     for (Index i = b.begin; i < b.end; ++i)
@@ -362,9 +315,9 @@ void Simulation::wrap_into_cell() {
 void Simulation::build_neighbors() {
   const double h_max = *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real);
   const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; },
-                                    case_.sph.kernel);
+                                    sph_.kernel);
   // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
-  const double contact_radius = case_.contact.enabled ? 1.5 * h_max / case_.sph.h_over_dx : 0.0;
+  const double contact_radius = case_.contact.enabled ? 1.5 * h_max / sph_.h_over_dx : 0.0;
   const double band = std::max(support * h_max, contact_radius) + skin_;
   if (case_.sector.copies > 1) boundary::make_sector_ghosts(p_, case_.sector, band);
   else boundary::make_ghosts(p_, case_.periodic, band);
@@ -379,7 +332,7 @@ void Simulation::prepare() {
   pre_.A.resize(static_cast<std::size_t>(n));
   pre_.R.resize(static_cast<std::size_t>(n));
   pre_.c.resize(static_cast<std::size_t>(n));
-  const double eps = case_.sph.art_stress_epsilon;
+  const double eps = sph_.art_stress_epsilon;
   parallel_for(n, [&](Index i) {
     const sph::SymD s = sph::SymD::from(p_.stress[i]);
     const double inv_r2 = 1.0 / (p_.rho[i] * p_.rho[i]);
@@ -424,7 +377,7 @@ void Simulation::derive_outputs() {
 double Simulation::next_dt() const {
   const auto& s = case_.simulation;
   if (s.dt > 0) return s.dt;
-  const auto& visc = case_.sph.viscosity;
+  const auto& visc = sph_.viscosity;
   // Per-thread minima (a min is exact in any order, so the step does not depend on the threads).
   std::vector<double> local(static_cast<std::size_t>(omp_get_max_threads()), std::numeric_limits<double>::infinity());
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
@@ -444,11 +397,11 @@ double Simulation::next_dt() const {
 }
 
 void Simulation::set_rigid(double t, bool positions) {
-  for (std::size_t bi = 0; bi < case_.bodies.size(); ++bi) {
-    const auto& spec = case_.bodies[bi];
-    if (spec.motion != io::Motion::rigid) continue;
+  for (std::size_t bi = 0; bi < p_.bodies.size(); ++bi) {
     const auto& b = p_.bodies[bi];
-    const Vec c0 = rigid_center_[bi];
+    if (!b.rigid) continue;
+    const auto& spec = case_.bodies[bi];
+    const Vec c0 = b.center;
     const double th = spec.angular_velocity * t;
     MatD Rm;
     Rm << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
@@ -500,71 +453,55 @@ double Simulation::step() {
   }
   if (needs_rebuild(dt)) rebuild_neighbors();
   const Index n = p_.n_real;
-  const char* rigid = rigid_.data();  // per body
+  const std::uint8_t* flags = p_.flags.data();
+  const auto rigid = [flags](Index i) { return (flags[i] & particles::kRigid) != 0; };
   x_old_.resize(static_cast<std::size_t>(n));
   A_old_.resize(static_cast<std::size_t>(n));
 
   // The faces' work in the opening kick: its force times the kick's mean velocity v^n + dt/4 a^n.
-  for (const auto& fs : faces_)
-    for (std::size_t j = 0; j < fs.ids.size(); ++j) {
-      const Index i = fs.ids[j];
-      boundary_work_ += 0.5 * dt * fs.force[j].dot(p_.v[i] + 0.25 * dt * p_.a[i]);
-    }
+  faces_.add_opening_work(p_, dt, boundary_work_);
   kick_work(dt, p_.v);  // v^n, a^n
   // Kick to the half step and drift to the mid-step configuration.
   parallel_for(n, [&](Index i) {
     x_old_[i] = p_.x[i];
-    if (rigid[p_.body[i]]) return;
+    if (rigid(i)) return;
     p_.v[i] += 0.5 * dt * p_.a[i];
     p_.x[i] = x_old_[i] + 0.5 * dt * (p_.v[i] + force_.xsph[i]);
   });
   set_rigid(t_ + 0.5 * dt, true);
   p_.refresh_ghosts();
 
-  sph::kinematics_pass(p_, nl_, case_.sph, kin_);
+  sph::kinematics_pass(p_, nl_, sph_, kin_);
 
   // Material update with the mid-step rate of deformation and spin; continuity; drift to the end.
   update_materials(dt);
   parallel_for(n, [&](Index i) {
     A_old_[i] = pre_.A[i];
     p_.rho[i] += dt * kin_.drho[i];
-    if (!rigid[p_.body[i]]) p_.x[i] = x_old_[i] + dt * (p_.v[i] + force_.xsph[i]);
+    if (!rigid(i)) p_.x[i] = x_old_[i] + dt * (p_.v[i] + force_.xsph[i]);
   });
   set_rigid(t_ + dt, true);
   set_rigid(t_ + 0.5 * dt, false);  // the force pass sees the half-step velocity everywhere
   p_.refresh_ghosts();
   prepare();
 
-  sph::force_pass(p_, nl_, case_.sph, pre_, force_);
+  sph::force_pass(p_, nl_, sph_, pre_, force_, p_.a);  // a^{n+1} of the SPH sums
   // Contact and pressure loads at the end-of-step configuration (the time t + dt), explicit in
   // the closing kick; their work is counted over both half kicks like the faces'.
-  const bool external = case_.sph.surface_normals;
+  const bool external = sph_.surface_normals;
   if (external) {
     external_forces(t_ + dt);
-    parallel_for(n, [&](Index i) { force_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i]; });
+    parallel_for(n, [&](Index i) { p_.a[i] += (load_force_[i] + contact_force_[i]) / p_.m[i]; });
   }
   if (external) v_half_.assign(p_.v.begin(), p_.v.begin() + n);  // for the closing kick's work
   // Energy: e^{n+1} = e^n + dt [ (A^n + A^{n+1})/2 : G + heat ], the heat of viscosity and
   // artificial stress from the force pass; then the closing kick.
   parallel_for(n, [&](Index i) {
     p_.e[i] += dt * ((A_old_[i] + pre_.A[i]) * 0.5).ddot(kin_.G[i]) + dt * force_.heat[i];
-    p_.a[i] = force_.a[i];
-    if (!rigid[p_.body[i]] && face_of_[i] < 0) p_.v[i] += 0.5 * dt * p_.a[i];
+    if (!rigid(i) && !faces_.holds(i)) p_.v[i] += 0.5 * dt * p_.a[i];
   });
   // Face particles: the closing kick with the face force implicit in v^{n+1}.
-  for (std::size_t k = 0; k < faces_.size(); ++k) {
-    const auto& f = case_.impedance_faces[k];
-    auto& fs = faces_[k];
-    for (std::size_t j = 0; j < fs.ids.size(); ++j) {
-      const Index i = fs.ids[j];
-      const Vec vh = p_.v[i];
-      const Vec v = boundary::implicit_face_kick(f, vh, force_.a[i], fs.area[j], p_.m[i], dt, t_ + dt);
-      fs.force[j] = fs.area[j] * boundary::face_traction(f, v, t_ + dt);
-      p_.a[i] = force_.a[i] + fs.force[j] / p_.m[i];
-      boundary_work_ += 0.5 * dt * fs.force[j].dot(0.5 * (vh + v));
-      p_.v[i] = v;
-    }
-  }
+  faces_.closing_kick(p_, dt, t_ + dt, boundary_work_);
   if (external) {
     // Closing kick: v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}, so its mean velocity is v^{n+1/2} + dt/4 a.
     kick_work(dt, v_half_);
@@ -595,13 +532,13 @@ void Simulation::set_plausibility_reference() {
   balance_closed_ = true;
   for (std::size_t a = 0; a < p_.bodies.size(); ++a)
     for (std::size_t b = 0; b < p_.bodies.size(); ++b)
-      if (rigid_[a] && !rigid_[b] && p_.bodies[a].group == p_.bodies[b].group) balance_closed_ = false;
+      if (p_.bodies[a].rigid && !p_.bodies[b].rigid && p_.bodies[a].group == p_.bodies[b].group) balance_closed_ = false;
 }
 
 Simulation::DeformableEnergy Simulation::deformable_energy() const {
   DeformableEnergy d;  // serial sums: the same in any thread count
   for (Index i = 0; i < p_.n_real; ++i)
-    if (!rigid_[p_.body[i]]) {
+    if (!(p_.flags[i] & particles::kRigid)) {
       d.kinetic += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
       d.internal += p_.m[i] * p_.e[i];
       d.abs_internal += p_.m[i] * std::abs(p_.e[i]);
@@ -635,7 +572,7 @@ void Simulation::check_finite() {
   // be negative. Rigid bodies move as imposed.
   const double v_max = g.speed_factor > 0 ? g.speed_factor * (c_ref_ + v_ref_) : HUGE_VAL;
   const double e_min = g.negative_energy > 0 ? -g.negative_energy * c_ref_ * c_ref_ : -HUGE_VAL;
-  const char* rigid = rigid_.data();
+  const std::uint8_t* flags = p_.flags.data();
   Index bad = n, fast = n, cold = n;
   double v_top = 0.0, e_low = HUGE_VAL;
 #pragma omp parallel reduction(min : bad, fast, cold, e_low) reduction(max : v_top)
@@ -645,7 +582,7 @@ void Simulation::check_finite() {
       const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && p_.a[i].allFinite() && std::isfinite(p_.rho[i]) &&
                       std::isfinite(p_.e[i]) && p_.stress[i].allFinite() && p_.rho[i] > 0.0;
       if (!ok) bad = std::min(bad, i);
-      if (rigid[p_.body[i]]) continue;
+      if (flags[i] & particles::kRigid) continue;
       const double v = p_.v[i].norm();
       v_top = std::max(v_top, v);
       e_low = std::min(e_low, p_.e[i]);
@@ -703,7 +640,7 @@ void Simulation::check_finite() {
 std::string Simulation::particle_at(Index i) const {
   std::ostringstream m;
   m << "step " << step_ << ", t = " << t_ << " s: particle " << i << " of body '"
-    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' at (" << p_.x[i][0] << ", " << p_.x[i][1] << ") m";
+    << p_.bodies[static_cast<std::size_t>(p_.body[i])].name << "' at " << Point{p_.x[i]} << " m";
   return m.str();
 }
 
@@ -711,12 +648,12 @@ analysis::Energies Simulation::energies() const {
   analysis::Energies E;
   const Index n = p_.n_real;
   // Serial sums: the histories are then identical whatever the thread count.
-  double kin = 0, internal = 0, px = 0, py = 0;
+  double kin = 0, internal = 0;
+  Vec P = Vec::Zero();
   for (Index i = 0; i < n; ++i) {
     kin += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
     internal += p_.m[i] * p_.e[i];
-    px += p_.m[i] * p_.v[i][0];
-    py += p_.m[i] * p_.v[i][1];
+    P += p_.m[i] * p_.v[i];
   }
   double strain = 0.0;
   for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
@@ -728,7 +665,7 @@ analysis::Energies Simulation::energies() const {
   E.kinetic = kin;
   E.strain = strain;
   E.internal = internal - strain;
-  E.momentum = Vec(px, py);
+  E.momentum = P;
   return E;
 }
 

@@ -13,12 +13,10 @@ void KinematicRates::resize(Index n) {
   drho.resize(s);
   L.resize(s);
   G.resize(s);
-  normal.resize(s);
 }
 
 void ForceRates::resize(Index n) {
   const auto s = static_cast<std::size_t>(n);
-  a.resize(s);
   xsph.resize(s);
   heat.resize(s);
   mu_max.resize(s);
@@ -184,7 +182,7 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
 }
 
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                  const Prepared& pre, const std::vector<PairTerm>& t, ForceRates& out) {
+                  const Prepared& pre, const std::vector<PairTerm>& t, ForceRates& out, std::vector<Vec>& a) {
   const Index n = p.n_real;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -220,7 +218,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
       acc += m[j] * f;
       if (xsph) dv -= (m[j] * tij.w) * vij;  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
     }
-    out.a[i] = acc;
+    a[i] = acc;
     out.xsph[i] = s.xsph_epsilon * dv;
     out.heat[i] = heat;
     out.mu_max[i] = -mu_min;
@@ -233,16 +231,20 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
                      const Settings& s, KinematicRates& out) {
   out.resize(p.n_real);
   out.pair_f.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
+  if (s.surface_normals) out.normal.resize(static_cast<std::size_t>(p.size()));
   dispatch(s, p, [&]<class K, bool U>() { gradient_factors<K, U>(p, nl, out.pair_f); });
   kinematics_gather(p, nl, s, out.pair_f, out);
+  if (s.surface_normals)
+    for (Index k = 0; k < p.n_ghost(); ++k)
+      out.normal[p.n_real + k] = p.ghost_transform[k].Q * out.normal[p.ghost_source[k]];
 }
 
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                const Settings& s, const Prepared& pre, ForceRates& out) {
+                const Settings& s, const Prepared& pre, ForceRates& out, std::vector<Vec>& a) {
   out.resize(p.n_real);
   out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   dispatch(s, p, [&]<class K, bool U>() { force_pair_terms<K, U>(p, nl, s, pre, out.pairs); });
-  force_gather(p, nl, s, pre, out.pairs, out);
+  force_gather(p, nl, s, pre, out.pairs, out, a);
 }
 
 }  // namespace gransph::sph

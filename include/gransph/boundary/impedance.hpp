@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gransph/core/types.hpp"
+#include "gransph/io/binary.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph::boundary {
@@ -54,6 +55,59 @@ struct FaceRows {
   double row_spacing = 0;
 };
 FaceRows face_particles(const particles::ParticleSet& p, const particles::Body& body, const Vec& normal);
+
+/// The impedance faces of a run: each face's particles, their shares of the face (m per unit
+/// depth) and the face force of the last closing kick (N/m). The force is the pure function
+/// face_traction(face, v, t) of the particle's velocity and the time; the closing kick takes it
+/// implicitly in v^{n+1}, and its work is summed kick by kick from the force and the kick's mean
+/// velocity, which is exactly the kinetic energy the kicks give.
+class ImpedanceFaces {
+ public:
+  ImpedanceFaces() = default;
+  /// Each face's particles (face_particles), their areas (volume over the row spacing) and the
+  /// forces at their velocities at time t. Two faces that share a particle are refused
+  /// (InputError naming the case file `path`).
+  ImpedanceFaces(std::vector<ImpedanceFace> faces, const particles::ParticleSet& p, double t, const std::string& path);
+
+  std::size_t size() const { return faces_.size(); }
+  const ImpedanceFace& face(std::size_t k) const { return faces_[k]; }
+  std::size_t particle_count(std::size_t k) const { return sets_[k].ids.size(); }
+  /// Whether real particle i lies on a face (its closing kick is the face's).
+  bool holds(Index i) const { return of_[static_cast<std::size_t>(i)] >= 0; }
+
+  /// a_i += F_i / m_i on the face particles.
+  void add_accelerations(const particles::ParticleSet& p, std::vector<Vec>& a) const;
+  /// Add to `work` the forces' work over the opening half kick from p.v with p.a (mean velocity
+  /// v + dt/4 a), particle by particle.
+  void add_opening_work(const particles::ParticleSet& p, double dt, double& work) const;
+  /// The closing half kick of the face particles at time t (the end of the step): p.a holds the
+  /// acceleration of every other force; v^{n+1} takes the face force implicitly
+  /// (implicit_face_kick), the force is updated to it, a_i gains F_i / m_i, and the kick's work
+  /// is added to `work`.
+  void closing_kick(particles::ParticleSet& p, double dt, double t, double& work);
+
+  /// The mean over face k's particles (area-weighted) of the traction on the body and the
+  /// velocity; in the face frame: normal_stress = -t.n (compression positive), shear_stress =
+  /// -t.tangent (the body's traction on the half-space along tangent), normal_velocity = v.n
+  /// (outward), shear_velocity = v.tangent.
+  struct Reading {
+    double normal_stress, shear_stress, normal_velocity, shear_velocity;
+  };
+  Reading reading(std::size_t k, const particles::ParticleSet& p) const;
+
+  void save(io::BinaryWriter& w) const;
+  void restore(io::BinaryReader& r);
+
+ private:
+  struct Set {
+    std::vector<Index> ids;
+    std::vector<double> area;
+    std::vector<Vec> force;
+  };
+  std::vector<ImpedanceFace> faces_;
+  std::vector<Set> sets_;
+  std::vector<int> of_;  ///< per real particle: its face, or -1
+};
 
 /// eq. 32: the particle velocity a flyer (impedances Z_lf, Z_sf, speed V0 at skew angle g)
 /// gives the anvil (Z_la, Z_sa) it strikes: {u_n magnitude, u_t}; the wave carries them to the face.

@@ -1,7 +1,8 @@
 #pragma once
-// Contact between SPH groups (bodies that do not share SPH sums), and the pressure load on a
-// free surface. Both act on the particles of a surface whose outward normal is the colour
-// gradient n_i = -sum_j V_j grad_i W of the particle's own group (sph::KinematicRates::normal).
+// Contact between SPH groups (bodies that do not share SPH sums). It acts on the particles of a
+// surface whose outward normal is the colour gradient n_i = -sum_j V_j grad_i W of the
+// particle's own group (sph::KinematicRates::normal). Pressure loads on a free surface are in
+// boundary/pressure_load.hpp.
 //
 // Contact (README "Contact and surface loads"): a pair (a, b) of particles of different groups
 // interacts when b lies within one spacing of a along the contact normal n and within one
@@ -55,31 +56,7 @@ Vec pair_force(const Side& a, const Side& b, double friction);
 /// (infinity if there is none).
 double contact_forces(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                       const std::vector<Vec>& normal, const std::vector<double>& modulus,
-                      const std::vector<double>& spacing, const std::vector<char>& rigid, const Settings& s,
+                      const std::vector<double>& spacing, const Settings& s,
                       std::vector<Vec>& force);
-
-/// A pressure history on a body's surface: the surface particles of `body` whose outward normal
-/// points away from `away_from`, loaded by p(t) (Pa, compression positive; linear between the
-/// table's points, its first value before them and its last after them).
-struct PressureLoad {
-  std::string name;
-  int body = -1;
-  Vec away_from = Vec::Zero();
-  std::vector<double> time, pressure;
-  double at(double t) const;
-};
-
-/// Mark the outermost particles of each body as free-surface particles (particles::kSurface): a
-/// particle whose colour-gradient normal n satisfies |n| h > 0.2 and that has no neighbour of its
-/// own group more than half a spacing beyond it along n. Returns the marked real particles.
-std::vector<Index> find_surface(particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                                const std::vector<Vec>& normal);
-
-/// The area vector (m per unit depth, outward) of surface particle i: half the perpendicular of
-/// the chord between its nearest surface neighbours of the same body on either side along the
-/// surface (ghosts included), i.e. the vertex share of the surface polygon through the particles.
-/// A missing side (the end of an open face) uses the particle itself.
-Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i,
-                        const Vec& normal);
 
 }  // namespace gransph::contact

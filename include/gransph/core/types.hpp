@@ -1,8 +1,12 @@
 #pragma once
-// Vector and tensor aliases. The spatial dimension lives here and in the kernels' normalisation
-// only: a 3D build changes `dim` and adds the 3D kernel constants, the physics is written on Vec.
+// Vector and tensor aliases. The spatial dimension is `dim`: the SPH passes, the neighbour search,
+// the laws (3x3 always) and the VTK writer are written on Vec / MatD of it. The pieces that are
+// still 2D stop a 3D build with a static_assert that names them: the kernels' normalisation, the
+// shapes and lattices, the rotational sector about z, the contact's surface chord, a body's spin
+// about z, the artificial stress's principal frame and the band analysis.
 #include <Eigen/Core>
 #include <cstdint>
+#include <ostream>
 
 namespace gransph {
 
@@ -29,6 +33,16 @@ inline Mat3 embed_rotation(const MatD& q) {
   Mat3 m = embed(q);
   m(2, 2) = 1.0;
   return m;
+}
+
+/// A position in messages: "(x, y)" (and ", z" in 3D), in the stream's format.
+struct Point {
+  const Vec& x;
+};
+inline std::ostream& operator<<(std::ostream& os, Point p) {
+  os << '(' << p.x[0];
+  for (int d = 1; d < dim; ++d) os << ", " << p.x[d];
+  return os << ')';
 }
 
 }  // namespace gransph

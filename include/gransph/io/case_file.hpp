@@ -7,6 +7,7 @@
 
 #include "gransph/boundary/impedance.hpp"
 #include "gransph/boundary/periodic.hpp"
+#include "gransph/boundary/pressure_load.hpp"
 #include "gransph/contact/contact.hpp"
 #include "gransph/materials/material.hpp"
 #include "gransph/materials/point_driver.hpp"
@@ -80,7 +81,7 @@ struct Case {
   std::vector<boundary::Periodic> periodic;
   boundary::Sector sector;        ///< [periodic_sector]; copies = 1: none
   std::vector<boundary::ImpedanceFace> impedance_faces;
-  std::vector<contact::PressureLoad> pressure_loads;
+  std::vector<boundary::PressureLoad> pressure_loads;
   contact::Settings contact;      ///< [contact]: between bodies of different SPH groups
   OutputSettings outputs;
   GuardSettings guards;

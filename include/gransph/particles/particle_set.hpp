@@ -14,6 +14,7 @@ namespace gransph::particles {
 enum Flag : std::uint8_t {
   kGhost = 1u << 0,    ///< image of another particle; not integrated, not written
   kSurface = 1u << 1,  ///< on a free surface (set by the geometry builder or a surface detector)
+  kRigid = 1u << 2,    ///< of a body in imposed rigid motion: not integrated, takes no force
 };
 
 /// Rigid map from a real particle to its ghost image: x_g = Q x_s + shift, v_g = Q v_s,
@@ -30,6 +31,8 @@ struct Body {
   int material = 0;          ///< index into the simulation's material list
   int group = 0;             ///< SPH interaction group: SPH sums run only within a group
   double dx = 0.0;           ///< initial particle spacing, m
+  bool rigid = false;        ///< its motion is imposed (the case's motion = "rigid")
+  Vec center = Vec::Zero();  ///< its initial centre of rotation (its centroid unless the case gives one), m
   Index size() const { return end - begin; }
 };
 

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "gransph/analysis/energy.hpp"
+#include "gransph/boundary/impedance.hpp"
+#include "gransph/boundary/pressure_load.hpp"
 #include "gransph/io/binary.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/neighbors/neighbor_list.hpp"
@@ -35,6 +37,8 @@ std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::Bo
 
 class Simulation {
  public:
+  /// Build the particles, neighbours, faces and loads of the case (which the Simulation keeps,
+  /// unchanged, as its configuration). Throws InputError for a case that cannot be set up.
   explicit Simulation(io::Case c);
 
   /// Advance one step; returns the step used. Throws NumericalError on a non-finite value or a
@@ -69,7 +73,7 @@ class Simulation {
   /// of their mean spacing (infinity if none came within a spacing).
   double closest_contact() const { return closest_contact_; }
   /// The particles a pressure load acts on.
-  const std::vector<Index>& load_particles(std::size_t k) const { return loads_[k]; }
+  const std::vector<Index>& load_particles(std::size_t k) const { return loads_.particles(k); }
   /// Angular momentum about the sector's axis (the origin without a sector), kg m^2/s per m.
   double angular_momentum() const;
   /// Particles wrapped across a periodic or sector face since this Simulation was built (or
@@ -91,11 +95,9 @@ class Simulation {
   /// velocity, at the current time; in the face frame: normal_stress = -t.n (compression
   /// positive), shear_stress = -t.tangent (the body's traction on the half-space along tangent),
   /// normal_velocity = v.n (outward), shear_velocity = v.tangent.
-  struct FaceReading {
-    double normal_stress, shear_stress, normal_velocity, shear_velocity;
-  };
-  FaceReading face_reading(std::size_t face) const;
-  std::size_t face_particle_count(std::size_t face) const { return faces_[face].ids.size(); }
+  using FaceReading = boundary::ImpedanceFaces::Reading;
+  FaceReading face_reading(std::size_t face) const { return faces_.reading(face, p_); }
+  std::size_t face_particle_count(std::size_t face) const { return faces_.particle_count(face); }
   /// Fill the laws' output-only state fields (materials/outputs.hpp) at the current state; the
   /// step does not keep them current. Frame writers call this first.
   void derive_outputs();
@@ -135,24 +137,17 @@ class Simulation {
   DeformableEnergy deformable_energy() const;
   /// "step n, t = ... s: particle i of body 'b' at (x, y) m": where a failure message starts.
   std::string particle_at(Index i) const;
-  void build_faces();
+  /// The surface, its pressure loads and the contact and load forces at the start.
   void build_loads();
   /// Contact and pressure-load forces at the current configuration and time t into
-  /// contact_force_ and load_force_ (and the normals into normal_).
+  /// contact_force_ and load_force_ (the normals of the last kinematics pass).
   void external_forces(double t);
   /// Work of the load and contact forces over a half kick that starts at velocity v with the
   /// acceleration p_.a (mean velocity v + dt/4 a).
   void kick_work(double dt, const std::vector<Vec>& v);
 
-  /// The particles of one impedance face, their face areas (per unit depth, m) and the face
-  /// force of the last closing kick, N.
-  struct FaceSet {
-    std::vector<Index> ids;
-    std::vector<double> area;
-    std::vector<Vec> force;
-  };
-
-  io::Case case_;
+  const io::Case case_;
+  sph::Settings sph_;  ///< the case's, with the surface normals the contact and loads need
   particles::ParticleSet p_;
   neighbors::NeighborList nl_;
   sph::Prepared pre_;
@@ -161,8 +156,6 @@ class Simulation {
   std::vector<Vec> x_ref_;   ///< positions at the last neighbour build
   std::vector<Vec> x_old_;   ///< start-of-step positions
   std::vector<Vec> x0_;      ///< initial positions (rigid bodies)
-  std::vector<Vec> rigid_center_;  ///< per body
-  std::vector<char> rigid_;        ///< per body: 1 if its motion is imposed
   std::vector<sph::SymD> A_old_;
   double t_ = 0.0;
   long step_ = 0;
@@ -170,13 +163,11 @@ class Simulation {
   double skin_ = 0.0;
   double dt_floor_ = 0.0;          ///< the run stops if the step falls to this, s
   double material_seconds_ = 0.0;
-  std::vector<FaceSet> faces_;     ///< one per case impedance face
-  std::vector<int> face_of_;       ///< per real particle: its face, or -1
+  boundary::ImpedanceFaces faces_;
   double boundary_work_ = 0.0;
-  std::vector<std::vector<Index>> loads_;  ///< per pressure load: its particles
+  boundary::PressureLoads loads_;
   std::vector<Vec> load_force_;     ///< per real particle: pressure-load force, N/m
   std::vector<Vec> contact_force_;  ///< per real particle: contact force, N/m
-  std::vector<Vec> normal_;         ///< all particles: colour-gradient normal (ghosts rotated)
   std::vector<double> modulus_;     ///< all particles: the contact's P-wave modulus, Pa (Law::contact_modulus)
   std::vector<double> spacing_;     ///< all particles: the contact's spacing sqrt(m / rho_permanent), m
   std::vector<Vec> v_half_;         ///< scratch: v^{n+1/2} of the reals

@@ -44,7 +44,8 @@ struct KinematicRates {
   std::vector<MatD> G;        ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
   /// -sum_j (m_j/rho_j) grad_i W over the particle's own group, 1/m: the outward normal of a
   /// free surface or contact face (its length is about 1/(2h) there and near 0 inside).
-  /// Filled only with Settings::surface_normals.
+  /// Filled only with Settings::surface_normals, for all particles (a ghost's is its source's,
+  /// rotated with it).
   std::vector<Vec> normal;
   std::vector<double> pair_f; ///< scratch: grad_i W = f (x_i - x_j) per unordered pair
   void resize(Index n);
@@ -60,8 +61,9 @@ struct PairTerm {
   double mu;  ///< viscosity mu_ij (<= 0), m/s
 };
 
+/// What the force pass gives besides the acceleration (which it writes into the particles' own
+/// array).
 struct ForceRates {
-  std::vector<Vec> a;         ///< acceleration, m/s^2
   std::vector<Vec> xsph;      ///< XSPH velocity correction, m/s
   std::vector<double> heat;   ///< specific heating by viscosity and artificial stress, W/kg
   std::vector<double> mu_max; ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
@@ -72,7 +74,9 @@ struct ForceRates {
 void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                      const Settings& s, KinematicRates& out);
 
+/// The rates at the current configuration: `a` (sized to at least the real particles) gets each
+/// real particle's acceleration, m/s^2; `out` the rest.
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                const Settings& s, const Prepared& pre, ForceRates& out);
+                const Settings& s, const Prepared& pre, ForceRates& out, std::vector<Vec>& a);
 
 }  // namespace gransph::sph

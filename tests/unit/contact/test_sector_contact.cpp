@@ -7,6 +7,7 @@
 #include <random>
 
 #include "gransph/boundary/periodic.hpp"
+#include "gransph/boundary/pressure_load.hpp"
 #include "gransph/contact/contact.hpp"
 #include "gransph/neighbors/neighbor_list.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -204,7 +205,7 @@ TEST_CASE("free surface of a ring: the outer and inner rows, normals outward, po
   st.h_over_dx = 1.5;
   sph::KinematicRates kin;
   sph::kinematics_pass(p, nl, st, kin);
-  const auto surf = contact::find_surface(p, nl, kin.normal);
+  const auto surf = boundary::find_surface(p, nl, kin.normal);
   // The polar lattice's outer ring (radius 3.95 mm) and inner ring (2.05 mm), nothing else.
   const auto n_outer = std::llround(2 * kPi * 3.95e-3 / dx), n_inner = std::llround(2 * kPi * 2.05e-3 / dx);
   CHECK(static_cast<long long>(surf.size()) == n_outer + n_inner);
@@ -216,7 +217,7 @@ TEST_CASE("free surface of a ring: the outer and inner rows, normals outward, po
     CHECK((outer || rad < 2.1e-3));
     CHECK(kin.normal[i].dot(p.x[i]) * (outer ? 1.0 : -1.0) > 0);  // outward of the body
     if (!outer) continue;
-    const Vec a = contact::surface_area_vector(p, nl, i, kin.normal[i]);
+    const Vec a = boundary::surface_area_vector(p, nl, i, kin.normal[i]);
     perimeter += a.norm();
     sum += a;
     CHECK(a.normalized().dot(p.x[i].normalized()) > 0.999);
@@ -228,7 +229,7 @@ TEST_CASE("free surface of a ring: the outer and inner rows, normals outward, po
 }
 
 TEST_CASE("pressure table: linear between points, held beyond them") {
-  contact::PressureLoad l;
+  boundary::PressureLoad l;
   l.time = {0.0, 4e-6, 8e-6};
   l.pressure = {0.0, 1e9, 0.0};
   CHECK(l.at(-1.0) == 0.0);

@@ -100,12 +100,13 @@ TEST_CASE("momentum sum with stress, viscosity and artificial stress conserves l
     t.pre.R[i] = sph::artificial_stress(s2, t.p.rho[i], 0.3);
   }
   sph::ForceRates f;
-  sph::force_pass(t.p, t.nl, t.s, t.pre, f);
+  std::vector<Vec> a(static_cast<std::size_t>(t.p.n_real));
+  sph::force_pass(t.p, t.nl, t.s, t.pre, f, a);
   Vec P = Vec::Zero();
   double scale = 0;
   for (Index i = 0; i < t.p.n_real; ++i) {
-    P += t.p.m[i] * f.a[i];
-    scale += t.p.m[i] * f.a[i].norm();
+    P += t.p.m[i] * a[i];
+    scale += t.p.m[i] * a[i].norm();
   }
   CHECK(P.norm() < 1e-13 * scale);
 }
