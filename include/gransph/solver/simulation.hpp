@@ -115,6 +115,8 @@ class Simulation {
   void restore(io::BinaryReader& r);
 
  private:
+  /// The bodies' particles, their laws' state blocks and their initial motion and prestress;
+  /// refuses bodies outside a periodic box or overlapping (setup.cpp).
   void build_particles();
   void rebuild_neighbors();  ///< wrap_into_cell, then build_neighbors
   void wrap_into_cell();     ///< real particles that left the sector or periodic box moved back in

@@ -1,0 +1,56 @@
+#pragma once
+// Helpers shared by the Simulation's translation units (src/solver/): the loops that visit a
+// body's material law once per body and block of particles.
+#include <algorithm>
+#include <variant>
+#include <vector>
+
+#include "gransph/core/parallel.hpp"
+#include "gransph/materials/material.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph::solver::detail {
+
+
+/// z x d: the velocity of a spin about z (the bodies' initial and rigid spins are in the plane).
+inline Vec perp(const Vec& d) {
+  static_assert(dim == 2, "solver: a body's spin is a rate about z (angular_velocity, rigid motion); a 3D build needs "
+                          "an angular velocity vector");
+  return Vec(-d[1], d[0]);
+}
+
+/// f(b, law) once per body with the body's law (serial; for set-up and diagnostics).
+template <class F>
+void for_body_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  for (const auto& b : p.bodies)
+    std::visit([&](const auto& law) { f(b, law); }, mats[static_cast<std::size_t>(b.material)].law);
+}
+
+/// f(law, begin, end) in parallel over the real particles: each thread takes its block of the
+/// common partition (core/parallel.hpp) and visits the law once per body the block meets.
+template <class F>
+void parallel_by_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  parallel_blocks(p.n_real, [&](Index b, Index e) {
+    for (const auto& body : p.bodies) {
+      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
+      if (lo >= hi) continue;
+      std::visit([&](const auto& law) { f(law, lo, hi); }, mats[static_cast<std::size_t>(body.material)].law);
+    }
+  });
+}
+
+/// The same with a dynamic schedule over chunks of 64 particles (parallel_chunks): for the laws'
+/// updates, whose cost varies from particle to particle.
+template <class F>
+void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials::Material>& mats, F&& f) {
+  parallel_chunks(p.n_real, 64, [&](Index b, Index e) {
+    for (const auto& body : p.bodies) {
+      const Index lo = std::max(b, body.begin), hi = std::min(e, body.end);
+      if (lo >= hi) continue;
+      std::visit([&](const auto& law) { f(law, lo, hi); }, mats[static_cast<std::size_t>(body.material)].law);
+    }
+  });
+}
+
+
+}  // namespace gransph::solver::detail
