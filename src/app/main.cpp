@@ -342,9 +342,10 @@ int main(int argc, char** argv) {
       std::printf("%s: %ld rows (material %s)\n", csv.c_str(), n, pc.material.name.c_str());
       return 0;
     }
+    // The program's thread count (the library leaves OpenMP's setting to its caller).
+    if (threads > 0) omp_set_num_threads(threads);
     solver::RunOptions o;
     o.out_dir = out_dir;
-    o.threads = threads;
     o.force = force;
     o.write_frames = !no_frames;
     o.overrides = sets;

@@ -495,24 +495,8 @@ std::vector<std::string> interval_warnings(const io::Case& c, double dt) {
   return out;
 }
 
-namespace {
-/// The run's OpenMP thread count for its life, the caller's put back after (a library call
-/// leaves the process's setting as it found it).
-class ScopedThreads {
- public:
-  explicit ScopedThreads(int n) : old_(omp_get_max_threads()) {
-    if (n > 0) omp_set_num_threads(n);
-  }
-  ~ScopedThreads() { omp_set_num_threads(old_); }
-  ScopedThreads(const ScopedThreads&) = delete;
-  ScopedThreads& operator=(const ScopedThreads&) = delete;
- private:
-  int old_;
-};
-}  // namespace
 
 RunSummary run_case(const io::Case& c, const RunOptions& o) {
-  const ScopedThreads threads(o.threads);
   const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
   // An existing directory is locked before it is judged (a run still writing it refuses this
   // one, --force or not); a new one when it is made (Runner::start).
@@ -530,7 +514,6 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
 }
 
 RunSummary restart_run(const std::string& run_dir, RunOptions o) {
-  const ScopedThreads threads(o.threads);
   const fs::path dir(run_dir);
   const auto t_start = std::chrono::steady_clock::now();
   const std::string ck = (dir / "checkpoint.bin").string();

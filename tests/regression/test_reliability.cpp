@@ -7,6 +7,7 @@
 
 #include "shell.hpp"
 
+#include <omp.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,7 +49,7 @@ TEST_CASE("restart_bit_identical") {
     solver::RunOptions o;
     o.overrides = j.sets;
     o.out_dir = (root / (c.name + "_whole")).string();
-    o.threads = 2;
+    omp_set_num_threads(2);  // the library runs on its caller's thread count
     const auto whole = solver::run_case(c, o);
     std::vector<std::pair<long, std::pair<int, int>>> stops;  // step, (threads before, after)
     for (const long stop : j.stops)
@@ -69,12 +70,12 @@ TEST_CASE("restart_bit_identical") {
       CAPTURE(before);
       solver::RunOptions s = o;
       s.out_dir = (root / (c.name + "_stopped_" + std::to_string(stop) + "_" + std::to_string(before))).string();
-      s.threads = before;
       s.stop_at_step = stop;
+      omp_set_num_threads(before);
       CHECK_THROWS_AS(solver::run_case(c, s), solver::Interrupted);
       CHECK(!fs::exists(fs::path(s.out_dir) / "summary.json"));
       solver::RunOptions r;
-      r.threads = after;
+      omp_set_num_threads(after);
       const auto rest = solver::restart_run(s.out_dir, r);
       CHECK(rest.steps == whole.steps);
       const int files = compare_runs(o.out_dir, s.out_dir);
@@ -85,6 +86,7 @@ TEST_CASE("restart_bit_identical") {
       CHECK_THROWS_AS(solver::restart_run(s.out_dir, r), InputError);
     }
   }
+  omp_set_num_threads(omp_get_num_procs());
   fs::remove_all(root);
 }
 

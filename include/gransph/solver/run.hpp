@@ -13,7 +13,6 @@ namespace gransph::solver {
 
 struct RunOptions {
   std::string out_dir;                 ///< default: output/<case name>
-  int threads = 0;                     ///< 0: OpenMP's default
   bool force = false;                  ///< replace a previous run in out_dir
   bool write_frames = true;            ///< false: no VTK output (benchmarks)
   std::vector<std::string> overrides;  ///< recorded in the summary and the checkpoint
