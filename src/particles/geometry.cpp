@@ -115,6 +115,24 @@ std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice, c
   return lattice == Lattice::polar ? fill_round_polar(g, dx, rows) : fill_round_square(g, dx);
 }
 
+double depth_inside(const Shape& shape, const Vec& x) {
+  if (auto r = std::get_if<Rectangle>(&shape)) return std::min((x - r->lower).minCoeff(), (r->upper - x).minCoeff());
+  const Round g = as_round(shape);
+  const Vec d = x - g.c;
+  const double r = d.norm();
+  double depth = g.r1 - r;
+  if (g.r0 > 0.0) depth = std::min(depth, r - g.r0);  // a disc's centre is no edge
+  if (!g.full) {
+    // The distance to each radial edge, measured inside the angular range.
+    const double t = std::atan2(d[1], d[0]);
+    if (!in_angle(t, g.t0, g.t1)) return -std::abs(depth);
+    double u = std::fmod(t - g.t0, 2 * pi);
+    if (u < 0) u += 2 * pi;
+    depth = std::min({depth, r * std::sin(std::min(u, 0.5 * pi)), r * std::sin(std::min(g.t1 - g.t0 - u, 0.5 * pi))});
+  }
+  return depth;
+}
+
 double area(const Shape& shape) {
   if (auto r = std::get_if<Rectangle>(&shape)) return (r->upper - r->lower).prod();
   const Round g = as_round(shape);

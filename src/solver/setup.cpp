@@ -83,6 +83,36 @@ void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
   }
 }
 
+/// Bodies overlap by geometry where a particle of one lies inside the shape of another (touching
+/// bodies keep each particle half its spacing outside the other's shape; staggered lattices can
+/// overlap by a spacing and still keep their particles 0.7 dx apart, which the distance test
+/// below passes). Refused, naming both bodies, the particle and its depth.
+void check_overlap_by_shape(const particles::ParticleSet& p, const io::Case& c) {
+  for (std::size_t ka = 0; ka < p.bodies.size(); ++ka)
+    for (std::size_t kb = 0; kb < p.bodies.size(); ++kb) {
+      if (ka == kb) continue;
+      const auto& a = p.bodies[ka];
+      const auto& b = p.bodies[kb];
+      const auto& shape = c.bodies[kb].shape;
+      Index deepest = -1;
+      double most = 0.01 * b.dx;  // a particle on the other's edge is round-off, not overlap
+      for (Index i = a.begin; i < a.end; ++i) {
+        const double depth = particles::depth_inside(shape, p.x[i]);
+        if (depth > most) {
+          most = depth;
+          deepest = i;
+        }
+      }
+      if (deepest < 0) continue;
+      std::ostringstream m;
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << ka << "].geometry' and 'bodies["
+        << kb << "].geometry') overlap: particle " << deepest - a.begin << " of '" << a.name << "' at "
+        << Point{p.x[deepest]} << " m lies " << most << " m inside the geometry of '" << b.name
+        << "' (bodies may touch, not overlap)";
+      throw InputError(m.str());
+    }
+}
+
 /// Bodies overlap where particles of two of them lie closer than half the coarser one's spacing:
 /// touching bodies sit half a spacing of each from their common face, and a finer body inside
 /// a coarser one (a small disc in a block) has particles within half the coarse spacing of the
@@ -166,6 +196,7 @@ void Simulation::build_particles() {
       p_.e[i] = law.stored_energy(materials::load_state(law, p_, i)) / p_.rho[i];
   });
   check_in_periodic_box(p_, case_);
+  check_overlap_by_shape(p_, case_);
   check_overlap(p_, case_);
 }
 

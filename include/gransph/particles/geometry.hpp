@@ -54,6 +54,11 @@ std::vector<LatticePoint> fill(const Shape& shape, double dx, Lattice lattice, c
 /// The start of polar row k in units of its angular step, in [0, 1).
 double row_phase(RowPhase phase, Index k);
 
+/// How deep x lies inside the shape, m: the distance to its nearest edge, positive inside and
+/// negative outside (exact inside; outside, a lower bound on the distance is not needed: only
+/// the sign is used there).
+double depth_inside(const Shape& shape, const Vec& x);
+
 /// Area of the shape itself (m^2), to compare with the sum of particle areas.
 double area(const Shape& shape);
 

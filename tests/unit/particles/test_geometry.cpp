@@ -112,3 +112,23 @@ TEST_CASE("polar lattice with groups = 12: the full ring is twelve rotated copie
     CHECK(total_area(ring) == doctest::Approx(area(Annulus{Vec(0, 0), 1e-3, 2e-3})).epsilon(1e-12));
   }
 }
+
+TEST_CASE("depth_inside: the distance to the nearest edge, positive inside, negative outside") {
+  using namespace gransph::particles;
+  const Rectangle r{Vec(0.0, 0.0), Vec(4.0, 2.0)};
+  CHECK(depth_inside(r, Vec(1.0, 0.5)) == doctest::Approx(0.5));  // nearest edge y = 0
+  CHECK(depth_inside(r, Vec(3.5, 1.0)) == doctest::Approx(0.5));  // nearest edge x = 4
+  CHECK(depth_inside(r, Vec(5.0, 1.0)) < 0.0);
+  const Disc d{Vec(1.0, 1.0), 2.0};
+  CHECK(depth_inside(d, Vec(1.0, 1.5)) == doctest::Approx(1.5));
+  CHECK(depth_inside(d, Vec(4.0, 1.0)) == doctest::Approx(-1.0));
+  const Annulus a{Vec::Zero(), 1.0, 3.0};
+  CHECK(depth_inside(a, Vec(0.0, 1.25)) == doctest::Approx(0.25));  // near the bore
+  CHECK(depth_inside(a, Vec(2.5, 0.0)) == doctest::Approx(0.5));    // near the outer edge
+  CHECK(depth_inside(a, Vec(0.5, 0.0)) < 0.0);                     // in the bore
+  // A quarter of the annulus: a point at r = 2 and 10 deg lies 2 sin(10 deg) from the edge at 0.
+  const AnnularSector q{Vec::Zero(), 1.0, 3.0, 0.0, 0.5 * std::numbers::pi};
+  const double t = 10.0 * std::numbers::pi / 180.0;
+  CHECK(depth_inside(q, 2.0 * Vec(std::cos(t), std::sin(t))) == doctest::Approx(2.0 * std::sin(t)));
+  CHECK(depth_inside(q, 2.0 * Vec(std::cos(-t), std::sin(-t))) < 0.0);  // outside the angular range
+}
