@@ -27,6 +27,15 @@ using namespace gransph;
 
 namespace {
 
+/// Create the directory a file is to be written in (as `run` creates its output directory).
+void make_parent(const std::string& file) {
+  const auto dir = std::filesystem::path(file).parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create the directory " + dir.string() + " for " + file + ": " + ec.message());
+}
+
 int check(const std::string& path, const std::vector<std::string>& sets) {
   const io::Case c = io::read_case(path, sets);
   // The whole set-up a run does (particles, overlaps, surfaces, loads, faces), writing nothing.
@@ -51,9 +60,11 @@ struct RenderArgs {
 
 /// A field along one axis for every frame of a run: CSV rows time,position,value (particles
 /// without the field, NaN in the frame, are left out), e.g. eta through a layer against time.
-int profile(const std::string& run_dir, const std::string& field, int axis, const std::string& out_path) {
+int profile(const std::string& run_dir, std::string field, int axis, const std::string& out_path) {
   const auto series = io::read_series(run_dir);
   if (series.empty()) throw InputError("profile: the series in " + run_dir + " lists no frame");
+  // Default: the relative density eta of a powder run, else the pressure every frame has.
+  if (field.empty()) field = io::frame_has_field(series.front().second, "eta") ? "eta" : "pressure";
   std::ostringstream csv;
   csv << "time,position,value\n" << std::setprecision(10);
   long rows = 0;
@@ -66,8 +77,9 @@ int profile(const std::string& run_dir, const std::string& field, int axis, cons
     }
   }
   const std::string out = out_path.empty() ? (std::filesystem::path(run_dir) / (field + "_profile.csv")).string() : out_path;
+  make_parent(out);
   io::write_atomically(out, csv.str());
-  std::printf("%s: %ld rows from %zu frames\n", out.c_str(), rows, series.size());
+  std::printf("%s: %ld rows of %s from %zu frames\n", out.c_str(), rows, field.c_str(), series.size());
   return 0;
 }
 
@@ -137,6 +149,7 @@ int bands(const BandArgs& a) {
   if (ref.empty()) ref = (fs::path(rep.case_file).parent_path() / "tables_6_7.csv").string();
   if (!fs::exists(ref)) throw InputError("bands: no reference table " + ref + "; give one with --reference");
   const std::string out = a.out.empty() ? a.run_dir : a.out;
+  make_parent((fs::path(out) / "bands.json").string());
   analysis::write_band_report(rep, out, ref);
   std::printf("%s: %zu frames, layer '%s'\n", a.run_dir.c_str(), rep.times.size(), rep.body.c_str());
   std::printf("  bands (full circle) %.1f, spacing %.3f mm, FWHM %.0f um, 95%% width %.0f um, peak gamma1 %.3f\n",
@@ -232,7 +245,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   run->add_option("--stop-at-step", stop_at_step, "Checkpoint and stop after this step, as on SIGTERM (tests)");
   run->add_option("--out", out_dir, "Output directory (default: output/<case name>)");
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   run->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
   run->add_flag("--force", force, "Replace a previous run in the output directory");
   run->add_flag("--no-frames", no_frames, "Write no VTK frames (benchmarks)");
@@ -256,11 +269,11 @@ int main(int argc, char** argv) {
   ren->add_option("--width", ra.width, "Image width in pixels")->check(CLI::Range(200, 8000));
   ren->add_option("--range", ra.range, "Colour range MIN,MAX (default: the frame's)")->delimiter(',');
 
-  std::string prof_dir, prof_field = "eta", prof_out;
+  std::string prof_dir, prof_field, prof_out;
   int prof_axis = 1;
   auto* prof = app.add_subcommand("profile", "Write a field along one axis for every frame (CSV: time,position,value)");
   prof->add_option("run_dir", prof_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
-  prof->add_option("--field", prof_field, "Scalar point array (default: eta)");
+  prof->add_option("--field", prof_field, "Scalar point array (default: eta if the frames have it, else pressure)");
   prof->add_option("--axis", prof_axis, "0 = x, 1 = y (default)")->check(CLI::Range(0, 1));
   prof->add_option("--out", prof_out, "CSV file (default: RUN_DIR/<field>_profile.csv)");
 
@@ -286,7 +299,7 @@ int main(int argc, char** argv) {
                 "hundreds of model runs in an SPH one)");
   int model_threads = 0;
   dis->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1024));
 
   std::string syn_out;
   std::vector<std::string> truth;
@@ -298,7 +311,7 @@ int main(int argc, char** argv) {
   syn->add_option("--seed", seed, "Noise seed (default 1)");
   syn->add_option("--out", syn_out, "CSV file to write")->required();
   syn->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1024));
 
   int draws = 1000;
   auto* det = app.add_subcommand("detectability",
@@ -306,11 +319,19 @@ int main(int argc, char** argv) {
   det->add_option("--experiment", exp_path, "Experiment TOML")->required()->check(CLI::ExistingFile);
   det->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
   det->add_option("--truth", truth, "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 and 1 of its range)");
-  det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::PositiveNumber);
+  det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::Range(1, 100000000));
   det->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1024));
 
-  CLI11_PARSE(app, argc, argv);
+  // A command line that cannot be parsed is an input error (exit 2), as a bad case file is;
+  // --help and --version exit 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "gransph: input error: %s (gransph --help lists the commands and options)\n", e.what());
+    return 2;
+  }
   try {
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
@@ -338,6 +359,7 @@ int main(int argc, char** argv) {
     if (pnt->parsed()) {
       const auto pc = io::read_point_case(case_path, sets);
       const std::string csv = point_out.empty() ? pc.name + ".csv" : point_out;
+      make_parent(csv);
       const long n = solver::run_point(pc, csv);
       std::printf("%s: %ld rows (material %s)\n", csv.c_str(), n, pc.material.name.c_str());
       return 0;

@@ -6,6 +6,7 @@
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
@@ -140,8 +141,26 @@ std::pair<double, double> render_png(const RenderPoints& pts, const RenderOption
   return {lo_v, hi_v};
 }
 
+namespace {
+
+/// The frame's point data (the reader kept alive with it).
+vtkSmartPointer<vtkPolyData> read_frame(const std::string& vtp_path) {
+  if (!fs::exists(vtp_path)) throw InputError("no frame " + vtp_path);
+  vtkNew<vtkXMLPolyDataReader> r;
+  r->SetFileName(vtp_path.c_str());
+  r->Update();
+  vtkSmartPointer<vtkPolyData> poly = r->GetOutput();
+  return poly;
+}
+
+}  // namespace
+
+bool frame_has_field(const std::string& vtp_path, const std::string& field) {
+  return read_frame(vtp_path)->GetPointData()->GetArray(field.c_str()) != nullptr;
+}
+
 RenderPoints read_frame_field(const std::string& vtp_path, const std::string& field, int component) {
-  if (!fs::exists(vtp_path)) throw InputError("render: no frame " + vtp_path);
+  if (!fs::exists(vtp_path)) throw InputError("no frame " + vtp_path);
   vtkNew<vtkXMLPolyDataReader> r;
   r->SetFileName(vtp_path.c_str());
   r->Update();
@@ -151,10 +170,10 @@ RenderPoints read_frame_field(const std::string& vtp_path, const std::string& fi
   if (!a) {
     std::string names;
     for (int k = 0; k < pd->GetNumberOfArrays(); ++k) names += std::string(k ? ", " : "") + pd->GetArrayName(k);
-    throw InputError("render: " + vtp_path + " has no field '" + field + "' (fields: " + names + ")");
+    throw InputError(vtp_path + " has no field '" + field + "' (fields: " + names + "); choose one with --field");
   }
   if (component >= a->GetNumberOfComponents())
-    throw InputError("render: field '" + field + "' has " + std::to_string(a->GetNumberOfComponents()) +
+    throw InputError(vtp_path + ": field '" + field + "' has " + std::to_string(a->GetNumberOfComponents()) +
                      " components; component " + std::to_string(component) + " requested");
   vtkDataArray* mass = pd->GetArray("mass");
   vtkDataArray* rho = pd->GetArray("density");
@@ -185,7 +204,7 @@ std::vector<std::pair<double, std::string>> read_series(const std::string& run_d
   if (fs::is_directory(run_dir))
     for (const auto& e : fs::directory_iterator(run_dir))
       if (e.path().extension() == ".pvd") pvd = e.path();
-  if (pvd.empty()) throw InputError("render: no .pvd series in " + run_dir);
+  if (pvd.empty()) throw InputError("no .pvd series in " + run_dir);
   std::ifstream f(pvd);
   std::stringstream ss;
   ss << f.rdbuf();

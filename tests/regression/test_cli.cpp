@@ -58,7 +58,19 @@ TEST_CASE("cli_run") {
   CHECK(r.code == 2);
   CHECK(r.out.find("--set sph.kernel:1: key 'sph.kernel': unknown value \"gauss\"") != std::string::npos);
   r = sh(bin() + " --version");
+  CHECK(r.code == 0);
   CHECK(r.out.find("gransph ") == 0);
+
+  // The commands that write one file or a report make its directory, as run does.
+  const fs::path fresh = out / "new" / "deeper";
+  r = sh(bin() + " profile " + out.string() + " --out " + (fresh / "p.csv").string());
+  CAPTURE(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(fresh / "p.csv"));
+  CHECK(r.out.find("rows of pressure") != std::string::npos);  // the rings have no eta: pressure
+  r = sh(bin() + " point " + src() + "/cases/point/al2o3_compaction.toml --out " + (fresh / "point" / "x.csv").string());
+  CHECK(r.code == 0);
+  CHECK(fs::exists(fresh / "point" / "x.csv"));
 }
 
 TEST_CASE("cli_bad_overrides") {

@@ -288,6 +288,7 @@ TEST_CASE("bad_inputs") {
     if (cmd == "run") args = "run " + input + " --out " + out.string();
     else if (cmd == "discover") args = "discover --experiment " + input + " --out " + out.string();
     else if (cmd == "point") args = "point " + input + " --out " + out.string() + ".csv", written = out.string() + ".csv";
+    else if (cmd == "cli") args = input;  // a command line as it stands
     else if (cmd == "out") args = "run " + src() + "/cases/verification/rings.toml --out " + input, written = dir / input;
     else FAIL("unknown command in manifest: ", cmd);
     const auto r = sh("cd " + dir.string() + " && " + bin() + " " + args);

@@ -34,6 +34,9 @@ std::pair<double, double> render_png(const RenderPoints& pts, const RenderOption
 /// one component (`component` >= 0). Throws InputError naming the file and the field.
 RenderPoints read_frame_field(const std::string& vtp_path, const std::string& field, int component = -1);
 
+/// Whether the frame has a point array of that name.
+bool frame_has_field(const std::string& vtp_path, const std::string& field);
+
 /// The frames of a run directory from its .pvd: (time, path) in time order.
 std::vector<std::pair<double, std::string>> read_series(const std::string& run_dir);
 
