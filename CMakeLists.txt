@@ -5,10 +5,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(GRANSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
@@ -40,22 +40,78 @@ endif()
 
 # Lattice coordinates must round identically on every build (particle counts depend on it).
 set_source_files_properties(src/particles/geometry.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-file(GLOB_RECURSE GRANSPH_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER GRANSPH_SOURCES EXCLUDE REGEX "/src/app/")
-add_library(gransph_lib ${GRANSPH_SOURCES})
-target_include_directories(gransph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gransph_lib PUBLIC Eigen3::Eigen nanoflann::nanoflann OpenMP::OpenMP_CXX toml11::toml11 NLopt::nlopt
-                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
+
+# Three static libraries, so that a program using the solver links only what it uses:
+#   gransph::core       particles, neighbours, kernels, SPH passes, materials, boundaries, contact,
+#                       the Simulation and its checkpoints, the point driver's run; Eigen,
+#                       nanoflann and OpenMP only.
+#   gransph::io         the case reader (toml11), the VTK writer and reader, render, the band
+#                       analysis and the Runner (run_case, restart_run: VTK frames).
+#   gransph::discovery  the discrepancy workflow (NLopt; reads experiments through io).
+# io/case_file.hpp (the Case struct) is a header core's sources include; its reader functions
+# are in io's case_file.cpp.
+file(GLOB GRANSPH_CORE_SOURCES CONFIGURE_DEPENDS
+     src/boundary/*.cpp src/contact/*.cpp src/materials/*.cpp src/neighbors/*.cpp src/particles/*.cpp src/sph/*.cpp)
+list(APPEND GRANSPH_CORE_SOURCES
+     src/io/binary.cpp src/io/files.cpp
+     src/solver/checkpoint.cpp src/solver/face_table.cpp src/solver/point_run.cpp src/solver/simulation.cpp
+     src/solver/table.cpp)
+set(GRANSPH_IO_SOURCES
+    src/analysis/bands.cpp src/io/case_file.cpp src/io/render.cpp src/io/toml_reader.cpp src/io/vtk_writer.cpp
+    src/solver/run.cpp)
+file(GLOB GRANSPH_DISCOVERY_SOURCES CONFIGURE_DEPENDS src/discovery/*.cpp)
+# Every source of src/ (but the program's) in exactly one library: a new file in a directory
+# the lists above name one by one stops the configuration instead of going unbuilt.
+file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} src/*.cpp)
+list(FILTER _all_sources EXCLUDE REGEX "^src/app/")
+set(_assigned ${GRANSPH_CORE_SOURCES} ${GRANSPH_IO_SOURCES} ${GRANSPH_DISCOVERY_SOURCES})
+list(TRANSFORM _assigned REPLACE "^${CMAKE_CURRENT_SOURCE_DIR}/" "")
+foreach(f IN LISTS _all_sources)
+  set(_in ${_assigned})
+  list(FILTER _in INCLUDE REGEX "^${f}$")
+  list(LENGTH _in _n)
+  if(NOT _n EQUAL 1)
+    message(FATAL_ERROR "${f} is in ${_n} of gransph's libraries, not one (CMakeLists.txt: GRANSPH_*_SOURCES)")
+  endif()
+endforeach()
+
+set(GRANSPH_INCLUDE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+add_library(gransph_core ${GRANSPH_CORE_SOURCES})
+add_library(gransph::core ALIAS gransph_core)
+set_target_properties(gransph_core PROPERTIES EXPORT_NAME core)
+target_include_directories(gransph_core PUBLIC ${GRANSPH_INCLUDE})
+# Public headers include Eigen (core/types.hpp) and omp.h (core/parallel.hpp); nanoflann only
+# neighbor_list.cpp.
+target_link_libraries(gransph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nanoflann::nanoflann)
+
+add_library(gransph_io ${GRANSPH_IO_SOURCES})
+add_library(gransph::io ALIAS gransph_io)
+set_target_properties(gransph_io PROPERTIES EXPORT_NAME io)
+target_include_directories(gransph_io PUBLIC ${GRANSPH_INCLUDE})
+# The version is written to summaries and checkpoints (run.cpp) and printed by the program.
+target_compile_definitions(gransph_io PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}")
+# io/toml_reader.hpp includes toml.hpp; no public header includes VTK's.
+target_link_libraries(gransph_io PUBLIC gransph_core toml11::toml11
+                      PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
+
+add_library(gransph_discovery ${GRANSPH_DISCOVERY_SOURCES})
+add_library(gransph::discovery ALIAS gransph_discovery)
+set_target_properties(gransph_discovery PROPERTIES EXPORT_NAME discovery)
+target_include_directories(gransph_discovery PUBLIC ${GRANSPH_INCLUDE})
+# discovery/*.hpp include core's solver/table.hpp; the sources read cases and experiments (io).
+target_link_libraries(gransph_discovery PUBLIC gransph_core PRIVATE gransph_io NLopt::nlopt)
 
 add_executable(gransph src/app/main.cpp)
-target_link_libraries(gransph PRIVATE gransph_lib CLI11::CLI11)
+target_compile_definitions(gransph PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}")
+# main.cpp includes no VTK header (frames and pictures go through io/).
+target_link_libraries(gransph PRIVATE gransph_core gransph_io gransph_discovery CLI11::CLI11)
 
 if(GRANSPH_FUZZ)
   # One libFuzzer target per reader, from one source (tests/fuzz/fuzz_readers.cpp).
   foreach(reader case experiment data override)
     add_executable(fuzz_${reader} tests/fuzz/fuzz_readers.cpp)
-    target_link_libraries(fuzz_${reader} PRIVATE gransph_lib)
+    target_link_libraries(fuzz_${reader} PRIVATE gransph_core gransph_io gransph_discovery)
     target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(fuzz_${reader} PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                GRANSPH_FUZZ_READER="${reader}")

@@ -4,7 +4,9 @@ find_package(doctest REQUIRED)
 # Laid out like src/: tests/unit/<module>/test_*.cpp, and main.cpp.
 file(GLOB_RECURSE UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${UNIT_SOURCES})
-target_link_libraries(unit_tests PRIVATE gransph_lib doctest::doctest)
+# test_vtk.cpp and test_render.cpp read frames and pictures with VTK themselves.
+target_link_libraries(unit_tests PRIVATE gransph_core gransph_io gransph_discovery doctest::doctest
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
@@ -12,7 +14,7 @@ set_tests_properties(unit PROPERTIES LABELS unit)
 # Regression tests: small runs of the verification cases with stated tolerances.
 file(GLOB REG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
 add_executable(regression_tests ${REG_SOURCES})
-target_link_libraries(regression_tests PRIVATE gransph_lib doctest::doctest)
+target_link_libraries(regression_tests PRIVATE gransph_core gransph_io gransph_discovery doctest::doctest)
 target_compile_definitions(regression_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GRANSPH_BINARY="$<TARGET_FILE:gransph>")
 # The full-disk fault injector (LD_PRELOAD) of the output-fault regression, without sanitizers.
@@ -35,6 +37,6 @@ endif()
 
 # Benchmarks: built, never run by ctest (tools/bench runs them and prints their figures).
 add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
-target_link_libraries(bench_laws PRIVATE gransph_lib)
+target_link_libraries(bench_laws PRIVATE gransph_core gransph_io)
 add_executable(discovery_study ${CMAKE_CURRENT_SOURCE_DIR}/bench/discovery_study.cpp)
-target_link_libraries(discovery_study PRIVATE gransph_lib)
+target_link_libraries(discovery_study PRIVATE gransph_core gransph_io gransph_discovery)
