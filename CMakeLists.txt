@@ -107,6 +107,22 @@ target_compile_definitions(gransph PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}")
 # main.cpp includes no VTK header (frames and pictures go through io/).
 target_link_libraries(gransph PRIVATE gransph_core gransph_io gransph_discovery CLI11::CLI11)
 
+# cmake --install BUILD --prefix P: the libraries, the headers, the program, and the package
+# files of find_package(gransph) (P/lib/cmake/gransph).
+include(CMakePackageConfigHelpers)
+set(GRANSPH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gransph)
+install(TARGETS gransph_core gransph_io gransph_discovery EXPORT gransphTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS gransph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/gransph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT gransphTargets NAMESPACE gransph:: FILE gransphTargets.cmake DESTINATION ${GRANSPH_CMAKE_DIR})
+configure_package_config_file(cmake/gransphConfig.cmake.in ${PROJECT_BINARY_DIR}/gransphConfig.cmake
+                              INSTALL_DESTINATION ${GRANSPH_CMAKE_DIR})
+# 0.x: a new minor version may break the interface.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gransphConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gransphConfig.cmake ${PROJECT_BINARY_DIR}/gransphConfigVersion.cmake
+        DESTINATION ${GRANSPH_CMAKE_DIR})
+
 if(GRANSPH_FUZZ)
   # One libFuzzer target per reader, from one source (tests/fuzz/fuzz_readers.cpp).
   foreach(reader case experiment data override)
