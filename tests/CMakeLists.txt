@@ -17,6 +17,10 @@ add_executable(regression_tests ${REG_SOURCES})
 target_link_libraries(regression_tests PRIVATE gransph_core gransph_io gransph_discovery doctest::doctest)
 target_compile_definitions(regression_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            GRANSPH_BINARY="$<TARGET_FILE:gransph>")
+# test_install.cpp installs this build and builds tests/install/ against it.
+target_compile_definitions(regression_tests PRIVATE GRANSPH_CMAKE="${CMAKE_COMMAND}"
+                           GRANSPH_BUILD_DIR="${PROJECT_BINARY_DIR}" GRANSPH_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+                           GRANSPH_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 # The full-disk fault injector (LD_PRELOAD) of the output-fault regression, without sanitizers.
 add_library(full_disk MODULE ${CMAKE_CURRENT_SOURCE_DIR}/faults/full_disk.cpp)
 target_compile_options(full_disk PRIVATE -fno-sanitize=all)
