@@ -54,11 +54,11 @@ file(GLOB GRANSPH_CORE_SOURCES CONFIGURE_DEPENDS
      src/boundary/*.cpp src/contact/*.cpp src/materials/*.cpp src/neighbors/*.cpp src/particles/*.cpp src/sph/*.cpp)
 list(APPEND GRANSPH_CORE_SOURCES
      src/io/binary.cpp src/io/files.cpp
-     src/solver/checkpoint.cpp src/solver/face_table.cpp src/solver/point_run.cpp src/solver/simulation.cpp
-     src/solver/table.cpp)
+     src/solver/checkpoint.cpp src/solver/diagnostics.cpp src/solver/face_table.cpp src/solver/point_run.cpp
+     src/solver/setup.cpp src/solver/simulation.cpp src/solver/table.cpp)
 set(GRANSPH_IO_SOURCES
-    src/analysis/bands.cpp src/io/case_file.cpp src/io/render.cpp src/io/toml_reader.cpp src/io/vtk_writer.cpp
-    src/solver/run.cpp)
+    src/analysis/bands.cpp src/io/case_file.cpp src/io/checkpoint_file.cpp src/io/progress.cpp src/io/render.cpp
+    src/io/run_dir.cpp src/io/toml_reader.cpp src/io/vtk_writer.cpp src/solver/run.cpp)
 file(GLOB GRANSPH_DISCOVERY_SOURCES CONFIGURE_DEPENDS src/discovery/*.cpp)
 # Every source of src/ (but the program's) in exactly one library: a new file in a directory
 # the lists above name one by one stops the configuration instead of going unbuilt.
@@ -103,7 +103,19 @@ target_include_directories(gransph_discovery PUBLIC ${GRANSPH_INCLUDE})
 target_link_libraries(gransph_discovery PUBLIC gransph_core PRIVATE gransph_io NLopt::nlopt)
 
 add_executable(gransph src/app/main.cpp)
-target_compile_definitions(gransph PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}")
+# The commit the program is built from, for --version ("unknown" outside a git checkout); the
+# configuration reruns when HEAD or the index changes, so it stays current.
+execute_process(COMMAND git -C ${CMAKE_CURRENT_SOURCE_DIR} describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE GRANSPH_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git -C ${CMAKE_CURRENT_SOURCE_DIR} rev-parse --absolute-git-dir
+                OUTPUT_VARIABLE _git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANSPH_COMMIT)
+  set(GRANSPH_COMMIT unknown)
+endif()
+if(_git_dir AND EXISTS "${_git_dir}/HEAD")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_git_dir}/HEAD" "${_git_dir}/index")
+endif()
+target_compile_definitions(gransph PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_COMMIT="${GRANSPH_COMMIT}")
 # main.cpp includes no VTK header (frames and pictures go through io/).
 target_link_libraries(gransph PRIVATE gransph_core gransph_io gransph_discovery CLI11::CLI11)
 

@@ -229,7 +229,7 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
 
 int main(int argc, char** argv) {
   CLI::App app{"gransph: meshless (SPH) solver for ceramic powders under impact and explosive loading"};
-  app.set_version_flag("--version", std::string("gransph ") + GRANSPH_VERSION);
+  app.set_version_flag("--version", std::string("gransph ") + GRANSPH_VERSION + " (commit " + GRANSPH_COMMIT + ")");
   app.require_subcommand(1);
 
   std::string case_path, out_dir;
