@@ -13,7 +13,10 @@ Usage: tools/plot_frames.py RUN_DIR [options]
   --full-ring         tile a sector run into the full ring (setup.toml's sector_copies and axis):
                       positions rotated by k 360/N deg, vector and tensor fields rotated with
                       them, scalars as they are (the paper's Fig. 7 view)
-  --window X0,X1,Y0,Y1  show only this region (in the picture's length unit)
+  --window=X0,X1,Y0,Y1  show only this region (in the picture's length unit, x and y of the
+                      model; write it with '=' when it starts with a minus sign)
+  --fixed-axes        every frame on the axes of the whole series (default: each frame framed on
+                      its own particles, as a plate cell moves by more than its thickness)
   --layout L          auto (default), as-is, or horizontal: horizontal lays the y axis along the
                       page (a plate-impact cell's thickness); auto does so when the cell is more
                       than 3 times taller than wide
@@ -31,7 +34,7 @@ Usage: tools/plot_frames.py RUN_DIR [options]
 
 --style discs (default) draws each particle as a disc whose diameter is the diagonal of its square
 cell of area m/rho (mass per unit thickness over density), so a square lattice is covered without
-gaps, grown (at most 1.5 times) where the lattice is compacted one way so that it stays covered;
+gaps, grown (at most 1.25 times) where the lattice is compacted one way so that it stays covered;
 --style map draws each body as a continuous field, linear between neighbouring particles
 (Delaunay triangles of the body, those longer than 2.5 spacings dropped, so gaps and free
 surfaces stay open): for cells compacted in one direction, where round discs of the particle's
@@ -85,7 +88,7 @@ def field_label(field):
     if base != field:  # a component
         comp = field.rsplit("_", 1)[1]
         name = f"{'sigma' if base == 'stress' else base}_{comp}"
-        if base == "stress":
+        if base == "stress" and comp in ("xx", "yy", "zz"):
             name += " (tension positive)"
     return name
 
@@ -184,7 +187,7 @@ class Picture:
         """Grow the discs where the lattice is no longer square (compacted one way, stretched
         along a circle): a disc at least as wide as twice the circumradius of each Delaunay
         triangle it is a corner of covers that triangle, so the body shows no white gaps; the
-        growth is capped at 1.5 times, so an opening (a crack, a free surface) stays open."""
+        growth is capped at 1.25 times (a layer compacted from eta 0.378 to 0.92 needs 1.19), so an opening (a crack, a free surface) stays open."""
         dx = {b["id"]: float(b["dx"]) for b in run.bodies}
         for bid in np.unique(self.body):
             idx = np.flatnonzero(self.body == bid)
@@ -204,7 +207,7 @@ class Picture:
             for i in range(3):
                 np.maximum.at(need, t[:, i], 2.0 * circ)
             d = self.diam[idx]
-            self.diam[idx] = np.clip(need, d, 1.5 * d)
+            self.diam[idx] = np.clip(need, d, 1.25 * d)
 
 
 def main(argv=None):
@@ -218,6 +221,7 @@ def main(argv=None):
     g.add_argument("--percentile")
     ap.add_argument("--full-ring", action="store_true")
     ap.add_argument("--window")
+    ap.add_argument("--fixed-axes", action="store_true")
     ap.add_argument("--layout", choices=("auto", "as-is", "horizontal"), default="auto")
     ap.add_argument("--tile-x", default="auto")
     ap.add_argument("--period", type=float)
@@ -293,21 +297,25 @@ def main(argv=None):
     extend = {(False, False): "neither", (True, False): "min", (False, True): "max", (True, True): "both"}[
         (bool(pool.min() < vmin), bool(pool.max() > vmax))]
 
-    # Extent of the whole series (so frames share axes), then the window.
-    allxy = np.concatenate([p.xy for p in pics])
-    pad = np.max(pics[0].diam)
-    ext = [allxy[:, 0].min() - pad, allxy[:, 0].max() + pad, allxy[:, 1].min() - pad, allxy[:, 1].max() + pad]
+    # Each frame framed on its own particles (a plate cell moves by more than its thickness), or
+    # with --fixed-axes on the whole series' (for an animation); then the window.
+    def extent(pics_):
+        allxy = np.concatenate([p.xy for p in pics_])
+        pad = np.max(pics_[0].diam)
+        return [allxy[:, 0].min() - pad, allxy[:, 0].max() + pad, allxy[:, 1].min() - pad, allxy[:, 1].max() + pad]
+
+    ext_all = extent(pics)
+    ext = ext_all
     if a.length_unit == "auto":
         lu = "um" if max(ext[1] - ext[0], ext[3] - ext[2]) < 1e-3 else "mm"
     else:
         lu = a.length_unit
     lf = 1e3 if lu == "mm" else 1e6
     lu_label = "mm" if lu == "mm" else "μm"
-    if a.window:
-        ext = [float(v) / lf for v in a.window.split(",")]
+    window = [float(v) / lf for v in a.window.split(",")] if a.window else None
+    if window:
+        ext = window
     hx, hy = (1, 0) if horizontal else (0, 1)  # which position coordinate runs along the page
-    ew = (ext[2 * hx + 1] - ext[2 * hx]) * lf
-    eh = (ext[2 * hy + 1] - ext[2 * hy]) * lf
 
     out = a.out or os.path.join(a.run, "pictures")
     os.makedirs(out, exist_ok=True)
@@ -315,9 +323,12 @@ def main(argv=None):
     case = (run.summary or {}).get("case") or (run.setup or {}).get("case") or os.path.basename(os.path.normpath(a.run))
     plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "axes.labelsize": 9, "legend.fontsize": 8})
     written = []
-    tall = eh / ew > 0.5  # colour bar beside a tall picture, below a wide one
     dx_of = {b["id"]: float(b["dx"]) for b in run.bodies}
     for k, pic in zip(ks, pics):
+        ext = window or (ext_all if a.fixed_axes else extent([pic]))
+        ew = (ext[2 * hx + 1] - ext[2 * hx]) * lf
+        eh = (ext[2 * hy + 1] - ext[2 * hy]) * lf
+        tall = eh / ew > 0.5  # colour bar beside a tall picture, below a wide one
         # figure height from the picture's aspect, plus room for the colour bar, labels and title
         plot_w = a.width_in * (0.78 if tall else 0.88)
         plot_h = min(max(plot_w * eh / ew, 0.8), 9.0)
