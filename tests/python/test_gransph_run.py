@@ -100,6 +100,53 @@ class RunDirectories(unittest.TestCase):
                     self.assertEqual(a[n].dtype, b[n].dtype, n)
 
 
+    def test_plot_frames_draws(self):
+        import plot_frames
+        out = os.path.join(self.tmp, "pictures")
+        with open(os.devnull, "w") as null:
+            stdout, sys.stdout = sys.stdout, null
+            try:
+                plot_frames.main([self.cyl.path, "--field", "eta", "--full-ring", "--frames", "0,last", "--dpi", "40",
+                                  "--out", out])
+                plot_frames.main([self.plate.path, "--field", "velocity_x", "--style", "map", "--dpi", "40",
+                                  "--out", out])
+            finally:
+                sys.stdout = stdout
+        for name in ("eta_000000.png", f"eta_{len(self.cyl.frames) - 1:06d}.png",
+                     f"velocity_x_{len(self.plate.frames) - 1:06d}.png"):
+            self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
+
+
+@unittest.skipUnless(os.access(GRANSPH, os.X_OK), f"no gransph program at {GRANSPH} (set GRANSPH)")
+class PointSurfaces(unittest.TestCase):
+    """plot_point.py's yield surfaces (eqs. 4-7, 22-23) against the law's own phi1, phi2."""
+
+    def test_surfaces_through_the_states(self):
+        import plot_point
+        tmp = tempfile.mkdtemp(prefix="gransph_point_")
+        try:
+            csv = os.path.join(tmp, "p.csv")
+            case = os.path.join(REPO, "cases", "point", "al2o3_compaction.toml")
+            subprocess.run([GRANSPH, "point", case, "--out", csv], check=True, stdout=subprocess.DEVNULL)
+            d = gransph_run.read_csv(csv)
+            m = gransph_run.read_toml(os.path.join(REPO, "cases", "materials", "al2o3_text_mu_cv.toml"))
+            on_plane = 0
+            for r in range(1, d.rows):
+                eta, p, tb = d["eta"][r], d["pressure"][r], d["tau_bar"][r]
+                pc = plot_point.cap_pressure(m, eta)
+                if p > pc / 2:  # the cap is defined there (eq. 22)
+                    phi2 = np.hypot(p - pc / 2, tb / m["cap_shape"]) - pc / 2
+                    self.assertAlmostEqual(phi2, d["phi2"][r], delta=1e-6 * pc)
+                if int(d["active_set"][r]) in (1, 6):  # on the main plane: the state on the surface
+                    om = plot_point.lode_fraction(d["sxx"][r], d["syy"][r], d["szz"][r], d["sxy"][r])
+                    ps, ts = plot_point.distortion_surface(m, eta, d["mu"][r], om, 2 * p)
+                    self.assertAlmostEqual(tb / np.interp(p, ps, ts), 1.0, delta=1e-3)
+                    on_plane += 1
+            self.assertGreater(on_plane, 3)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 @unittest.skipUnless(gransph_run.vtk_available(), "VTK's Python bindings are not importable")
 class XmlEncodings(unittest.TestCase):
     """The parser against VTK's writer in the encodings gransph does not write today."""
