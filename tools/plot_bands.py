@@ -37,6 +37,13 @@ def plt_module():
     return plt
 
 
+def circle_colour(frac):
+    """A circle's colour by its radial fraction (inner dark blue to outer yellow-orange), clear of
+    the black and greys of the Tables' lines."""
+    import matplotlib
+    return matplotlib.colormaps["plasma"](0.05 + 0.8 * float(frac))
+
+
 def load(run, name):
     path = os.path.join(run, name)
     if not os.path.exists(path):
@@ -55,7 +62,11 @@ def table_rows(material):
         if str(t["material"][k]).lower() != material.lower():
             continue
         kind, _, what = str(t["source"][k]).partition("_")
-        out.append((kind, what.replace("_", " "), {n: t[n][k] for n in t.raw_names}))
+        if kind == "lsdyna":  # "coarse_100um" -> "100 μm mesh"
+            what = what.rpartition("_")[2].replace("um", " μm") + " mesh"
+        else:  # "50um" -> "50 μm"
+            what = what.replace("um", " μm")
+        out.append((kind, what, {n: t[n][k] for n in t.raw_names}))
     return out
 
 
@@ -107,7 +118,7 @@ def main(argv=None):
             ax.plot(r[ok], y[ok], mk + "-", label=lab)
     ax.set_xlabel("radius (mm)")
     ax.set_ylabel("angle to the radial direction (deg)")
-    ax.set_title(f"band angles, final frame: {title}")
+    ax.set_title(f"band angles, final frame\n{title}")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.savefig(os.path.join(out, "band_angles.png"), dpi=200)
@@ -117,11 +128,12 @@ def main(argv=None):
     fig, ax = plt.subplots(figsize=(6.5, 4.2), layout="constrained")
     for frac in np.unique(h["radial_fraction"]):
         m = h["radial_fraction"] == frac
-        line, = ax.plot(h["time_s"][m] * 1e6, h["strongest_band_peak_gamma1"][m], label=f"{frac:.3g}")
+        line, = ax.plot(h["time_s"][m] * 1e6, h["strongest_band_peak_gamma1"][m], label=f"{frac:.3g}",
+                        color=circle_colour(frac))
         ax.plot(h["time_s"][m] * 1e6, h["gamma1_median"][m], "--", color=line.get_color(), lw=0.8)
     ax.set_xlabel("time (μs)")
     ax.set_ylabel("gamma1, distortion plastic shear strain (-)")
-    ax.set_title(f"strongest band (solid) and median (dashed) per circle: {title}")
+    ax.set_title(f"strongest band (solid) and median (dashed) per circle\n{title}")
     ax.grid(alpha=0.3)
     ax.legend(title="radial fraction", ncol=2)
     fig.savefig(os.path.join(out, "band_strain.png"), dpi=200)
@@ -131,9 +143,9 @@ def main(argv=None):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 7.0), sharex=True, layout="constrained")
     for frac in np.unique(c["radial_fraction"]):
         m = c["radial_fraction"] == frac
-        ax1.plot(c["time_s"][m] * 1e6, c["band_count_full_circle"][m], label=f"{frac:.3g}")
+        ax1.plot(c["time_s"][m] * 1e6, c["band_count_full_circle"][m], label=f"{frac:.3g}", color=circle_colour(frac))
         sp = np.where(c["mean_spacing_m"][m] > 0, c["mean_spacing_m"][m] * 1e3, np.nan)
-        ax2.plot(c["time_s"][m] * 1e6, sp, label=f"{frac:.3g}")
+        ax2.plot(c["time_s"][m] * 1e6, sp, label=f"{frac:.3g}", color=circle_colour(frac))
     h1, l1 = ax1.get_legend_handles_labels()
     reference_lines(ax1, rows, "average_number_of_bands")
     reference_lines(ax2, rows, "band_spacing_mm")

@@ -391,11 +391,11 @@ def main(argv=None):
         title = f"{case}: t = {pic.time_s * 1e6:.3f} μs"
         ax.set_title(title + ("\n" + "; ".join(notes) if notes else ""),
                      pad=6 if (tall or not greys) else 18)
-        if greys:
-            leg_loc = "upper right" if tall else "lower center"
-            if tall:
-                ax.legend(handles=greys, loc=leg_loc, framealpha=0.9)
-            else:  # a wide strip: the legend above the picture, not over it
+        if greys:  # outside the picture, never over a body
+            if tall:  # below the x label
+                ax.legend(handles=greys, loc="upper center", bbox_to_anchor=(0.5, -0.07), ncol=len(greys),
+                          frameon=False)
+            else:  # a wide strip: the legend above the picture
                 ax.legend(handles=greys, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(greys),
                           frameon=False, borderaxespad=0.1)
         name = f"{a.field}_{k:06d}"
