@@ -380,8 +380,13 @@ def main(argv=None):
         ax.set_aspect("equal")
         ax.set_xlabel(f"{'xy'[hx]} ({lu_label})")
         ax.set_ylabel(f"{'xy'[hy]} ({lu_label})")
-        cb = fig.colorbar(mappable, ax=ax, extend=extend, location="right" if tall else "bottom",
-                          fraction=0.05 if tall else 0.12, aspect=30 if tall else 45, pad=0.02)
+        if tall:
+            # beside the picture and exactly as tall (a layout colour bar spans the figure's height,
+            # taller than an equal-aspect picture, and pushes into the title); sizes in inches
+            cax = ax.inset_axes([1.0 + 0.12 / plot_w, 0.0, 0.14 / plot_w, 1.0])
+            cb = fig.colorbar(mappable, cax=cax, extend=extend)
+        else:
+            cb = fig.colorbar(mappable, ax=ax, extend=extend, location="bottom", fraction=0.12, aspect=45, pad=0.02)
         cb.set_label(f"{field_label(a.field)}" + (f" ({unit})" if unit else ""))
         notes = []
         if full_ring:
