@@ -69,7 +69,11 @@ def plt_module():
 
 
 def measured_line(ax, unit_scale=1e9):
-    ax.axhline(MEASURED_SHEAR_STRENGTH_PA / unit_scale, color="0.35", ls="-.", lw=1.0, label=MEASURED_LABEL)
+    y = MEASURED_SHEAR_STRENGTH_PA / unit_scale
+    ax.axhline(y, color="0.35", ls="-.", lw=1.0, label=MEASURED_LABEL)
+    lo, hi = ax.get_ylim()
+    if hi < 1.12 * y:  # room above the line, so it is not on the frame
+        ax.set_ylim(lo, 1.12 * y)
 
 
 def eta_map(ax, prof, fig):
