@@ -44,3 +44,9 @@ add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
 target_link_libraries(bench_laws PRIVATE gransph_core gransph_io)
 add_executable(discovery_study ${CMAKE_CURRENT_SOURCE_DIR}/bench/discovery_study.cpp)
 target_link_libraries(discovery_study PRIVATE gransph_core gransph_io gransph_discovery)
+
+# The Python tools' tests (tools/gransph_run.py and the plotting tools) against quick runs of the
+# program: Debian's python3-numpy, python3-matplotlib and python3-vtk9.
+add_test(NAME python_tools COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/python)
+set_tests_properties(python_tools PROPERTIES ENVIRONMENT "GRANSPH=$<TARGET_FILE:gransph>;OMP_NUM_THREADS=1" TIMEOUT 600
+                     LABELS regression)
