@@ -21,6 +21,7 @@
 #include "gransph/io/render.hpp"
 #include "gransph/io/toml_reader.hpp"
 #include "gransph/io/files.hpp"
+#include "gransph/io/json.hpp"
 
 namespace fs = std::filesystem;
 
@@ -444,34 +445,41 @@ std::vector<std::string> split_csv(const std::string& line) {
 void write_band_report(const BandReport& r, const std::string& out_dir, const std::string& reference_csv) {
   fs::create_directories(out_dir);
   const fs::path d(out_dir);
-  std::ostringstream j;
-  j << std::setprecision(6) << "{\n"
-    << "  \"layer_body\": \"" << r.body << "\",\n"
-    << "  \"layer_material\": \"" << r.material << "\",\n"
-    << "  \"sector_copies\": " << r.copies << ",\n"
-    << "  \"particle_spacing_m\": " << r.spacing << ",\n"
-    << "  \"final_time_s\": " << r.times.back() << ",\n"
-    << "  \"band_count_full_circle\": " << r.band_count_full_circle << ",\n"
-    << "  \"band_spacing_m\": " << r.band_spacing_m << ",\n"
-    << "  \"band_spacing_std_m\": " << r.band_spacing_std_m << ",\n"
-    << "  \"band_thickness_fwhm_m\": " << r.band_fwhm_m << ",\n"
-    << "  \"band_thickness_95pct_m\": " << r.band_width95_m << ",\n"
-    << "  \"peak_gamma1\": " << r.peak_gamma1 << ",\n"
-    << "  \"initiation_time_s\": " << num(r.initiation_time_s) << ",\n"
-    << "  \"initiation_radial_fraction\": " << num(r.initiation_fraction) << ",\n"
-    << "  \"band_tip_speed_m_per_s\": " << num(r.band_speed_m_per_s) << ",\n"
-    << "  \"layer_inner_radius_initial_m\": " << r.r_in.front() << ",\n"
-    << "  \"layer_inner_radius_final_m\": " << r.r_in.back() << ",\n"
-    << "  \"layer_outer_radius_final_m\": " << r.r_out.back() << ",\n"
-    << "  \"bore_radius_initial_m\": " << r.bore.front() << ",\n"
-    << "  \"bore_radius_final_m\": " << r.bore.back() << ",\n"
-    << "  \"bore_radius_min_m\": " << *std::min_element(r.bore.begin(), r.bore.end()) << ",\n"
-    << "  \"global_tangential_strain\": " << r.global_tangential_strain << ",\n"
-    << "  \"localized_tangential_strain\": " << r.localized_strain << ",\n"
-    << "  \"homogeneous_tangential_strain\": " << r.homogeneous_strain << ",\n"
-    << "  \"total_band_displacement_m\": " << r.total_band_displacement_m << "\n"
-    << "}\n";
-  io::write_atomically((d / "bands.json").string(), j.str());
+  io::JsonWriter j(6);
+  const auto optional = [&](const std::optional<double>& v) {
+    if (v) j.number(*v);
+    else j.null();
+  };
+  j.begin_object();
+  j.line(2).key("layer_body").string(r.body);
+  j.line(2).key("layer_material").string(r.material);
+  j.line(2).key("sector_copies").integer(r.copies);
+  j.line(2).key("particle_spacing_m").number(r.spacing);
+  j.line(2).key("final_time_s").number(r.times.back());
+  j.line(2).key("band_count_full_circle").number(r.band_count_full_circle);
+  j.line(2).key("band_spacing_m").number(r.band_spacing_m);
+  j.line(2).key("band_spacing_std_m").number(r.band_spacing_std_m);
+  j.line(2).key("band_thickness_fwhm_m").number(r.band_fwhm_m);
+  j.line(2).key("band_thickness_95pct_m").number(r.band_width95_m);
+  j.line(2).key("peak_gamma1").number(r.peak_gamma1);
+  j.line(2).key("initiation_time_s");
+  optional(r.initiation_time_s);
+  j.line(2).key("initiation_radial_fraction");
+  optional(r.initiation_fraction);
+  j.line(2).key("band_tip_speed_m_per_s");
+  optional(r.band_speed_m_per_s);
+  j.line(2).key("layer_inner_radius_initial_m").number(r.r_in.front());
+  j.line(2).key("layer_inner_radius_final_m").number(r.r_in.back());
+  j.line(2).key("layer_outer_radius_final_m").number(r.r_out.back());
+  j.line(2).key("bore_radius_initial_m").number(r.bore.front());
+  j.line(2).key("bore_radius_final_m").number(r.bore.back());
+  j.line(2).key("bore_radius_min_m").number(*std::min_element(r.bore.begin(), r.bore.end()));
+  j.line(2).key("global_tangential_strain").number(r.global_tangential_strain);
+  j.line(2).key("localized_tangential_strain").number(r.localized_strain);
+  j.line(2).key("homogeneous_tangential_strain").number(r.homogeneous_strain);
+  j.line(2).key("total_band_displacement_m").number(r.total_band_displacement_m);
+  j.line(0).end_object();
+  io::write_atomically((d / "bands.json").string(), j.str() + "\n");
 
   std::ostringstream circles, angles, history;
   circles << "time_s,radius_m,radial_fraction,bands_in_cell,band_count_full_circle,mean_spacing_m,mean_fwhm_m,"

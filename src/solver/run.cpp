@@ -19,6 +19,8 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/binary.hpp"
+#include "gransph/io/json.hpp"
+#include "gransph/io/toml_writer.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/solver/simulation.hpp"
 
@@ -129,15 +131,6 @@ long peak_memory_bytes() {
   return u.ru_maxrss * 1024L;  // Linux reports kilobytes
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    o += ch;
-  }
-  return o;
-}
-
 class Progress {
  public:
   Progress(double end_time, double interval) : end_(end_time), interval_(interval),
@@ -170,16 +163,17 @@ class Progress {
 void write_setup(const fs::path& dir, const io::Case& c, const Simulation& sim) {
   std::ostringstream s;
   s << std::setprecision(17) << "# written by gransph run: the run's bodies and symmetry (SI units)\n"
-    << "case = \"" << json_escape(c.name) << "\"\n"
-    << "case_file = \"" << json_escape(fs::absolute(c.path).string()) << "\"\n"
+    << "case = " << io::toml_quote(c.name) << "\n"
+    << "case_file = " << io::toml_quote(fs::absolute(c.path).string()) << "\n"
     << "sector_copies = " << c.sector.copies << "   # 1: no rotational periodicity\n"
     << "axis = [" << c.sector.center[0] << ", " << c.sector.center[1] << "]\n";
   for (std::size_t k = 0; k < c.bodies.size(); ++k) {
     const auto& b = c.bodies[k];
     const auto& pb = sim.particles().bodies[k];
-    s << "\n[[bodies]]\nname = \"" << json_escape(b.name) << "\"\nid = " << k << "\nmaterial = \""
-      << json_escape(b.material) << "\"\nmodel = \"" << c.materials[static_cast<std::size_t>(b.material_index)].model_name()
-      << "\"\ndx = " << b.dx << "\nfirst_particle = " << pb.begin << "\nparticles = " << pb.size() << "\n";
+    s << "\n[[bodies]]\nname = " << io::toml_quote(b.name) << "\nid = " << k
+      << "\nmaterial = " << io::toml_quote(b.material)
+      << "\nmodel = " << io::toml_quote(c.materials[static_cast<std::size_t>(b.material_index)].model_name())
+      << "\ndx = " << b.dx << "\nfirst_particle = " << pb.begin << "\nparticles = " << pb.size() << "\n";
   }
   io::write_atomically((dir / "setup.toml").string(), s.str());
 }
@@ -608,41 +602,42 @@ class Runner {
 void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, const Simulation& sim,
                    const RunSummary& s) {
   const auto E = sim.energies();
-  std::ostringstream j;
-  j << std::setprecision(12) << "{\n"
-    << "  \"case\": \"" << json_escape(c.name) << "\",\n"
-    << "  \"case_file\": \"" << json_escape(c.path) << "\",\n"
-    << "  \"overrides\": [";
-  for (std::size_t k = 0; k < o.overrides.size(); ++k)
-    j << (k ? ", " : "") << '"' << json_escape(o.overrides[k]) << '"';
-  j << "],\n"
-    << "  \"version\": \"" << GRANSPH_VERSION << "\",\n"
-    << "  \"restarted\": " << (o.restart ? "true" : "false") << ",\n"
-    << "  \"threads\": " << s.threads << ",\n"
-    << "  \"particles\": " << s.particles << ",\n"
-    << "  \"steps\": " << s.steps << ",\n"
-    << "  \"simulated_time_s\": " << s.simulated_time << ",\n"
-    << "  \"wall_time_s\": " << s.wall_time << ",\n"
-    << "  \"step_loop_wall_time_s\": " << s.step_wall_time << ",\n"
-    << "  \"material_update_wall_time_s\": " << sim.material_seconds() << ",\n"
-    << "  \"particle_steps_per_second\": " << s.particle_steps_per_second << ",\n"
-    << "  \"neighbor_rebuilds\": " << s.rebuilds << ",\n"
-    << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n"
-    << "  \"frames\": " << s.frames << ",\n"
-    << "  \"final_energy_J\": {\"kinetic\": " << E.kinetic << ", \"strain\": " << E.strain
-    << ", \"internal\": " << E.internal << ", \"total\": " << E.total() << ", \"boundary_work\": " << sim.boundary_work()
-    << ", \"contact_work\": " << sim.contact_work() << "},\n"
-    << "  \"closest_contact_over_spacing\": " << (std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0)
-    << ",\n"
-    << "  \"guards_worst\": {\"speed_over_reference\": " << sim.plausibility().speed
-    << ", \"specific_energy_over_c_ref_squared\": "
-    << (std::isfinite(sim.plausibility().energy) ? sim.plausibility().energy : 0.0)
-    << ", \"energy_balance_error\": ";
-  if (sim.energy_balance_closed()) j << sim.plausibility().energy_balance;
-  else j << "null";  // a rigid body in a deformable body's SPH group: not closed, not checked
-  j << "}\n"
-    << "}\n";
-  io::write_atomically((dir / "summary.json").string(), j.str());
+  io::JsonWriter j(12);
+  j.begin_object();
+  j.line(2).key("case").string(c.name);
+  j.line(2).key("case_file").string(c.path);
+  j.line(2).key("overrides").begin_array();
+  for (const auto& x : o.overrides) j.string(x);
+  j.end_array();
+  j.line(2).key("version").string(GRANSPH_VERSION);
+  j.line(2).key("restarted").boolean(o.restart);
+  j.line(2).key("threads").integer(s.threads);
+  j.line(2).key("particles").integer(s.particles);
+  j.line(2).key("steps").integer(s.steps);
+  j.line(2).key("simulated_time_s").number(s.simulated_time);
+  j.line(2).key("wall_time_s").number(s.wall_time);
+  j.line(2).key("step_loop_wall_time_s").number(s.step_wall_time);
+  j.line(2).key("material_update_wall_time_s").number(sim.material_seconds());
+  j.line(2).key("particle_steps_per_second").number(s.particle_steps_per_second);
+  j.line(2).key("neighbor_rebuilds").integer(s.rebuilds);
+  j.line(2).key("peak_memory_bytes").integer(peak_memory_bytes());
+  j.line(2).key("frames").integer(s.frames);
+  j.line(2).key("final_energy_J").begin_object();
+  j.key("kinetic").number(E.kinetic).key("strain").number(E.strain).key("internal").number(E.internal);
+  j.key("total").number(E.total()).key("boundary_work").number(sim.boundary_work());
+  j.key("contact_work").number(sim.contact_work());
+  j.end_object();
+  j.line(2).key("closest_contact_over_spacing").number(std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0);
+  j.line(2).key("guards_worst").begin_object();
+  j.key("speed_over_reference").number(sim.plausibility().speed);
+  j.key("specific_energy_over_c_ref_squared")
+      .number(std::isfinite(sim.plausibility().energy) ? sim.plausibility().energy : 0.0);
+  j.key("energy_balance_error");
+  if (sim.energy_balance_closed()) j.number(sim.plausibility().energy_balance);
+  else j.null();  // a rigid body in a deformable body's SPH group: not closed, not checked
+  j.end_object();
+  j.line(0).end_object();
+  io::write_atomically((dir / "summary.json").string(), j.str() + "\n");
 }
 
 RunSummary finish(Runner& r, const fs::path& dir, const io::Case& c, const RunOptions& o,
