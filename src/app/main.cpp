@@ -18,6 +18,7 @@
 #include "gransph/io/render.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/particles/geometry.hpp"
+#include "gransph/discovery/report.hpp"
 #include "gransph/discovery/workflow.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
