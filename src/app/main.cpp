@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
       }
       const auto r = discovery::discover(prob, split_list(candidates_list), stderr);
       const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
-      discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == "point");
+      discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == discovery::Tier::point);
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
       for (const auto& a : r.added) std::printf(", added %s", a.c_str());
       if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());

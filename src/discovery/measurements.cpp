@@ -177,9 +177,9 @@ Experiment read_experiment(const std::string& path) {
   ex.string("data");
   e.case_path = resolve(ex.raw("case"));
   e.data_path = resolve(ex.raw("data"));
-  e.tier = ex.choice("tier", {"point", "sph"}, "point");
+  e.tier = ex.choice("tier", {"point", "sph"}, "point") == "sph" ? Tier::sph : Tier::point;
   e.material = ex.string("material", "");
-  if (e.tier == "sph" && e.material.empty()) ex.fail("material", "the sph tier needs the material that carries the effects");
+  if (e.tier == Tier::sph && e.material.empty()) ex.fail("material", "the sph tier needs the material that carries the effects");
   auto strings = [](io::TableReader& t, const std::string& key) {
     std::vector<std::string> out;
     if (!t.has(key)) return out;
@@ -193,7 +193,7 @@ Experiment read_experiment(const std::string& path) {
     return out;
   };
   e.overrides = strings(ex, "set");
-  e.derivative_step = ex.positive("derivative_step", e.tier == "sph" ? 1e-4 : 1e-6);
+  e.derivative_step = ex.positive("derivative_step", e.tier == Tier::sph ? 1e-4 : 1e-6);
   if (!(e.derivative_step < 0.1)) ex.fail("derivative_step", "must be < 0.1 (a step on the unit scale of a range)");
   constexpr long kIntMax = std::numeric_limits<int>::max();
   e.starts = static_cast<int>(ex.integer("starts", 1, kIntMax, 3));

@@ -65,7 +65,7 @@ std::string format_value(double x) {
 }  // namespace
 
 Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
-  if (e_.tier == "point") {
+  if (e_.tier == Tier::point) {
     const auto pc = io::read_point_case(e_.case_path, e_.overrides);
     law_ = pc.material.model_name();
     if (!e_.material.empty() && e_.material != pc.material.name)
@@ -80,7 +80,7 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
     law_ = it->model_name();
   }
   for (const auto& l : e_.loadings) loading_names_.push_back(l.name);
-  if (e_.loadings.empty() && e_.tier == "point")
+  if (e_.loadings.empty() && e_.tier == Tier::point)
     for (const auto& l : point_loadings()) loading_names_.push_back(l.first);
   Eigen::Index off = 0;
   for (std::size_t c = 0; c < d_.channels.size(); ++c) {
@@ -125,7 +125,7 @@ namespace {
 /// The override prefix of the experiment's material: "material." in a point case,
 /// "materials.<name>." in an SPH one.
 std::string material_prefix(const Experiment& e) {
-  return e.tier == "point" ? "material." : "materials." + e.material + ".";
+  return e.tier == Tier::point ? "material." : "materials." + e.material + ".";
 }
 }  // namespace
 
@@ -161,7 +161,7 @@ solver::Table Problem::table(const Values& v, int k) const {
     const auto& extra = e_.loadings[static_cast<std::size_t>(k)].overrides;
     o.insert(o.end(), extra.begin(), extra.end());
   }
-  if (e_.tier == "sph") return solver::face_table(io::read_case(e_.case_path, o));
+  if (e_.tier == Tier::sph) return solver::face_table(io::read_case(e_.case_path, o));
   auto pc = io::read_point_case(e_.case_path, o);
   if (as_transform) pc.segments = point_loadings()[static_cast<std::size_t>(k)].second(pc.segments);
   return solver::point_table(pc);

@@ -29,11 +29,11 @@ namespace {
 /// 50 MPa in the plate impact, where the text's c(1) = 10 MPa is flagged in only 24% of noise
 /// draws (`gransph detectability`) and 50 MPa in all).
 /// The effect's parameters at their hidden values.
-Values truth_values(const std::string& effect, const std::string& tier) {
-  if (effect == "rate_dependence") return {{"relaxation_time", tier == "sph" ? 3e-10 : 1e-10}};
+Values truth_values(const std::string& effect, Tier tier) {
+  if (effect == "rate_dependence") return {{"relaxation_time", tier == Tier::sph ? 3e-10 : 1e-10}};
   if (effect == "friction_evolution") return {{"h_mu", 300.0}};
   if (effect == "dilatancy") return {{"h_beta", 1.0}};
-  if (effect == "cohesion") return {{"cohesion_a", tier == "sph" ? 50e6 : 30e6}};
+  if (effect == "cohesion") return {{"cohesion_a", tier == Tier::sph ? 50e6 : 30e6}};
   if (effect == "density_elasticity") return {{"e2", 3.6619}, {"nu2", 0.18149}};  // Table 3
   if (effect == "cap_hardening") return {{"cap_n", 5.0}};
   if (effect == "thermal_softening") return {{"c3", 2.8e-3}};
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   const int first = argc > 5 ? std::stoi(argv[5]) : 1, last = first + seeds - 1;
   // The experiment's candidates (default: every effect of its law), all off: the analysis's start.
   const Problem reference = load_problem(exp);
-  const std::string tier = reference.experiment().tier;
+  const Tier tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
   std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                 wall / seeds);
     std::fflush(stdout);
   }
-  if (only == "pairs" || (only.empty() && tier == "point")) {
+  if (only == "pairs" || (only.empty() && tier == Tier::point)) {
     // Two effects hidden together (the criterion "both named, no third"), every pair of the
     // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
     std::vector<std::string> seen_names;
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
   }
-  if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == "point")) {
+  if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == Tier::point)) {
     // Changes the registry has no term for: the answer must be "unexplained".
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};

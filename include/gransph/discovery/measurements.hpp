@@ -63,13 +63,17 @@ struct Window {
   double start = 0.0, end = 0.0;  ///< s, [start, end]
 };
 
+/// The kind of model an experiment is simulated with (`tier` in the experiment file).
+enum class Tier {
+  point,  ///< "point": a material-point case (gransph point)
+  sph,    ///< "sph": an SPH case (gransph run) read at its impedance faces (solver::face_table)
+};
+
 struct Experiment {
   std::string path;       ///< the experiment TOML
   std::string case_path;  ///< the case it simulates (relative paths resolved against `path`)
   std::string data_path;  ///< the measurement CSV
-  /// "point": a material-point case (gransph point); "sph": an SPH case (gransph run) read at
-  /// its impedance faces (solver::face_table).
-  std::string tier = "point";
+  Tier tier = Tier::point;
   std::string material;   ///< the material whose law carries the candidate effects (SPH: required)
   std::vector<std::string> overrides;  ///< `set`: applied to the case on every evaluation
   std::vector<Loading> loadings;       ///< default (point tier): hold, rate jump, reversal
