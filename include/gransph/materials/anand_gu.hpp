@@ -46,6 +46,11 @@ struct AnandGu {
 
   static constexpr std::array<std::string_view, 8> state_names{"eta", "mu", "gamma1", "gamma2", "plastic_volume",
                                                                "active_set", "phi1", "phi2"};
+  /// The state variables a material-point CSV carries in its shared columns, whatever the law
+  /// (solver::point_table: before density and energy, nan for a law without them): the granular
+  /// path's, in the order the CSVs have always had them.
+  static constexpr std::array<std::string_view, 7> point_columns{"eta", "mu", "gamma1", "gamma2", "phi1", "phi2",
+                                                                 "active_set"};
   static std::array<double, 8> pack(const State& s) {
     return {s.eta, s.mu, s.gamma1, s.gamma2, s.plastic_volume, s.active, s.phi1, s.phi2};
   }
