@@ -11,6 +11,8 @@
 #include <limits>
 #include <sstream>
 
+#include "gransph/core/edit_distance.hpp"
+
 namespace gransph::io {
 
 std::string where(const toml::value& v) {
@@ -37,23 +39,6 @@ void TableReader::fail(const std::string& key, const std::string& what) const {
 
 bool TableReader::has(const std::string& key) const { return v_.as_table().count(key) != 0; }
 
-namespace {
-/// Levenshtein distance (small strings: the keys of one table).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-}  // namespace
 
 const toml::value& TableReader::raw(const std::string& key) {
   if (!has(key)) {

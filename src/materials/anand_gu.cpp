@@ -55,9 +55,11 @@ const std::vector<Candidate>& candidates() {
 
 }  // namespace
 
+AnandGu::AnandGu(const Params& p) : p_(p), eta0_(p.initial_relative_density) { validate(p); }
+
 AnandGu::AnandGu(const Params& p, double initial_eta) : p_(p), eta0_(initial_eta) {
-  validate(p);
-  require_param(initial_eta > 0 && initial_eta < 1, "initial_relative_density", initial_eta, "in (0, 1)");
+  p_.initial_relative_density = initial_eta;
+  validate(p_);
 }
 
 AnandGu::State AnandGu::initial_state() const {

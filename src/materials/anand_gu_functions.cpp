@@ -7,38 +7,12 @@
 #include <string>
 
 #include "gransph/core/power.hpp"
-#include "gransph/materials/require.hpp"
 
 namespace gransph::materials::anand_gu {
 
 void validate(const Params& p) {
-  require_param(p.solid_density > 0, "solid_density", p.solid_density, "> 0 (kg/m^3)");
-  require_param(p.dense_youngs_modulus > 0, "dense_youngs_modulus", p.dense_youngs_modulus, "> 0 (Pa)");
-  require_param(p.dense_poisson_ratio > -1 && p.dense_poisson_ratio < 0.5, "dense_poisson_ratio", p.dense_poisson_ratio,
-          "in (-1, 0.5)");
-  require_param(p.e2 >= 0, "e2", p.e2, ">= 0");
-  require_param(p.nu2 >= 0, "nu2", p.nu2, ">= 0");
-  require_param(p.cap_b > 0, "cap_b", p.cap_b, "> 0 (Pa)");
-  require_param(p.cap_n >= 0, "cap_n", p.cap_n, ">= 0");
-  require_param(p.eta_m >= 0 && p.eta_m < 1, "eta_m", p.eta_m, "in [0, 1)");
-  require_param(p.cap_shape > 0, "cap_shape", p.cap_shape, "> 0 (M)");
-  require_param(p.cohesion_a >= 0, "cohesion_a", p.cohesion_a, ">= 0 (Pa)");
-  require_param(p.cohesion_m >= 0, "cohesion_m", p.cohesion_m, ">= 0");
-  require_param(p.s_star > 0, "s_star", p.s_star, "> 0 (Pa)");
-  // c(eta) <= c(1) = A must stay below s*: the tension limit atanh(c/s*) needs c < s*.
-  require_param(p.cohesion_a < p.s_star, "cohesion_a", p.cohesion_a, "< s_star (the tension limit needs c < s*)");
-  require_param(p.h_mu >= 0, "h_mu", p.h_mu, ">= 0");
-  require_param(p.p_exp > 0, "p_exp", p.p_exp, "> 0");
-  require_param(p.mu_cv > 0, "mu_cv", p.mu_cv, "> 0");
-  require_param(p.b >= 0, "b", p.b, ">= 0");
-  require_param(p.q > 0, "q", p.q, "> 0");
-  require_param(p.eta_cr >= 0 && p.eta_cr < 1, "eta_cr", p.eta_cr, "in [0, 1)");
-  require_param(p.h_beta >= 0, "h_beta", p.h_beta, ">= 0");
-  require_param(p.mu0 > 0, "mu0", p.mu0, "> 0");
-  require_param(p.relaxation_time >= 0, "relaxation_time", p.relaxation_time, ">= 0 (s)");
-  // nu must stay in (-1, 0.5) for every eta in [0, 1].
-  require_param(p.dense_poisson_ratio * std::exp(p.nu2) < 0.5, "nu2", p.nu2,
-          "small enough that nu(0) = nu_dense exp(nu2) < 0.5");
+  if (auto v = check_rows(p, kParameters)) throw_violation(v);
+  throw_violation(check_relations(p, kRelations));
 }
 
 Moduli elastic_moduli(const Params& p, double eta) {

@@ -6,17 +6,12 @@
 
 #include "gransph/core/tensor.hpp"
 #include "gransph/materials/objective.hpp"
-#include "gransph/materials/require.hpp"
+#include "gransph/materials/law_parameters.hpp"
 
 namespace gransph::materials {
 
-
 Elastic::Elastic(const Params& p) : p_(p) {
-  require_param(std::isfinite(p.density) && p.density > 0, "density", p.density, "> 0 (kg/m^3)");
-  require_param(std::isfinite(p.youngs_modulus) && p.youngs_modulus > 0, "youngs_modulus", p.youngs_modulus,
-          "> 0 (Pa)");
-  require_param(std::isfinite(p.poisson_ratio) && p.poisson_ratio > -1.0 && p.poisson_ratio < 0.5,
-          "poisson_ratio", p.poisson_ratio, "in (-1, 0.5)");
+  throw_violation(check_parameters<Elastic>(p));
   K_ = p.youngs_modulus / (3.0 * (1.0 - 2.0 * p.poisson_ratio));
   G_ = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));
   lambda_ = K_ - 2.0 * G_ / 3.0;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "gransph/materials/require.hpp"
+#include "gransph/materials/law_parameters.hpp"
 
 namespace gransph::materials {
 
@@ -10,15 +10,7 @@ JohnsonCook::JohnsonCook(const Params& p)
     : J2Law(J2Plasticity(p.density, p.youngs_modulus, p.poisson_ratio,
                          J2Plasticity::Heat{p.taylor_quinney, p.specific_heat, p.initial_temperature}, p.eos)),
       p_(p) {
-  require_param(p.a > 0, "a", p.a, "> 0 (Pa)");
-  require_param(p.b >= 0, "b", p.b, ">= 0 (Pa)");
-  require_param(p.n > 0, "n", p.n, "> 0");
-  require_param(p.c >= 0, "c", p.c, ">= 0");
-  require_param(p.reference_strain_rate > 0, "reference_strain_rate", p.reference_strain_rate, "> 0 (1/s)");
-  require_param(p.m > 0, "m", p.m, "> 0");
-  require_param(p.room_temperature > 0, "room_temperature", p.room_temperature, "> 0 (K)");
-  require_param(p.melting_temperature > p.room_temperature, "melting_temperature", p.melting_temperature,
-                "> room_temperature (K)");
+  throw_violation(check_parameters<JohnsonCook>(p));
 }
 
 JohnsonCook::FlowAt JohnsonCook::flow_at(double temperature, double strain_rate) const {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "gransph/materials/require.hpp"
+#include "gransph/materials/law_parameters.hpp"
 
 namespace gransph::materials {
 
@@ -10,13 +10,7 @@ ZerilliArmstrong::ZerilliArmstrong(const Params& p)
     : J2Law(J2Plasticity(p.density, p.youngs_modulus, p.poisson_ratio,
                          J2Plasticity::Heat{p.taylor_quinney, p.specific_heat, p.initial_temperature}, p.eos)),
       p_(p) {
-  require_param(p.c1 >= 0, "c1", p.c1, ">= 0 (Pa)");
-  require_param(p.c2 >= 0, "c2", p.c2, ">= 0 (Pa)");
-  require_param(p.c3 >= 0, "c3", p.c3, ">= 0 (1/K)");
-  require_param(p.c4 >= 0, "c4", p.c4, ">= 0 (1/K)");
-  require_param(p.c5 >= 0, "c5", p.c5, ">= 0 (Pa)");
-  require_param(p.c1 + p.c5 > 0, "c1", p.c1, "> 0 together with c5 (the initial yield stress)");
-  require_param(p.reference_strain_rate > 0, "reference_strain_rate", p.reference_strain_rate, "> 0 (1/s)");
+  throw_violation(check_parameters<ZerilliArmstrong>(p));
 }
 
 ZerilliArmstrong::FlowAt ZerilliArmstrong::flow_at(double temperature, double strain_rate) const {

@@ -18,6 +18,7 @@
 
 #include "gransph/core/types.hpp"
 #include "gransph/materials/anand_gu_functions.hpp"
+#include "gransph/materials/state_layout.hpp"
 
 namespace gransph::materials {
 
@@ -38,23 +39,36 @@ struct AnandGu {
     double gamma1 = 0.0;         ///< accumulated plastic shear strain of the distortion mechanism
     double gamma2 = 0.0;         ///< accumulated multiplier of the consolidation mechanism
     double plastic_volume = 0.0; ///< accumulated plastic volumetric strain, ln(eta0/eta)
-    double active = 0.0;         ///< Active of the last step
+    Active active = elastic;     ///< the active set of the last step
     /// Output only (no update reads them): the yield functions at the stress, Pa (phi2 = -inf:
     /// cap inactive), filled by derive() where outputs are written, not by update().
     double phi1 = 0.0, phi2 = 0.0;
   };
 
-  static constexpr std::array<std::string_view, 8> state_names{"eta", "mu", "gamma1", "gamma2", "plastic_volume",
-                                                               "active_set", "phi1", "phi2"};
-  static std::array<double, 8> pack(const State& s) {
-    return {s.eta, s.mu, s.gamma1, s.gamma2, s.plastic_volume, s.active, s.phi1, s.phi2};
-  }
-  static void unpack(State& s, const std::array<double, 8>& v) {
-    s.eta = v[0]; s.mu = v[1]; s.gamma1 = v[2]; s.gamma2 = v[3]; s.plastic_volume = v[4];
-    s.active = v[5]; s.phi1 = v[6]; s.phi2 = v[7];
-  }
+  /// The internal variables per particle, in the order of the outputs.
+  static constexpr StateLayout state_layout{
+      StateField<State, double>{"eta", &State::eta, "1", "relative density rho/rho_s (eq. 25)"},
+      StateField<State, double>{"mu", &State::mu, "1", "friction coefficient (eq. 9)"},
+      StateField<State, double>{"gamma1", &State::gamma1, "1", "accumulated plastic shear strain of the distortion mechanism"},
+      StateField<State, double>{"gamma2", &State::gamma2, "1", "accumulated multiplier of the consolidation mechanism"},
+      StateField<State, double>{"plastic_volume", &State::plastic_volume, "1", "plastic volumetric strain ln(eta0/eta)"},
+      StateField<State, Active>{"active_set", &State::active, "-", "active set of the last step (Active)"},
+      StateField<State, double>{"phi1", &State::phi1, "Pa", "distortion yield function (eqs. 4-7), output only"},
+      StateField<State, double>{"phi2", &State::phi2, "Pa", "cap yield function (eq. 22), output only"}};
+  static constexpr auto state_names = state_layout.names();
+  static constexpr auto state_units = state_layout.units();
+  static constexpr auto state_descriptions = state_layout.descriptions();
+  static auto pack(const State& s) { return state_layout.pack(s); }
+  static void unpack(State& s, const decltype(state_layout)::Values& v) { state_layout.unpack(s, v); }
 
-  /// `initial_eta`: the relative density the bodies start at (their density / rho_s).
+  /// The case-file keys (anand_gu::kParameters) and their relations.
+  static constexpr const auto& parameters = anand_gu::kParameters;
+  static constexpr const auto& relations = anand_gu::kRelations;
+
+  /// eta0 = p.initial_relative_density.
+  explicit AnandGu(const Params& p);
+  /// `initial_eta`: the relative density the bodies start at (their density / rho_s); replaces
+  /// p.initial_relative_density.
   AnandGu(const Params& p, double initial_eta);
   State initial_state() const;
 

@@ -10,6 +10,8 @@
 #include <limits>
 #include <string_view>
 
+#include "gransph/materials/parameters.hpp"
+
 namespace gransph::materials::anand_gu {
 
 struct Params {
@@ -34,7 +36,49 @@ struct Params {
   double h_beta = 2.5;                 ///< h_beta, eq. 14
   double mu0 = 0.05;                   ///< mu(0), eq. 9 (not in the paper; cases state it)
   double relaxation_time = 1e-13;      ///< T_R, s, eqs. 27-29
+  double initial_relative_density = 0.378;  ///< eta0, eq. 25 (the bodies start at rho_s eta0)
 };
+
+/// The case-file keys of an anand_gu material (all required), in the order they are read and
+/// checked.
+inline constexpr std::array<materials::Parameter<Params>, 22> kParameters{{
+    {"solid_density", &Params::solid_density, "kg/m^3", above(0), "rho_s, the density of the solid grains (Table 3)"},
+    {"dense_youngs_modulus", &Params::dense_youngs_modulus, "Pa", above(0), "E(1), Young's modulus at full density (eq. 3)"},
+    {"dense_poisson_ratio", &Params::dense_poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open),
+     "nu(1), Poisson's ratio at full density (eq. 3)"},
+    {"e2", &Params::e2, "1", at_least(0), "E2 of E = E1 exp(E2 eta) (eq. 3)"},
+    {"nu2", &Params::nu2, "1", at_least(0), "nu2 of nu = nu1 exp(-nu2 eta) (eq. 3)"},
+    {"cap_b", &Params::cap_b, "Pa", above(0), "B, the scale of the cap pressure p_c(eta) (eq. 23)"},
+    {"cap_n", &Params::cap_n, "1", at_least(0), "n, the exponent of eta in p_c(eta) (eq. 23)"},
+    {"eta_m", &Params::eta_m, "1", between(0, Bound::closed, 1, Bound::open),
+     "eta_m, the density below which cohesion and cap pressure vanish (eqs. 8 and 23)"},
+    {"cap_shape", &Params::cap_shape, "1", above(0), "M, the cap's aspect ratio (eq. 22)"},
+    {"cohesion_a", &Params::cohesion_a, "Pa", at_least(0), "A, the cohesion at full density (eq. 8)"},
+    {"cohesion_m", &Params::cohesion_m, "1", at_least(0), "m, the exponent of eta in c(eta) (eq. 8)"},
+    {"s_star", &Params::s_star, "Pa", above(0), "s*, the saturation of the shear strength s(sigma) (eq. 4)"},
+    {"h_mu", &Params::h_mu, "1", at_least(0), "h_mu, the rate of friction hardening h(mu) (eq. 10)"},
+    {"p_exp", &Params::p_exp, "1", above(0), "p, the exponent of h(mu) (eq. 10)"},
+    {"mu_cv", &Params::mu_cv, "1", above(0), "mu_cv, the friction at constant volume (eqs. 11 and 14)"},
+    {"b", &Params::b, "1", at_least(0), "b, the density term of the saturation friction mu_s(eta) (eq. 11)"},
+    {"q", &Params::q, "1", above(0), "q, the exponent of mu_s(eta) (eq. 11)"},
+    {"eta_cr", &Params::eta_cr, "1", between(0, Bound::closed, 1, Bound::open),
+     "eta_cr, the density above which mu_s rises (eq. 11)"},
+    {"h_beta", &Params::h_beta, "1", at_least(0), "h_beta, the dilatancy beta = h_beta (mu - mu_cv) (eq. 14)"},
+    {"mu0", &Params::mu0, "1", above(0), "mu(0), the initial friction (eq. 9)"},
+    {"relaxation_time", &Params::relaxation_time, "s", at_least(0), "T_R, the Duvaut-Lions relaxation time (eqs. 27-29)"},
+    {"initial_relative_density", &Params::initial_relative_density, "1", between(0, Bound::open, 1, Bound::open),
+     "eta0, the relative density the bodies start at (eq. 25)"},
+}};
+
+/// The constraints between the keys, checked after their ranges.
+inline constexpr std::array<materials::Relation<Params>, 2> kRelations{{
+    // c(eta) <= c(1) = A must stay below s*: the tension limit atanh(c/s*) needs c < s*.
+    {"cohesion_a", &Params::cohesion_a, [](const Params& p) { return p.cohesion_a < p.s_star; },
+     "< s_star (the tension limit needs c < s*)"},
+    // nu must stay in (-1, 0.5) for every eta in [0, 1].
+    {"nu2", &Params::nu2, [](const Params& p) { return p.dense_poisson_ratio * std::exp(p.nu2) < 0.5; },
+     "small enough that nu(0) = nu_dense exp(nu2) < 0.5"},
+}};
 
 /// Throws std::invalid_argument naming the first parameter out of its range.
 void validate(const Params& p);

@@ -1,9 +1,11 @@
 #pragma once
 // Hypoelastic isotropic law, the simplest law written to the material-point contract
 // (README "Method"): validated Params, per-particle State, pure update(state0, D, W, dt) const.
+#include <array>
 #include <string_view>
 
 #include "gransph/core/types.hpp"
+#include "gransph/materials/parameters.hpp"
 
 namespace gransph::materials {
 
@@ -15,6 +17,11 @@ struct Elastic {
     double youngs_modulus = 0.0; ///< E, Pa
     double poisson_ratio = 0.0;  ///< nu, -
   };
+  static constexpr std::array<Parameter<Params>, 3> parameters{{
+      {"density", &Params::density, "kg/m^3", above(0), "rho0, the reference density"},
+      {"youngs_modulus", &Params::youngs_modulus, "Pa", above(0), "E, Young's modulus"},
+      {"poisson_ratio", &Params::poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open), "nu, Poisson's ratio"},
+  }};
   struct State {
     Mat3 stress = Mat3::Zero();  ///< Cauchy stress, Pa, tension positive
   };

@@ -16,6 +16,7 @@
 #include "gransph/core/types.hpp"
 #include "gransph/materials/mie_gruneisen.hpp"
 #include "gransph/materials/objective.hpp"
+#include "gransph/materials/state_layout.hpp"
 
 namespace gransph::materials {
 
@@ -38,20 +39,16 @@ struct J2HeatedState {
 };
 
 /// The internal variables of the material-point contract, for the laws to inherit.
-struct J2Variables {
+inline constexpr StateLayout kJ2Layout{
+    StateField<J2State, double>{"plastic_strain", &J2State::plastic_strain, "1", "equivalent plastic strain"}};
+inline constexpr StateLayout kJ2HeatedLayout{
+    StateField<J2HeatedState, double>{"plastic_strain", &J2HeatedState::plastic_strain, "1", "equivalent plastic strain"},
+    StateField<J2HeatedState, double>{"temperature", &J2HeatedState::temperature, "K", "temperature"}};
+struct J2Variables : StateVariables<J2State, kJ2Layout> {
   using State = J2State;
-  static constexpr std::array<std::string_view, 1> state_names{"plastic_strain"};
-  static std::array<double, 1> pack(const State& s) { return {s.plastic_strain}; }
-  static void unpack(State& s, const std::array<double, 1>& v) { s.plastic_strain = v[0]; }
 };
-struct J2HeatedVariables {
+struct J2HeatedVariables : StateVariables<J2HeatedState, kJ2HeatedLayout> {
   using State = J2HeatedState;
-  static constexpr std::array<std::string_view, 2> state_names{"plastic_strain", "temperature"};
-  static std::array<double, 2> pack(const State& s) { return {s.plastic_strain, s.temperature}; }
-  static void unpack(State& s, const std::array<double, 2>& v) {
-    s.plastic_strain = v[0];
-    s.temperature = v[1];
-  }
 };
 
 /// A law's flow stress frozen at one step's temperature and strain rate: `stress(eps_p)` and
@@ -74,9 +71,8 @@ class J2Plasticity {
     double initial_temperature = 298.0; ///< K
   };
 
-  /// Validates the shared parameters (std::invalid_argument naming the key, via require_param):
-  /// density, youngs_modulus, poisson_ratio, the heat's keys (if any) and the EOS (if any).
-  /// Without an EOS the pressure is the linear bulk response p = K ln(rho/rho0),
+  /// The arguments come checked from the law's parameter table (check_parameters); only the
+  /// EOS's rho0 is checked here. Without an EOS the pressure is the linear bulk response p = K ln(rho/rho0),
   /// K = E/(3(1 - 2 nu)), rho0 = density.
   J2Plasticity(double density, double youngs_modulus, double poisson_ratio, const std::optional<Heat>& heat,
                const std::optional<MieGruneisen>& eos);

@@ -3,6 +3,7 @@
 // radial return, temperature from adiabatic heating of plastic work, and the pressure from the
 // Mie-Grueneisen EOS or, without one, the linear bulk response p = K ln(rho/rho0).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -36,6 +37,28 @@ struct JohnsonCook : J2Law<JohnsonCook, J2HeatedVariables> {
     /// Absent: the linear bulk response p = K ln(rho/rho0), K = E/(3(1 - 2 nu)).
     std::optional<MieGruneisen> eos;
   };
+  /// The case-file keys (all required; an optional [eos] table, kMieGruneisenParameters).
+  static constexpr std::array<Parameter<Params>, 14> parameters{{
+      {"density", &Params::density, "kg/m^3", above(0), "rho0, the reference density (and the EOS's)"},
+      {"youngs_modulus", &Params::youngs_modulus, "Pa", above(0), "E, Young's modulus"},
+      {"poisson_ratio", &Params::poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open), "nu, Poisson's ratio"},
+      {"a", &Params::a, "Pa", above(0), "A, the yield stress at eps_p = 0"},
+      {"b", &Params::b, "Pa", at_least(0), "B, the hardening coefficient"},
+      {"n", &Params::n, "1", above(0), "n, the hardening exponent"},
+      {"c", &Params::c, "1", at_least(0), "C, the strain-rate coefficient"},
+      {"reference_strain_rate", &Params::reference_strain_rate, "1/s", above(0), "epsdot0, the reference strain rate"},
+      {"m", &Params::m, "1", above(0), "m, the thermal-softening exponent"},
+      {"room_temperature", &Params::room_temperature, "K", above(0), "T_room, where thermal softening starts"},
+      {"melting_temperature", &Params::melting_temperature, "K", above(0), "T_melt, where the flow stress vanishes"},
+      {"taylor_quinney", &Params::taylor_quinney, "1", between(0, Bound::closed, 1, Bound::closed),
+       "the share of plastic work turned into heat"},
+      {"specific_heat", &Params::specific_heat, "J/(kg K)", above(0), "c_p, the specific heat"},
+      {"initial_temperature", &Params::initial_temperature, "K", above(0), "T0, the temperature the bodies start at"},
+  }};
+  static constexpr std::array<Relation<Params>, 1> relations{{
+      {"melting_temperature", &Params::melting_temperature,
+       [](const Params& p) { return p.melting_temperature > p.room_temperature; }, "> room_temperature (K)"},
+  }};
 
   // update, initial_state, the wave speeds, stored and contact energy, the moduli: J2Law.
   // State (stress, plastic_strain, temperature; density and energy are inputs from the

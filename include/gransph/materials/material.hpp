@@ -2,21 +2,39 @@
 // The list of laws a case file can name. A body's law is visited once per step (std::visit) and
 // the per-particle loop is a template on the law: no virtual call per particle or pair.
 #include <array>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
+#include <vector>
 
 #include "gransph/materials/anand_gu.hpp"
 #include "gransph/materials/elastic.hpp"
 #include "gransph/materials/johnson_cook.hpp"
+#include "gransph/materials/parameters.hpp"
 #include "gransph/materials/von_mises.hpp"
 #include "gransph/materials/zerilli_armstrong.hpp"
 
 namespace gransph::materials {
 
-using Law = std::variant<Elastic, ZerilliArmstrong, AnandGu, VonMises, JohnsonCook>;
+/// A list of laws: the variant of them, their case-file names (each law's own `model`, in the
+/// list's order) and a loop over them, all from one list.
+template <class... L>
+struct LawList {
+  using Variant = std::variant<L...>;
+  static constexpr std::array<std::string_view, sizeof...(L)> names{L::model...};
+  /// f.template operator()<L>() for each law, in order.
+  template <class F>
+  static void for_each(F&& f) {
+    (f.template operator()<L>(), ...);
+  }
+};
+
+/// Every law, once: the variant, kModelNames and the reader's dispatch come from here.
+using Laws = LawList<Elastic, ZerilliArmstrong, AnandGu, VonMises, JohnsonCook>;
+using Law = Laws::Variant;
 /// The case-file names of the laws, in the order of Law's alternatives.
-inline constexpr std::array<const char*, 5> kModelNames = {"elastic", "zerilli_armstrong", "anand_gu", "von_mises",
-                                                           "johnson_cook"};
+inline constexpr auto kModelNames = Laws::names;
 
 struct Material {
   std::string name;
@@ -29,8 +47,28 @@ struct Material {
     }, law);
   }
   /// The case-file name of the law ("elastic", "zerilli_armstrong", "anand_gu", "von_mises", "johnson_cook").
-  const char* model_name() const { return kModelNames[law.index()]; }
+  const char* model_name() const { return kModelNames[law.index()].data(); }
 };
+
+/// The parameters of the law `model` (its case-file keys; an [eos] table's as table "eos"), in
+/// the order of its table. InputError for an unknown model.
+std::vector<ParameterInfo> law_parameters(std::string_view model);
+/// The parameter `name` of the law `model`: a key of the material table, or "eos.<key>" for
+/// one of its [eos] table. nullopt when the law has none of that name.
+std::optional<ParameterInfo> find_parameter(std::string_view model, std::string_view name);
+/// The same, or InputError "the law M has no parameter 'x'" naming the nearest one.
+ParameterInfo parameter_info(std::string_view model, std::string_view name);
+/// The value of a parameter (names as for find_parameter) of the material's law.
+double get_parameter(const Material& m, std::string_view name);
+/// Set a parameter (names as for find_parameter) of the material's law and rebuild the law from
+/// its Params. InputError for an unknown name (naming the nearest), a law without an [eos] for
+/// "eos.<key>", or a value outside the parameter's range or relations (the law's validation
+/// message, "name = value must be ..."); the material is then unchanged.
+void set_parameter(Material& m, std::string_view name, double value);
+
+/// Every law's parameter table and state variables in Markdown (`gransph laws`; the block of
+/// cases/materials/README.md between its "gransph laws" markers is this text).
+std::string law_tables_markdown();
 
 }  // namespace gransph::materials
 

@@ -1,6 +1,10 @@
 #pragma once
 // Mie-Grueneisen equation of state in the LS-DYNA form (EOS_GRUNEISEN), the form of the copper's
 // EOS in Gailly & Espinosa (2001), Table 5 (read as documented in cases/materials/README.md).
+#include <array>
+
+#include "gransph/materials/parameters.hpp"
+
 namespace gransph::materials {
 
 struct MieGruneisen {
@@ -29,5 +33,16 @@ struct MieGruneisen {
     return (pressure(rho + h, E) - pressure(rho - h, E)) / (2.0 * h);
   }
 };
+
+/// The keys of an [eos] table (model = "mie_gruneisen"), all required; rho0 is the material's
+/// density.
+inline constexpr std::array<Parameter<MieGruneisen>, 6> kMieGruneisenParameters{{
+    {"sound_speed", &MieGruneisen::c, "m/s", above(0), "C, the bulk sound speed of the Hugoniot u_s = C + S1 u_p + ..."},
+    {"s1", &MieGruneisen::s1, "1", any(), "S1, the Hugoniot's linear slope"},
+    {"s2", &MieGruneisen::s2, "1", any(), "S2, the Hugoniot's quadratic coefficient"},
+    {"s3", &MieGruneisen::s3, "1", any(), "S3, the Hugoniot's cubic coefficient"},
+    {"gamma0", &MieGruneisen::gamma0, "1", at_least(0), "gamma0, the Grueneisen coefficient"},
+    {"a", &MieGruneisen::a, "1", any(), "a, the first-order volume correction to gamma0"},
+}};
 
 }  // namespace gransph::materials

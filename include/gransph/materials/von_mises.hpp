@@ -3,6 +3,7 @@
 // the shared J2 return (j2_plasticity.hpp); pressure from the Mie-Grueneisen EOS or, without one,
 // the linear bulk response p = K ln(rho/rho0).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -27,6 +28,19 @@ struct VonMises : J2Law<VonMises, J2Variables> {
     /// Absent: the linear bulk response p = K ln(rho/rho0), K = E/(3(1 - 2 nu)).
     std::optional<MieGruneisen> eos;
   };
+  /// The case-file keys (and an optional [eos] table, kMieGruneisenParameters).
+  static constexpr std::array<Parameter<Params>, 7> parameters{{
+      {"density", &Params::density, "kg/m^3", above(0), "rho0, the reference density (and the EOS's)"},
+      {"youngs_modulus", &Params::youngs_modulus, "Pa", above(0), "E, Young's modulus"},
+      {"poisson_ratio", &Params::poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open), "nu, Poisson's ratio"},
+      {"yield_stress", &Params::yield_stress, "Pa", above(0), "Y, the flow stress at eps_p = 0"},
+      {"hardening_modulus", &Params::hardening_modulus, "Pa", at_least(0), "H, the slope of the linear hardening term",
+       Need::optional},
+      {"hardening_coefficient", &Params::hardening_coefficient, "Pa", at_least(0),
+       "k of the power term k eps_p^n (give it with hardening_exponent)", Need::optional},
+      {"hardening_exponent", &Params::hardening_exponent, "1", above(0),
+       "n of the power term k eps_p^n (give it with hardening_coefficient)", Need::optional},
+  }};
 
   // update, initial_state, the wave speeds, stored and contact energy, the moduli: J2Law.
   // State (stress, plastic_strain; density and energy are inputs from the particle),

@@ -3,6 +3,7 @@
 // Zerilli-Armstrong (1987) FCC flow stress with J2 plasticity (radial return), temperature from
 // adiabatic heating of plastic work, and the Mie-Grueneisen EOS for the pressure.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
@@ -30,6 +31,26 @@ struct ZerilliArmstrong : J2Law<ZerilliArmstrong, J2HeatedVariables> {
     double initial_temperature = 298.0;  ///< K
     MieGruneisen eos{8600.0, 3958.0, 1.497, 0.0, 0.0, 2.0, 0.0};
   };
+  /// The case-file keys (all required) and the required [eos] table (kMieGruneisenParameters).
+  static constexpr std::array<Parameter<Params>, 12> parameters{{
+      {"density", &Params::density, "kg/m^3", above(0), "rho0, the reference density (and the EOS's)"},
+      {"youngs_modulus", &Params::youngs_modulus, "Pa", above(0), "E, Young's modulus (with nu: the shear modulus)"},
+      {"poisson_ratio", &Params::poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open), "nu, Poisson's ratio"},
+      {"c1", &Params::c1, "Pa", at_least(0), "C1, the athermal yield stress (Table 5)"},
+      {"c2", &Params::c2, "Pa", at_least(0), "C2, the hardening coefficient of sqrt(eps_p) (Table 5)"},
+      {"c3", &Params::c3, "1/K", at_least(0), "C3, the thermal softening (Table 5)"},
+      {"c4", &Params::c4, "1/K", at_least(0), "C4, the strain-rate sensitivity (Table 5)"},
+      {"c5", &Params::c5, "Pa", at_least(0), "C5, an added constant stress (Table 5)"},
+      {"reference_strain_rate", &Params::reference_strain_rate, "1/s", above(0), "epsdot0, the reference strain rate"},
+      {"taylor_quinney", &Params::taylor_quinney, "1", between(0, Bound::closed, 1, Bound::closed),
+       "the share of plastic work turned into heat"},
+      {"specific_heat", &Params::specific_heat, "J/(kg K)", above(0), "c_p, the specific heat"},
+      {"initial_temperature", &Params::initial_temperature, "K", above(0), "T0, the temperature the bodies start at"},
+  }};
+  static constexpr std::array<Relation<Params>, 1> relations{{
+      {"c1", &Params::c1, [](const Params& p) { return p.c1 + p.c5 > 0; },
+       "> 0 together with c5 (the initial yield stress)"},
+  }};
 
   // update, initial_state, the wave speeds, stored and contact energy, the moduli: J2Law.
   // State (stress, plastic_strain, temperature; density and energy are inputs from the
