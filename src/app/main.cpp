@@ -15,6 +15,7 @@
 #include "gransph/analysis/bands.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/materials/material.hpp"
 #include "gransph/io/render.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -247,6 +248,8 @@ int main(int argc, char** argv) {
   pnt->add_option("--out", point_out, "CSV file (default: <case name>.csv in the current directory)");
   pnt->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
 
+  auto* lws = app.add_subcommand("laws", "Print every law's parameter table and state variables (Markdown)");
+
   RenderArgs ra;
   auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
   ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
@@ -312,6 +315,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
+    if (lws->parsed()) {
+      std::fputs(materials::law_tables_markdown().c_str(), stdout);
+      return 0;
+    }
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);

@@ -1,7 +1,9 @@
 #include "gransph/discovery/effects.hpp"
 
+#include <stdexcept>
 
 #include "gransph/core/error.hpp"
+#include "gransph/materials/material.hpp"
 
 namespace gransph::discovery {
 
@@ -18,24 +20,36 @@ namespace gransph::discovery {
 // 1.5e6 against 2.05e6 at the truth, and the pair was lost in 20 of 20 seeds). Not kept.
 namespace {
 
-/// A parameter of a term, removed by a zero (every term of the registry is).
-EffectParameter parameter(const char* name, double lower, double upper, Scale scale, const char* unit) {
+using materials::AnandGu;
+using materials::ZerilliArmstrong;
+using AG = AnandGu::Params;
+using ZA = ZerilliArmstrong::Params;
+
+/// A parameter of a term of the law L, named by its Params member: the name and unit are its row's
+/// in L's table. [lower, upper] is the search range of the effect, which must lie in the row's
+/// physical range, as must the off value 0 that removes the term (every term of the registry is).
+template <class L>
+EffectParameter parameter(double L::Params::*member, double lower, double upper, Scale scale) {
+  const auto* row = materials::row_of(L::parameters, member);
+  if (!row || !row->range.contains(lower) || !row->range.contains(upper) || !row->range.contains(0.0))
+    throw std::logic_error("effects: a search range outside its parameter's bounds (" +
+                           std::string(row ? row->name : "a member not in the table") + ")");
   EffectParameter p;
-  p.fit = FitParameter{std::string(name), lower, upper, scale};
+  p.fit = FitParameter{std::string(row->name), lower, upper, scale};
   p.off = 0.0;
-  p.unit = std::string(unit);
+  p.unit = std::string(row->unit);
   return p;
 }
 
-Effect one(const char* name, const char* law, const char* meaning, const char* param, double lower, double upper,
-           Scale scale, const char* unit) {
-  return Effect{std::string(name), std::string(law), std::string(meaning),
-                {parameter(param, lower, upper, scale, unit)}};
+template <class L>
+Effect one(const char* name, const char* meaning, double L::Params::*member, double lower, double upper, Scale scale) {
+  return Effect{std::string(name), std::string(L::model), std::string(meaning), {parameter<L>(member, lower, upper, scale)}};
 }
 
 /// Another parameter of the term.
-Effect and_(Effect e, const char* param, double lower, double upper, Scale scale, const char* unit) {
-  e.parameters.push_back(parameter(param, lower, upper, scale, unit));
+template <class L>
+Effect and_(Effect e, double L::Params::*member, double lower, double upper, Scale scale) {
+  e.parameters.push_back(parameter<L>(member, lower, upper, scale));
   return e;
 }
 
@@ -43,30 +57,30 @@ Effect and_(Effect e, const char* param, double lower, double upper, Scale scale
 
 const std::vector<Effect>& effects() {
   static const std::vector<Effect> all = {
-      one("rate_dependence", "anand_gu",
-          "Duvaut-Lions viscoplasticity: the stress relaxes to the yield surface over the time T_R (eqs. 27-29)",
-          "relaxation_time", 1e-11, 1e-7, Scale::log, "s"),
-      one("friction_evolution", "anand_gu",
-          "the friction coefficient hardens from mu(0) towards mu_s(eta) with plastic shear (eqs. 9-11)", "h_mu", 10.0,
-          3000.0, Scale::log, "1"),
-      one("dilatancy", "anand_gu",
-          "non-associated flow: the layer dilates (mu > mu_cv) or contracts (mu < mu_cv) as it shears (eqs. 12-14)",
-          "h_beta", 0.0, 5.0, Scale::linear, "1"),
-      one("cohesion", "anand_gu", "a density-dependent cohesion c(eta) adds to the frictional strength (eq. 8)",
-          "cohesion_a", 0.0, 100e6, Scale::linear, "Pa"),
-      and_(one("density_elasticity", "anand_gu",
-               "the Young's modulus and Poisson's ratio vary with the relative density (eq. 3)", "e2", 0.0, 8.0,
-               Scale::linear, "1"),
-           "nu2", 0.0, 0.8, Scale::linear, "1"),
-      one("cap_hardening", "anand_gu",
-          "the consolidation pressure p_c(eta) rises faster with density through the factor eta^n (eq. 23)", "cap_n",
-          0.0, 10.0, Scale::linear, "1"),
-      one("thermal_softening", "zerilli_armstrong",
-          "the flow stress of copper falls with the temperature of adiabatic heating (Table 5, C3)", "c3", 0.0, 0.01,
-          Scale::linear, "1/K"),
-      one("rate_sensitivity", "zerilli_armstrong",
-          "the flow stress of copper rises with the logarithm of the strain rate (Table 5, C4)", "c4", 0.0, 5e-4,
-          Scale::linear, "1/K"),
+      one<AnandGu>("rate_dependence",
+                   "Duvaut-Lions viscoplasticity: the stress relaxes to the yield surface over the time T_R (eqs. 27-29)",
+                   &AG::relaxation_time, 1e-11, 1e-7, Scale::log),
+      one<AnandGu>("friction_evolution",
+                   "the friction coefficient hardens from mu(0) towards mu_s(eta) with plastic shear (eqs. 9-11)",
+                   &AG::h_mu, 10.0, 3000.0, Scale::log),
+      one<AnandGu>("dilatancy",
+                   "non-associated flow: the layer dilates (mu > mu_cv) or contracts (mu < mu_cv) as it shears (eqs. 12-14)",
+                   &AG::h_beta, 0.0, 5.0, Scale::linear),
+      one<AnandGu>("cohesion", "a density-dependent cohesion c(eta) adds to the frictional strength (eq. 8)",
+                   &AG::cohesion_a, 0.0, 100e6, Scale::linear),
+      and_<AnandGu>(one<AnandGu>("density_elasticity",
+                                 "the Young's modulus and Poisson's ratio vary with the relative density (eq. 3)",
+                                 &AG::e2, 0.0, 8.0, Scale::linear),
+                    &AG::nu2, 0.0, 0.8, Scale::linear),
+      one<AnandGu>("cap_hardening",
+                   "the consolidation pressure p_c(eta) rises faster with density through the factor eta^n (eq. 23)",
+                   &AG::cap_n, 0.0, 10.0, Scale::linear),
+      one<ZerilliArmstrong>("thermal_softening",
+                            "the flow stress of copper falls with the temperature of adiabatic heating (Table 5, C3)",
+                            &ZA::c3, 0.0, 0.01, Scale::linear),
+      one<ZerilliArmstrong>("rate_sensitivity",
+                            "the flow stress of copper rises with the logarithm of the strain rate (Table 5, C4)",
+                            &ZA::c4, 0.0, 5e-4, Scale::linear),
   };
   return all;
 }

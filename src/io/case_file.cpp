@@ -1,13 +1,17 @@
 #include "gransph/io/case_file.hpp"
 
 #include <filesystem>
-#include <initializer_list>
+#include <array>
+#include <optional>
+#include <string_view>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "gransph/io/toml_reader.hpp"
+#include "gransph/materials/law_parameters.hpp"
 
 namespace gransph::io {
 namespace {
@@ -59,89 +63,60 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   return s;
 }
 
-/// Read the required numeric parameters named in `fields` into their members.
-void read_numbers(TableReader& t, std::initializer_list<std::pair<const char*, double*>> fields) {
-  for (const auto& [key, member] : fields) *member = t.number(key);
+/// A law table's rows from its TOML table: a required key must be given, an optional one keeps
+/// the Params default.
+template <class P, std::size_t N>
+void read_rows(TableReader& t, P& p, const std::array<materials::Parameter<P>, N>& rows) {
+  for (const auto& r : rows) {
+    const std::string key(r.name);
+    p.*r.member = r.need == materials::Need::required ? t.number(key) : t.number(key, p.*r.member);
+  }
 }
 
-/// An [eos] table: model = "mie_gruneisen" and its six coefficients, all required; rho0 is the
-/// material's density.
+/// An [eos] table: model = "mie_gruneisen" and its coefficients (kMieGruneisenParameters, all
+/// required); rho0 is the material's density.
 materials::MieGruneisen read_mie_gruneisen(TableReader e, double rho0) {
   e.choice("model", {"mie_gruneisen"});
   materials::MieGruneisen eos;
   eos.rho0 = rho0;
-  read_numbers(e, {{"sound_speed", &eos.c}, {"s1", &eos.s1}, {"s2", &eos.s2}, {"s3", &eos.s3},
-                   {"gamma0", &eos.gamma0}, {"a", &eos.a}});
+  read_rows(e, eos, materials::kMieGruneisenParameters);
   e.finish();
   return eos;
 }
 
-materials::Law read_law(TableReader& t, const std::string& model) {
-  try {
-    if (model == "elastic") {
-      materials::Elastic::Params p;
-      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio}});
-      return materials::Elastic(p);
-    }
-    if (model == "zerilli_armstrong") {
-      materials::ZerilliArmstrong::Params p;
-      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio},
-                       {"c1", &p.c1}, {"c2", &p.c2}, {"c3", &p.c3}, {"c4", &p.c4}, {"c5", &p.c5},
-                       {"reference_strain_rate", &p.reference_strain_rate}, {"taylor_quinney", &p.taylor_quinney},
-                       {"specific_heat", &p.specific_heat}, {"initial_temperature", &p.initial_temperature}});
-      p.eos = read_mie_gruneisen(t.table("eos"), p.density);  // required: the copper's EOS
-      return materials::ZerilliArmstrong(p);
-    }
-    if (model == "johnson_cook") {
-      materials::JohnsonCook::Params p;
-      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio},
-                       {"a", &p.a}, {"b", &p.b}, {"n", &p.n}, {"c", &p.c},
-                       {"reference_strain_rate", &p.reference_strain_rate}, {"m", &p.m},
-                       {"room_temperature", &p.room_temperature}, {"melting_temperature", &p.melting_temperature},
-                       {"taylor_quinney", &p.taylor_quinney}, {"specific_heat", &p.specific_heat},
-                       {"initial_temperature", &p.initial_temperature}});
-      if (auto e = t.optional_table("eos")) p.eos = read_mie_gruneisen(*e, p.density);
-      return materials::JohnsonCook(p);
-    }
-    if (model == "von_mises") {
-      materials::VonMises::Params p;
-      read_numbers(t, {{"density", &p.density}, {"youngs_modulus", &p.youngs_modulus}, {"poisson_ratio", &p.poisson_ratio},
-                       {"yield_stress", &p.yield_stress}});
-      p.hardening_modulus = t.number("hardening_modulus", 0.0);
-      // The power term k eps_p^n: both keys or neither.
-      const bool has_k = t.has("hardening_coefficient"), has_n = t.has("hardening_exponent");
-      if (has_k != has_n)
-        t.fail(has_k ? "hardening_coefficient" : "hardening_exponent",
-               "give hardening_coefficient and hardening_exponent together (the power term k eps_p^n)");
-      if (has_k) {
-        p.hardening_coefficient = t.number("hardening_coefficient");
-        p.hardening_exponent = t.number("hardening_exponent");
-      }
-      if (auto e = t.optional_table("eos")) p.eos = read_mie_gruneisen(*e, p.density);
-      return materials::VonMises(p);
-    }
-    if (model == "anand_gu") {
-      materials::anand_gu::Params p;
-      read_numbers(t, {{"solid_density", &p.solid_density}, {"dense_youngs_modulus", &p.dense_youngs_modulus},
-                       {"dense_poisson_ratio", &p.dense_poisson_ratio}, {"e2", &p.e2}, {"nu2", &p.nu2},
-                       {"cap_b", &p.cap_b}, {"cap_n", &p.cap_n}, {"eta_m", &p.eta_m}, {"cap_shape", &p.cap_shape},
-                       {"cohesion_a", &p.cohesion_a}, {"cohesion_m", &p.cohesion_m}, {"s_star", &p.s_star},
-                       {"h_mu", &p.h_mu}, {"p_exp", &p.p_exp}, {"mu_cv", &p.mu_cv}, {"b", &p.b}, {"q", &p.q},
-                       {"eta_cr", &p.eta_cr}, {"h_beta", &p.h_beta}, {"mu0", &p.mu0},
-                       {"relaxation_time", &p.relaxation_time}});
-      return materials::AnandGu(p, t.number("initial_relative_density"));
-    }
-  } catch (const std::invalid_argument& e) {
-    // The law validates its own parameters and names the offending one first: point at it.
-    const std::string msg = e.what();
-    const std::string key = msg.substr(0, msg.find(' '));
-    if (t.has(key)) t.fail(key, msg);
-    // An [eos] coefficient (sound_speed, s1, ...) is named in its table, where it was written
-    // (or overridden), not at the material's first line.
-    if (t.has("eos") && t.value().at("eos").is_table() && t.value().at("eos").contains(key)) t.table("eos").fail(key, msg);
-    t.fail("", msg);
+/// A law of type L from its material table: the rows of L::parameters, its [eos] table (required
+/// where Params holds a MieGruneisen, optional where a std::optional), then the table's check,
+/// reported at the key it names (an [eos] key in its table, where it was written or overridden).
+template <class L>
+L read_typed_law(TableReader& t) {
+  typename L::Params p;
+  read_rows(t, p, L::parameters);
+  if constexpr (std::is_same_v<L, materials::VonMises>) {
+    // The power term k eps_p^n: both keys or neither.
+    const bool has_k = t.has("hardening_coefficient"), has_n = t.has("hardening_exponent");
+    if (has_k != has_n)
+      t.fail(has_k ? "hardening_coefficient" : "hardening_exponent",
+             "give hardening_coefficient and hardening_exponent together (the power term k eps_p^n)");
   }
-  t.fail("model", "unknown model \"" + model + "\"");
+  if constexpr (requires { p.eos; }) {
+    if constexpr (std::is_same_v<decltype(p.eos), materials::MieGruneisen>) p.eos = read_mie_gruneisen(t.table("eos"), p.density);
+    else if (auto e = t.optional_table("eos")) p.eos = read_mie_gruneisen(*e, p.density);
+  }
+  if (const auto bad = materials::check_parameters<L>(p)) {
+    const std::string_view key = bad->key;
+    if (key.starts_with("eos.")) t.table("eos").fail(std::string(key.substr(4)), bad->message);
+    t.fail(bad->key, bad->message);
+  }
+  return L(p);
+}
+
+materials::Law read_law(TableReader& t, const std::string& model) {
+  std::optional<materials::Law> law;
+  materials::Laws::for_each([&]<class L>() {
+    if (!law && L::model == model) law.emplace(std::in_place_type<L>, read_typed_law<L>(t));
+  });
+  if (!law) t.fail("model", "unknown model \"" + model + "\"");
+  return std::move(*law);
 }
 
 const std::vector<std::string> kModels(materials::kModelNames.begin(), materials::kModelNames.end());

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "gransph/core/error.hpp"
+#include "gransph/io/case_file.hpp"
 #include "gransph/materials/law_parameters.hpp"
 #include "gransph/materials/material.hpp"
 
@@ -161,4 +164,54 @@ TEST_CASE("find_parameter: the bounds by name") {
   CHECK_THROWS_AS(law_parameters("plasticine"), InputError);
   CHECK(law_parameters("anand_gu").size() == 22);
   CHECK(law_parameters("zerilli_armstrong").size() == 12 + 6);
+}
+
+TEST_CASE("README: the law tables are the laws' own") {
+  std::ifstream f(std::string(GRANSPH_SOURCE_DIR) + "/cases/materials/README.md");
+  REQUIRE(f);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  const std::string begin = "<!-- begin: gransph laws -->\n", end = "<!-- end: gransph laws -->";
+  const auto b = text.find(begin), e = text.find(end);
+  REQUIRE(b != std::string::npos);
+  REQUIRE(e != std::string::npos);
+  // Regenerate with: build/gransph laws (and paste between the markers).
+  CHECK(text.substr(b + begin.size(), e - b - begin.size()) == law_tables_markdown());
+
+  // The table of the shipped sets' values names keys of anand_gu only, each once.
+  const auto v = text.find("### Values of the shipped sets");
+  REQUIRE(v != std::string::npos);
+  std::istringstream rows(text.substr(v, text.find("\n\n**", v) - v));
+  std::set<std::string> seen;
+  for (std::string line; std::getline(rows, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::string keys = line.substr(2, line.find(" |", 2) - 2);
+    for (std::size_t at = keys.find('`'); at != std::string::npos; at = keys.find('`', keys.find('`', at + 1) + 1)) {
+      const std::string key = keys.substr(at + 1, keys.find('`', at + 1) - at - 1);
+      CAPTURE(key);
+      CHECK(find_parameter("anand_gu", key));
+      CHECK(seen.insert(key).second);
+    }
+  }
+  CHECK(seen.size() == anand_gu::kParameters.size());
+}
+
+TEST_CASE("case reader: a value out of its row's range is named at its key, an [eos] key in its table") {
+  const std::string src = GRANSPH_SOURCE_DIR;
+  const std::string ag = src + "/cases/point/al2o3_compaction.toml", cu = src + "/cases/point/copper_uniaxial_strain.toml";
+  CHECK_THROWS_WITH_AS(io::read_point_case(ag, {"material.h_mu=-1.0"}),
+                       doctest::Contains("--set material.h_mu:1: key 'h_mu': h_mu = -1 must be >= 0"), InputError);
+  CHECK_THROWS_WITH_AS(io::read_point_case(ag, {"material.s_star=1e6"}),
+                       doctest::Contains("key 'cohesion_a': cohesion_a = 1e+07 must be < s_star"), InputError);
+  CHECK_THROWS_WITH_AS(io::read_point_case(ag, {"material.initial_relative_density=1.0"}),
+                       doctest::Contains("initial_relative_density = 1 must be in (0, 1)"), InputError);
+  CHECK_THROWS_WITH_AS(io::read_point_case(cu, {"material.eos.gamma0=-1.0"}),
+                       doctest::Contains("--set material.eos.gamma0:1: key 'eos.gamma0': gamma0 = -1 must be >= 0"),
+                       InputError);
+  // Read and set by name agree.
+  auto m = io::read_point_case(ag, {"material.h_mu=250.0"}).material;
+  CHECK(get_parameter(m, "h_mu") == 250.0);
+  set_parameter(m, "h_mu", 300.0);
+  CHECK(get_parameter(m, "h_mu") == 300.0);
 }
