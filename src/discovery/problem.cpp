@@ -2,86 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
-#include <filesystem>
 #include <random>
 
 #include "gransph/core/error.hpp"
-#include "gransph/io/case_file.hpp"
-#include "gransph/io/toml_reader.hpp"
-#include "gransph/materials/point_driver.hpp"
-#include "gransph/solver/point_run.hpp"
-#include "gransph/solver/run.hpp"
 
 namespace gransph::discovery {
 
-namespace {
-
-using Segments = std::vector<materials::PathSegment>;
-
-/// The point tier's default loadings: the last segment held, repeated ten times faster, reversed.
-const std::vector<std::pair<std::string, Segments (*)(Segments)>>& point_loadings() {
-  static const std::vector<std::pair<std::string, Segments (*)(Segments)>> all = {
-      {"hold: the last segment held for its own duration (relaxation)",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate = 0.0;
-         h.L = Mat3::Zero();
-         s.push_back(h);
-         return s;
-       }},
-      {"rate jump: the last segment repeated at 10 times its rate",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate *= 10.0;
-         h.L *= 10.0;
-         h.duration /= 10.0;
-         s.push_back(h);
-         return s;
-       }},
-      {"reversal: the last segment run backwards (unloading)",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate = -h.rate;
-         h.L = -h.L;
-         s.push_back(h);
-         return s;
-       }},
-  };
-  return all;
-}
-
-std::string format_value(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  std::string s(buf);
-  // A TOML float (an integer-looking value would be read as an integer, which is fine, but
-  // "inf"/"nan" are refused here: the fit stays inside finite bounds).
-  if (!std::isfinite(x)) throw NumericalError("parameter value " + s + " is not finite");
-  return s;
-}
-
-}  // namespace
-
-Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
-  if (e_.tier == Tier::point) {
-    const auto pc = io::read_point_case(e_.case_path, e_.overrides);
-    law_ = pc.material.model_name();
-    if (!e_.material.empty() && e_.material != pc.material.name)
-      throw InputError(e_.path + ": key 'experiment.material': the case's material is '" + pc.material.name +
-                       "', not '" + e_.material + "'");
-  } else {
-    const auto c = io::read_case(e_.case_path, e_.overrides);
-    const auto it = std::find_if(c.materials.begin(), c.materials.end(),
-                                 [&](const materials::Material& m) { return m.name == e_.material; });
-    if (it == c.materials.end())
-      throw InputError(e_.path + ": key 'experiment.material': the case has no material '" + e_.material + "'");
-    law_ = it->model_name();
-  }
-  for (const auto& l : e_.loadings) loading_names_.push_back(l.name);
-  if (e_.loadings.empty() && e_.tier == Tier::point)
-    for (const auto& l : point_loadings()) loading_names_.push_back(l.first);
+Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)), model_(make_model(e_)) {
+  law_ = material().model_name();
   Eigen::Index off = 0;
   for (std::size_t c = 0; c < d_.channels.size(); ++c) {
     const Series& s = d_.channels[c];
@@ -121,50 +50,19 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)) {
   evaluations_ = 0;
 }
 
-namespace {
-/// The override prefix of the experiment's material: "material." in a point case,
-/// "materials.<name>." in an SPH one.
-std::string material_prefix(const Experiment& e) {
-  return e.tier == Tier::point ? "material." : "materials." + e.material + ".";
-}
-}  // namespace
-
-double Problem::case_value(const std::string& name) const {
-  auto m = io::material_numbers(e_.case_path, e_.material);
-  // The experiment's own `set` overrides of the material come last, as on every model run.
-  const std::string prefix = material_prefix(e_);
-  for (const auto& o : e_.overrides) {
-    const auto eq = o.find('=');
-    if (o.rfind(prefix, 0) != 0 || eq == std::string::npos) continue;
-    char* end = nullptr;
-    const std::string value = o.substr(eq + 1);
-    const double x = std::strtod(value.c_str(), &end);
-    if (end != value.c_str() && *end == '\0') m[o.substr(prefix.size(), eq - prefix.size())] = x;
-  }
-  const auto it = m.find(name);
-  if (it == m.end()) throw InputError(e_.case_path + ": the material has no numeric parameter '" + name + "'");
-  return it->second;
+const materials::Material& Problem::material() const {
+  return std::visit([](const auto& m) -> const materials::Material& { return m.material(); }, model_);
 }
 
-std::vector<std::string> Problem::overrides(const Values& v) const {
-  std::vector<std::string> o = e_.overrides;
-  const std::string prefix = material_prefix(e_);
-  for (const auto& [k, x] : v) o.push_back(prefix + k + "=" + format_value(x));
-  return o;
+const std::vector<std::string>& Problem::loading_names() const {
+  return std::visit([](const auto& m) -> const std::vector<std::string>& { return m.loading_names(); }, model_);
 }
+
+double Problem::case_value(const std::string& name) const { return law_parameter(material(), name, e_.case_path); }
 
 solver::Table Problem::table(const Values& v, int k) const {
   ++evaluations_;
-  auto o = overrides(v);
-  const bool as_overrides = k >= 0 && !e_.loadings.empty(), as_transform = k >= 0 && e_.loadings.empty();
-  if (as_overrides) {
-    const auto& extra = e_.loadings[static_cast<std::size_t>(k)].overrides;
-    o.insert(o.end(), extra.begin(), extra.end());
-  }
-  if (e_.tier == Tier::sph) return solver::face_table(io::read_case(e_.case_path, o));
-  auto pc = io::read_point_case(e_.case_path, o);
-  if (as_transform) pc.segments = point_loadings()[static_cast<std::size_t>(k)].second(pc.segments);
-  return solver::point_table(pc);
+  return std::visit([&](const auto& m) { return m.evaluate(v, k); }, model_);
 }
 
 std::vector<std::vector<double>> Problem::predict(const Values& v) const {

@@ -10,26 +10,27 @@
 #include <vector>
 
 #include "gransph/discovery/measurements.hpp"
+#include "gransph/discovery/model.hpp"
 #include "gransph/solver/table.hpp"
 
 namespace gransph::discovery {
 
-/// Values of law parameters by name (the material table's keys), overriding the case's.
-using Values = std::map<std::string, double>;
 /// "name = value, ..." (%g): Values in a table or a log line.
 std::string describe(const Values& v);
 
 class Problem {
  public:
-  /// Reads the experiment's case and checks that every channel's quantity exists and that the
-  /// simulation covers every measurement time.
+  /// Builds the experiment's model (its case read once) and checks that every channel's
+  /// quantity exists and that the simulation covers every measurement time.
   Problem(Experiment e, Dataset d);
 
   const Experiment& experiment() const { return e_; }
   const Dataset& data() const { return d_; }
   const std::string& law() const { return law_; }  ///< model name of the case's law
-  /// The case's value of a law parameter: its material table with the experiment's own `set`
-  /// overrides of the material (as every model run sees it), before any fitted value.
+  /// The experiment's material as the case and the experiment's `set` make it (every model run
+  /// starts from it).
+  const materials::Material& material() const;
+  /// The case's value of a law parameter: the material above, before any fitted value.
   double case_value(const std::string& name) const;
 
   /// The model at the data's times, per channel (one model evaluation).
@@ -37,7 +38,7 @@ class Problem {
   /// The loadings other than the experiment's that can separate two alternatives: the
   /// experiment's [[loadings]], or for the point tier by default a hold, a tenfold rate jump and
   /// a reversal of the last segment.
-  const std::vector<std::string>& loading_names() const { return loading_names_; }
+  const std::vector<std::string>& loading_names() const;
   /// The model under loading k, per channel: (every output time, value).
   std::vector<std::pair<std::vector<double>, std::vector<double>>> predict_loading(const Values& v,
                                                                                    std::size_t k) const;
@@ -60,10 +61,9 @@ class Problem {
  private:
   /// The model's table for values v under loading k (-1: the experiment's own).
   solver::Table table(const Values& v, int k) const;
-  std::vector<std::string> overrides(const Values& v) const;
   Experiment e_;
-  std::vector<std::string> loading_names_;
   Dataset d_;
+  Model model_;
   std::string law_;
   std::vector<Eigen::MatrixXd> chol_;  ///< lower Cholesky factor per correlated channel (empty: diagonal)
   std::vector<Eigen::Index> offsets_;

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -480,4 +481,48 @@ TEST_CASE("case_value reads the material as every model run sees it: the case, t
   CHECK(p.case_value("cohesion_a") == 2.5e7);
   CHECK(p0.case_value("cohesion_a") == a);
   CHECK(p.case_value("h_mu") == p0.case_value("h_mu"));
+}
+
+namespace {
+/// Two tables equal bit for bit (a nan equal to a nan).
+bool same_table(const solver::Table& a, const solver::Table& b) {
+  if (a.columns != b.columns || a.rows.size() != b.rows.size()) return false;
+  for (std::size_t i = 0; i < a.rows.size(); ++i)
+    if (a.rows[i].size() != b.rows[i].size() ||
+        std::memcmp(a.rows[i].data(), b.rows[i].data(), a.rows[i].size() * sizeof(double)) != 0)
+      return false;
+  return true;
+}
+}  // namespace
+
+TEST_CASE("PointModel puts the values on the typed material: the table of the case read with them as overrides") {
+  const Experiment e = read_experiment(kExperiment);
+  const PointModel m(e);
+  // Values written in %.17g read back exactly, so the case read with the overrides is the
+  // reference the model must equal bit for bit.
+  const Values v{{"relaxation_time", 1.2345678901234567e-10}, {"cohesion_a", 2e7}, {"h_mu", 300.0}};
+  auto o = e.overrides;
+  o.insert(o.end(), {"material.relaxation_time=1.2345678901234567e-10", "material.cohesion_a=2e7", "material.h_mu=300"});
+  const auto c = io::read_point_case(e.case_path, o);
+  CHECK(same_table(m.evaluate(v, -1), solver::point_table(c)));
+  // The default loadings are the same case with its last segment held, sped up or reversed; the
+  // second repeats it at ten times the rate.
+  REQUIRE(m.loading_names().size() == 3);
+  auto fast = c;
+  auto last = fast.segments.back();
+  last.rate *= 10.0;
+  last.L *= 10.0;
+  last.duration /= 10.0;
+  fast.segments.push_back(last);
+  CHECK(same_table(m.evaluate(v, 1), solver::point_table(fast)));
+  // The model is unchanged by an evaluation: no values, the case's own table.
+  CHECK(same_table(m.evaluate({}, -1), solver::point_table(io::read_point_case(e.case_path, e.overrides))));
+}
+
+TEST_CASE("PointModel refuses a parameter the law does not have and one that moves the material's density") {
+  const PointModel m(read_experiment(kExperiment));
+  CHECK_THROWS_AS(m.evaluate({{"no_such_parameter", 1.0}}, -1), InputError);
+  // The point case's density (and an SPH case's bodies) took the material's when it was read.
+  CHECK_THROWS_WITH_AS(m.evaluate({{"solid_density", 3000.0}}, -1),
+                       doctest::Contains("changes the material's density"), InputError);
 }

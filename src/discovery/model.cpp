@@ -1,0 +1,165 @@
+#include "gransph/discovery/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "gransph/core/error.hpp"
+#include "gransph/solver/point_run.hpp"
+#include "gransph/solver/run.hpp"
+
+namespace gransph::discovery {
+
+namespace {
+
+using Segments = std::vector<materials::PathSegment>;
+
+/// The point tier's default loadings: the last segment held, repeated ten times faster, reversed.
+const std::vector<std::pair<std::string, Segments (*)(Segments)>>& point_loadings() {
+  static const std::vector<std::pair<std::string, Segments (*)(Segments)>> all = {
+      {"hold: the last segment held for its own duration (relaxation)",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate = 0.0;
+         h.L = Mat3::Zero();
+         s.push_back(h);
+         return s;
+       }},
+      {"rate jump: the last segment repeated at 10 times its rate",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate *= 10.0;
+         h.L *= 10.0;
+         h.duration /= 10.0;
+         s.push_back(h);
+         return s;
+       }},
+      {"reversal: the last segment run backwards (unloading)",
+       [](Segments s) {
+         auto h = s.back();
+         h.rate = -h.rate;
+         h.L = -h.L;
+         s.push_back(h);
+         return s;
+       }},
+  };
+  return all;
+}
+
+/// The experiment's overrides, then loading k's.
+std::vector<std::string> loading_overrides(const Experiment& e, std::size_t k) {
+  auto o = e.overrides;
+  const auto& extra = e.loadings[k].overrides;
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+
+// ---- Setting a law's parameters by name: the one place the discovery model does it, through
+// the laws' parameter tables (materials::set_parameter, get_parameter). ----
+
+/// `what` with the file it concerns in front.
+InputError at(const std::string& where, const InputError& e) { return InputError(where + ": " + e.what()); }
+
+/// The material with the values v put in, as the case reader would have built it with them in
+/// its table: the law is validated with every value set. set_parameter validates after each
+/// one, so a relation between two of them (cohesion_a < s_star) can fail half way through a
+/// change that ends valid; such a value is set again after the others, and only a round that
+/// sets none of the remaining ones is an error. A parameter that moves the material's density
+/// is refused: the case's bodies (and a point case's density) took that density when the case
+/// was read, and a fit must not leave them behind.
+void put(materials::Material& m, const Values& v, const std::string& where) {
+  const double rho = m.density();
+  std::vector<std::pair<std::string, double>> left;
+  for (const auto& [name, x] : v) {
+    // The fit stays inside finite bounds: a value that is not finite is a defect upstream.
+    if (!std::isfinite(x)) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", x);
+      throw NumericalError("parameter value " + std::string(buf) + " is not finite");
+    }
+    left.emplace_back(name, x);
+  }
+  while (!left.empty()) {
+    std::vector<std::pair<std::string, double>> failed;
+    std::optional<InputError> last;
+    for (const auto& [name, x] : left) {
+      try {
+        materials::set_parameter(m, name, x);
+      } catch (const InputError& e) {
+        failed.emplace_back(name, x);
+        last = e;
+        continue;
+      }
+      if (m.density() != rho)
+        throw InputError(where + ": parameter '" + name + "' changes the material's density, which the case's bodies "
+                         "took when it was read: it cannot be fitted");
+    }
+    if (failed.size() == left.size()) throw at(where, *last);
+    left = std::move(failed);
+  }
+}
+
+}  // namespace
+
+double law_parameter(const materials::Material& m, const std::string& name, const std::string& where) {
+  try {
+    return materials::get_parameter(m, name);
+  } catch (const InputError& e) {
+    throw at(where, e);
+  }
+}
+
+PointModel::PointModel(const Experiment& e) : experiment_path_(e.path) {
+  const io::PointCase pc = io::read_point_case(e.case_path, e.overrides);
+  cases_.push_back(pc);
+  if (!e.material.empty() && e.material != pc.material.name)
+    throw InputError(e.path + ": key 'experiment.material': the case's material is '" + pc.material.name + "', not '" +
+                     e.material + "'");
+  if (e.loadings.empty()) {
+    for (const auto& [name, transform] : point_loadings()) {
+      auto c = pc;
+      c.segments = transform(c.segments);
+      cases_.push_back(std::move(c));
+      loading_names_.push_back(name);
+    }
+  } else {
+    for (std::size_t k = 0; k < e.loadings.size(); ++k) {
+      cases_.push_back(io::read_point_case(e.case_path, loading_overrides(e, k)));
+      loading_names_.push_back(e.loadings[k].name);
+    }
+  }
+}
+
+solver::Table PointModel::evaluate(const Values& v, int k) const {
+  io::PointCase c = cases_[static_cast<std::size_t>(k + 1)];
+  put(c.material, v, experiment_path_);
+  return solver::point_table(c);
+}
+
+SphModel::SphModel(const Experiment& e) : experiment_path_(e.path) {
+  cases_.push_back(io::read_case(e.case_path, e.overrides));
+  const auto& ms = cases_.front().materials;
+  const auto it =
+      std::find_if(ms.begin(), ms.end(), [&](const materials::Material& m) { return m.name == e.material; });
+  if (it == ms.end())
+    throw InputError(e.path + ": key 'experiment.material': the case has no material '" + e.material + "'");
+  material_ = static_cast<std::size_t>(it - ms.begin());
+  for (std::size_t k = 0; k < e.loadings.size(); ++k) {
+    cases_.push_back(io::read_case(e.case_path, loading_overrides(e, k)));
+    loading_names_.push_back(e.loadings[k].name);
+  }
+}
+
+solver::Table SphModel::evaluate(const Values& v, int k) const {
+  io::Case c = cases_[static_cast<std::size_t>(k + 1)];
+  put(c.materials[material_], v, experiment_path_);
+  return solver::face_table(c);
+}
+
+Model make_model(const Experiment& e) {
+  if (e.tier == Tier::sph) return SphModel(e);
+  return PointModel(e);
+}
+
+}  // namespace gransph::discovery
