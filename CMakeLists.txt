@@ -57,8 +57,9 @@ list(APPEND GRANSPH_CORE_SOURCES
      src/solver/checkpoint.cpp src/solver/diagnostics.cpp src/solver/face_table.cpp src/solver/point_run.cpp
      src/solver/setup.cpp src/solver/simulation.cpp src/solver/table.cpp)
 set(GRANSPH_IO_SOURCES
-    src/analysis/bands.cpp src/io/case_file.cpp src/io/checkpoint_file.cpp src/io/progress.cpp src/io/render.cpp
-    src/io/run_dir.cpp src/io/toml_reader.cpp src/io/vtk_writer.cpp src/solver/run.cpp)
+    src/analysis/bands.cpp src/io/case_file.cpp src/io/checkpoint_file.cpp src/io/json.cpp src/io/progress.cpp
+    src/io/render.cpp src/io/run_dir.cpp src/io/toml_reader.cpp src/io/toml_writer.cpp src/io/vtk_writer.cpp
+    src/solver/run.cpp)
 file(GLOB GRANSPH_DISCOVERY_SOURCES CONFIGURE_DEPENDS src/discovery/*.cpp)
 # Every source of src/ (but the program's) in exactly one library: a new file in a directory
 # the lists above name one by one stops the configuration instead of going unbuilt.

@@ -15,9 +15,11 @@
 #include "gransph/analysis/bands.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/materials/material.hpp"
 #include "gransph/io/render.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/particles/geometry.hpp"
+#include "gransph/discovery/report.hpp"
 #include "gransph/discovery/workflow.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
@@ -260,6 +262,8 @@ int main(int argc, char** argv) {
   pnt->add_option("--out", point_out, "CSV file (default: <case name>.csv in the current directory)");
   pnt->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
 
+  auto* lws = app.add_subcommand("laws", "Print every law's parameter table and state variables (Markdown)");
+
   RenderArgs ra;
   auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
   ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
@@ -333,6 +337,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (lws->parsed()) {
+      std::fputs(materials::law_tables_markdown().c_str(), stdout);
+      return 0;
+    }
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);
@@ -348,7 +356,7 @@ int main(int argc, char** argv) {
       }
       const auto r = discovery::discover(prob, split_list(candidates_list), stderr);
       const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
-      discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == "point");
+      discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == discovery::Tier::point);
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
       for (const auto& a : r.added) std::printf(", added %s", a.c_str());
       if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());
