@@ -1,5 +1,4 @@
 #include "gransph/materials/anand_gu.hpp"
-#include "gransph/materials/require.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -474,9 +473,10 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   return std::nullopt;
 }
 
-/// return_map with the moduli at eta_n given (update() has them from the trial).
-AnandGu::Return return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
-                            int hint) {
+/// return_map with the moduli at eta_n given (update() has them from the trial); nullopt when
+/// no active set admits a return.
+std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+                                           double eta_n, int hint) {
   using enum AnandGu::Active;
   // The last step's set first (loading paths keep their set for many steps): any admissible set
   // is a solution, so the order only saves work; then the fixed order. A point that needed the
@@ -496,26 +496,48 @@ AnandGu::Return return_with(const Params& p_, const Moduli& mod, const Arr3& tri
       if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
   if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
   if (auto r = split_return(p_, mod, trial, mu_n, eta_n)) return *r;
+  return std::nullopt;
+}
+
+std::string no_return_message(const Arr3& trial, double mu_n, double eta_n) {
   std::ostringstream m;
   m.precision(17);
   m << "Anand-Gu return mapping found no admissible active set for trial principal stresses (" << trial[0] << ", "
     << trial[1] << ", " << trial[2] << ") Pa, mu = " << mu_n << ", eta = " << eta_n;
-  throw NumericalError(m.str());
+  return m.str();
+}
+
+/// The elastic trial of a step (eq. 1) with the moduli at eta_n (eq. 3), and its principal values
+/// and directions (s1 >= s2 >= s3).
+struct Trial {
+  Moduli mod;
+  Mat3 stress;
+  Principal pt;
+};
+Trial elastic_trial_of(const Params& p_, const AnandGu::State& s0, const Mat3& D, const Mat3& W, double dt) {
+  const auto mod = elastic_moduli(p_, s0.eta);
+  const Mat3 rotated = rotate_hughes_winget(s0.stress, W, dt);
+  const Mat3 trial = rotated + dt * (mod.lambda * D.trace() * Mat3::Identity() + 2.0 * mod.G * D);  // eq. 1
+  return {mod, trial, principal(trial)};
 }
 
 }  // namespace
 
 AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
-  return return_with(p_, elastic_moduli(p_, eta_n), trial, mu_n, eta_n, hint);
+  if (auto r = return_with(p_, elastic_moduli(p_, eta_n), trial, mu_n, eta_n, hint)) return *r;
+  throw NumericalError(no_return_message(trial, mu_n, eta_n));
 }
 
+std::string AnandGu::failure_message(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+  return no_return_message(elastic_trial_of(p_, s0, D, W, dt).pt.values, s0.mu, s0.eta);
+}
 
-AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
   State s = s0;
-  const auto mod = elastic_moduli(p_, s0.eta);
-  const Mat3 rotated = rotate_hughes_winget(s0.stress, W, dt);
-  const Mat3 trial = rotated + dt * (mod.lambda * D.trace() * Mat3::Identity() + 2.0 * mod.G * D);  // eq. 1
-  const Principal pt = principal(trial);  // s1 >= s2 >= s3
+  const Trial tr = elastic_trial_of(p_, s0, D, W, dt);
+  const auto& mod = tr.mod;
+  const Mat3& trial = tr.stress;
+  const Principal& pt = tr.pt;  // s1 >= s2 >= s3
   const Arr3& ts = pt.values;
   const Mat3& V = pt.vectors;
   const auto c = cohesion(p_, s0.eta);
@@ -528,8 +550,11 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
                              phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S) <= 1e-9 * S;
   const Mat3 trial_sym = 0.5 * (trial + trial.transpose());
   // The rate-independent return (Tbar, qbar) of the trial; an elastic trial is its own return.
-  const Return ret = elastic_trial ? Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic}
-                                   : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  const std::optional<Return> returned =
+      elastic_trial ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
+                    : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  if (!returned) return {s0, Status::failed};
+  const Return& ret = *returned;
   const Mat3 Tbar = elastic_trial ? trial_sym
                                   : Mat3(V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose());
   // Duvaut-Lions (eqs. 27-29) by backward Euler (Simo & Hughes 1998, Sect. 2.7; the paper's
@@ -547,7 +572,7 @@ AnandGu::State AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, do
   s.gamma2 = s0.gamma2 + w * ret.dgamma2;
   s.active = ret.active;
   s.plastic_volume = std::log(eta0_ / s.eta);
-  return s;
+  return {s};
 }
 
 void AnandGu::derive(State& s) const {

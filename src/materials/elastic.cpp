@@ -17,11 +17,11 @@ Elastic::Elastic(const Params& p) : p_(p) {
   lambda_ = K_ - 2.0 * G_ / 3.0;
 }
 
-Elastic::State Elastic::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+Update<Elastic::State> Elastic::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
   State s;
   s.stress = rotate_hughes_winget(s0.stress, W, dt) +
              dt * (lambda_ * D.trace() * Mat3::Identity() + 2.0 * G_ * D);
-  return s;
+  return {s};
 }
 
 double Elastic::wave_speed(const State&, double rho) const {

@@ -463,29 +463,39 @@ void Simulation::set_rigid(double t, bool positions) {
 
 void Simulation::update_materials(double dt) {
   const auto t0 = std::chrono::steady_clock::now();
-  // A law that fails (no admissible return, a non-finite state) must not throw out of the
-  // parallel region (std::terminate): the lowest failing particle is kept, whatever the thread
-  // count, and reported with its step after the loop.
+  // A law that fails (no admissible return) says so in its Status and its particle keeps its
+  // state: the lowest failing particle is kept, whatever the thread count, and reported with its
+  // step after the loop, with the law's message for that particle's state.
   Index failed = p_.n_real;
-  std::string why;
+  auto rates = [&](Index i, Mat3& D, Mat3& W) {
+    const Mat3 L3 = embed(kin_.L[i]);
+    D = 0.5 * (L3 + L3.transpose());
+    W = 0.5 * (L3 - L3.transpose());
+  };
   dynamic_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
-      try {
-        const Mat3 L3 = embed(kin_.L[i]);
-        const Mat3 D = 0.5 * (L3 + L3.transpose());
-        const Mat3 W = 0.5 * (L3 - L3.transpose());
-        materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
-      } catch (const std::exception& ex) {
+      Mat3 D, W;
+      rates(i, D, W);
+      auto r = law.update(materials::load_state(law, p_, i), D, W, dt);
+      if (!r.ok()) {
 #pragma omp critical(gransph_material_failure)
-        if (i < failed) {
-          failed = i;
-          why = ex.what();
-        }
+        failed = std::min(failed, i);
+        continue;
       }
+      materials::store_state(law, p_, i, r.state);
     }
   });
   material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (failed < p_.n_real) {
+    std::string why;
+    const auto& body = p_.bodies[static_cast<std::size_t>(p_.body[failed])];
+    std::visit(
+        [&](const auto& law) {
+          Mat3 D, W;
+          rates(failed, D, W);
+          why = materials::failure_message(law, materials::load_state(law, p_, failed), D, W, dt);
+        },
+        case_.materials[static_cast<std::size_t>(body.material)].law);
     throw NumericalError(particle_at(failed) + ": the material update failed: " + why);
   }
 }

@@ -17,7 +17,7 @@ void bench(const std::string& name, const Law& law, typename Law::State s, const
   auto t0 = clock::now();
   int plastic = 0;
   for (int k = 0; k < n; ++k) {
-    const auto next = law.update(s, D_plastic, Mat3::Zero(), dt);
+    const auto next = law.update(s, D_plastic, Mat3::Zero(), dt).state;
     if constexpr (requires { next.active; }) plastic += next.active != 0;
     else if constexpr (requires { next.plastic_strain; }) plastic += next.plastic_strain > s.plastic_strain;
     s = next;
@@ -26,7 +26,7 @@ void bench(const std::string& name, const Law& law, typename Law::State s, const
   t0 = clock::now();
   // Elastic steps: a tiny unloading increment from the loaded state.
   for (int k = 0; k < n; ++k) {
-    const auto next = law.update(s, D_elastic, Mat3::Zero(), dt * 1e-6);
+    const auto next = law.update(s, D_elastic, Mat3::Zero(), dt * 1e-6).state;
     s = next;
   }
   const double te = std::chrono::duration<double>(clock::now() - t0).count();

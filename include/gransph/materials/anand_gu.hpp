@@ -12,13 +12,16 @@
 // s1 = s2 = s3 = -p0 (eq. 26). The cap (eqs. 22-24) acts alone or with the distortion planes.
 // Each active set is solved by Newton's method for the principal stresses, the multipliers
 // (>= 0: Koiter), the friction mu (eqs. 9-11, implicit) and ln eta (eq. 25, implicit); the first
-// admissible set in a fixed order is taken, and failure throws with the state that caused it.
+// admissible set in a fixed order is taken; when none is, update() reports Status::failed and
+// failure_message() names the state that caused it.
 #include <array>
+#include <string>
 #include <string_view>
 
 #include "gransph/core/types.hpp"
 #include "gransph/materials/anand_gu_functions.hpp"
 #include "gransph/materials/state_layout.hpp"
+#include "gransph/materials/update.hpp"
 
 namespace gransph::materials {
 
@@ -75,7 +78,10 @@ struct AnandGu {
   /// Hughes-Winget rotation, elastic trial with the moduli at eta_n (eq. 3), rate-independent
   /// return (above; an elastic trial is its own return), Duvaut-Lions by backward Euler
   /// (eqs. 27-29: T = T_trial + w (Tbar - T_trial), q = q_n + w (qbar - q_n), w = dt/(dt + T_R)).
-  State update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+  /// Status::failed (the state s0) when no active set admits a return.
+  Update<State> update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+  /// Why update(s0, D, W, dt) failed: the trial principal stresses, mu and eta.
+  std::string failure_message(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
   /// The output-only fields at the state's stress, mu and eta: phi1 (eqs. 4-7), phi2 (eq. 22).
   /// (Computed for every step they cost a fifth of the update; outputs call this instead.)
   void derive(State& s) const;
@@ -87,7 +93,8 @@ struct AnandGu {
     double mu, eta, dgamma1, dgamma2;
     Active active;
   };
-  /// `hint`: the active set of the previous step, tried first.
+  /// `hint`: the active set of the previous step, tried first. Throws NumericalError
+  /// (failure_message's text) when no active set admits a return.
   Return return_map(const std::array<double, 3>& trial, double mu_n, double eta_n, int hint = -1) const;
 
   double wave_speed(const State& s, double rho) const;

@@ -6,6 +6,7 @@
 
 #include "gransph/core/types.hpp"
 #include "gransph/materials/parameters.hpp"
+#include "gransph/materials/update.hpp"
 
 namespace gransph::materials {
 
@@ -29,9 +30,10 @@ struct Elastic {
   /// Throws std::invalid_argument naming the parameter when it is out of its physical range.
   explicit Elastic(const Params& p);
 
+  State initial_state() const { return {}; }  ///< zero stress
   /// sigma_{n+1} = Q sigma_n Q^T + dt (lambda tr(D) I + 2 G D), Q the Hughes-Winget rotation;
-  /// the integrated form of the Jaumann rate sigma_dot = C:D + W sigma - sigma W.
-  State update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+  /// the integrated form of the Jaumann rate sigma_dot = C:D + W sigma - sigma W. Never fails.
+  Update<State> update(const State& s0, const Mat3& D, const Mat3& W, double dt) const;
 
   /// Longitudinal wave speed sqrt((K + 4G/3)/rho), m/s (time-step limit).
   double wave_speed(const State&, double rho) const;

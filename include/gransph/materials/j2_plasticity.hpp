@@ -17,6 +17,7 @@
 #include "gransph/materials/mie_gruneisen.hpp"
 #include "gransph/materials/objective.hpp"
 #include "gransph/materials/state_layout.hpp"
+#include "gransph/materials/update.hpp"
 
 namespace gransph::materials {
 
@@ -188,9 +189,10 @@ class J2Law : public Variables {
  public:
   using State = typename Variables::State;
   State initial_state() const { return j2_.template initial_state<State>(); }
-  /// The shared J2 step (J2Plasticity::update) with the law's flow stress.
-  State update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
-    return j2_.update(static_cast<const Law&>(*this), s0, D, W, dt);
+  /// The shared J2 step (J2Plasticity::update) with the law's flow stress; never fails (the
+  /// radial return is a bracketed scalar Newton iteration).
+  Update<State> update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+    return {j2_.update(static_cast<const Law&>(*this), s0, D, W, dt)};
   }
   /// sqrt((K_s + 4G/3)/rho), m/s
   double wave_speed(const State& s, double rho) const { return j2_.wave_speed(rho, s.energy); }

@@ -2,6 +2,7 @@
 // The list of laws a case file can name. A body's law is visited once per step (std::visit) and
 // the per-particle loop is a template on the law: no virtual call per particle or pair.
 #include <array>
+#include <concepts>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,14 +13,38 @@
 #include "gransph/materials/elastic.hpp"
 #include "gransph/materials/johnson_cook.hpp"
 #include "gransph/materials/parameters.hpp"
+#include "gransph/materials/update.hpp"
 #include "gransph/materials/von_mises.hpp"
 #include "gransph/materials/zerilli_armstrong.hpp"
 
 namespace gransph::materials {
 
+/// What the solver, the point driver, the case reader and set_parameter need of a law (the
+/// material-point contract): its case-file name `model`; Params with the parameter table
+/// `parameters` (rows of Parameter<Params>), from which the law is built and checked; a State
+/// with the stress; the initial state; the pure step `update(state, D, W, dt) const` returning
+/// the end-of-step state and a Status; the longitudinal and bulk wave speeds at a density; the
+/// stored elastic energy; the contact stiffness. Internal variables, if any, are described by
+/// `state_names` with `pack`/`unpack` (a StateLayout).
+template <class L>
+concept MaterialLaw = requires(const L& law, const typename L::Params& p, const typename L::State& s, const Mat3& T,
+                               double x) {
+  { L::model } -> std::convertible_to<std::string_view>;
+  { L::parameters[0] } -> std::convertible_to<const Parameter<typename L::Params>&>;
+  { L(p) };
+  { law.params() } -> std::convertible_to<const typename L::Params&>;
+  { s.stress } -> std::convertible_to<Mat3>;
+  { law.initial_state() } -> std::same_as<typename L::State>;
+  { law.update(s, T, T, x) } -> std::same_as<Update<typename L::State>>;
+  { law.wave_speed(s, x) } -> std::convertible_to<double>;
+  { law.bulk_sound_speed(s, x) } -> std::convertible_to<double>;
+  { law.stored_energy(s) } -> std::convertible_to<double>;
+  { law.contact_modulus(s) } -> std::convertible_to<double>;
+};
+
 /// A list of laws: the variant of them, their case-file names (each law's own `model`, in the
 /// list's order) and a loop over them, all from one list.
-template <class... L>
+template <MaterialLaw... L>
 struct LawList {
   using Variant = std::variant<L...>;
   static constexpr std::array<std::string_view, sizeof...(L)> names{L::model...};

@@ -14,6 +14,7 @@
 #include "gransph/core/tensor.hpp"
 #include "gransph/core/types.hpp"
 #include "gransph/materials/outputs.hpp"
+#include "gransph/materials/update.hpp"
 
 namespace gransph::materials {
 
@@ -61,7 +62,8 @@ std::vector<double> mixed_targets(const PathSegment& s);
 
 /// Drive law.update along the segments from `s` (density rho, specific energy e) and return a
 /// row every `output_every` steps (and the first and last). Throws NumericalError when mixed
-/// control does not converge, naming the step and time.
+/// control does not converge, naming the step and time, or when the law fails (its
+/// failure_message).
 template <class Law>
 std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, double e,
                             const std::vector<PathSegment>& segments, const PointSettings& o) {
@@ -90,9 +92,13 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
     const double dt = seg.duration / static_cast<double>(n);
     for (long k = 0; k < n; ++k) {
       inputs(s);
+      // A law that fails stops the drive with its own message.
       auto trial = [&](const std::vector<double>& uu) {
         const Mat3 L = path_velocity_gradient(seg, uu);
-        return law.update(s, 0.5 * (L + L.transpose()), 0.5 * (L - L.transpose()), dt);
+        const Mat3 D = 0.5 * (L + L.transpose()), W = 0.5 * (L - L.transpose());
+        auto r = law.update(s, D, W, dt);
+        if (!r.ok()) throw NumericalError(failure_message(law, s, D, W, dt));
+        return r.state;
       };
       auto residual = [&](const typename Law::State& st) {
         std::vector<double> r(comps.size());

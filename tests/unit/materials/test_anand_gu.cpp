@@ -224,7 +224,7 @@ TEST_CASE("Duvaut-Lions: a strain-rate jump raises the flow stress by the closed
     D(1, 1) = -d;
     // 30 T_R per segment: the approach to the steady state goes as exp(-t/T_R).
     const double dt = 30.0 * p.relaxation_time / steps;
-    for (int k = 0; k < steps; ++k) st = law.update(st, D, Mat3::Zero(), dt);
+    for (int k = 0; k < steps; ++k) st = law.update(st, D, Mat3::Zero(), dt).state;
     return std::pair{st, st.stress(0, 0) - st.stress(1, 1)};
   };
   AnandGu::State st0 = law.initial_state();

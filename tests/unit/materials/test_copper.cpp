@@ -64,7 +64,7 @@ TEST_CASE("J2 radial return is exact: on the yield surface, along the trial dire
   int plastic_steps = 0;
   for (int k = 0; k < 400; ++k) {
     const auto s0 = s;
-    s = cu.update(s0, D, Mat3::Zero(), dt);
+    s = cu.update(s0, D, Mat3::Zero(), dt).state;
     const double rate = std::sqrt(2.0 / 3.0 * ddot(D, D));
     if (s.plastic_strain > eps_prev) {
       ++plastic_steps;

@@ -45,7 +45,7 @@ Compaction compact(const Params& p, double dt, double rate, double duration) {
   D(0, 0) = rate;
   const long n = std::lround(duration / dt);
   for (long k = 1; k <= n; ++k) {
-    c.end = law.update(c.end, D, Mat3::Zero(), dt);
+    c.end = law.update(c.end, D, Mat3::Zero(), dt).state;
     c.worst_volume_excess = std::max(c.worst_volume_excess, std::log(c.end.eta / kEta0) + rate * dt * k);
   }
   return c;
@@ -147,15 +147,15 @@ TEST_CASE("Duvaut-Lions elastic unload: at any T_R an unload from a relaxed stat
     Mat3 D = Mat3::Zero();
     D(0, 0) = -2e6;
     const double dt = 1e-10;
-    for (int k = 0; k < 3000; ++k) s = law.update(s, D, Mat3::Zero(), dt);  // ln V/V0 = -0.6
+    for (int k = 0; k < 3000; ++k) s = law.update(s, D, Mat3::Zero(), dt).state;  // ln V/V0 = -0.6
     const double hold = std::max(100 * TR, 1e-9);
-    for (int k = 0; k < std::lround(hold / dt); ++k) s = law.update(s, Mat3::Zero(), Mat3::Zero(), dt);
+    for (int k = 0; k < std::lround(hold / dt); ++k) s = law.update(s, Mat3::Zero(), Mat3::Zero(), dt).state;
     REQUIRE(s.eta > 1.7 * kEta0);  // on the cap at about 100 MPa: the unload stays inside
     const auto m = elastic_moduli(p, s.eta);
     Mat3 U = Mat3::Zero();
     U(0, 0) = 1e3;  // 1e-4 over 1e-7 s in 1000 steps
     auto u = s;
-    for (int k = 0; k < 1000; ++k) u = law.update(u, U, Mat3::Zero(), dt);
+    for (int k = 0; k < 1000; ++k) u = law.update(u, U, Mat3::Zero(), dt).state;
     CHECK(u.eta == s.eta);
     CHECK(u.active == AnandGu::elastic);
     CHECK(u.stress(0, 0) - s.stress(0, 0) == doctest::Approx((m.lambda + 2 * m.G) * 1e-4).epsilon(1e-9));
@@ -180,7 +180,7 @@ TEST_CASE("Duvaut-Lions relaxation: a held strain's overstress decays as (1 + dt
   Mat3 D = Mat3::Zero();
   D(0, 0) = -1e-3 / (TR * 1e-6);
   D(1, 1) = -D(0, 0);
-  const AnandGu::State jumped = law.update(s0, D, Mat3::Zero(), TR * 1e-6);
+  const AnandGu::State jumped = law.update(s0, D, Mat3::Zero(), TR * 1e-6).state;
   const auto tbar = [&](const AnandGu::State& s) {
     const auto r = law.return_map({s.stress(1, 1), s.stress(2, 2), s.stress(0, 0)}, s.mu, s.eta);
     CHECK(r.active == AnandGu::main_plane);
@@ -195,7 +195,7 @@ TEST_CASE("Duvaut-Lions relaxation: a held strain's overstress decays as (1 + dt
     const long n = std::lround(TR / dt);  // hold for t = T_R
     auto s = jumped;
     for (long k = 1; k <= n; ++k) {
-      s = law.update(s, Mat3::Zero(), Mat3::Zero(), dt);
+      s = law.update(s, Mat3::Zero(), Mat3::Zero(), dt).state;
       const double over = (s.stress(1, 1) - s.stress(0, 0)) - q_bar;
       CHECK(over / over0 == doctest::Approx(std::pow(1.0 + ratio, -static_cast<double>(k))).epsilon(1e-9));
     }

@@ -18,7 +18,7 @@ TEST_CASE("elastic: uniaxial strain gives sigma_xx = (K + 4G/3) eps, sigma_yy = 
   D(0, 0) = -1e3;  // 1/s, compression
   Elastic::State s;
   const double dt = 1e-9;
-  for (int k = 0; k < 100; ++k) s = law.update(s, D, Mat3::Zero(), dt);
+  for (int k = 0; k < 100; ++k) s = law.update(s, D, Mat3::Zero(), dt).state;
   const double eps = -1e3 * 100 * dt;
   CHECK(s.stress(0, 0) == doctest::Approx((K + 4 * G / 3) * eps).epsilon(1e-12));
   CHECK(s.stress(1, 1) == doctest::Approx(lam * eps).epsilon(1e-12));
@@ -38,7 +38,7 @@ TEST_CASE("elastic: a rigid spin rotates the stress without changing its invaria
   W(1, 0) = w;
   Elastic::State r = s;
   const int n = static_cast<int>(std::round(0.5 * std::numbers::pi / (w * dt)));
-  for (int k = 0; k < n; ++k) r = law.update(r, Mat3::Zero(), W, dt);
+  for (int k = 0; k < n; ++k) r = law.update(r, Mat3::Zero(), W, dt).state;
   Eigen::SelfAdjointEigenSolver<Mat3> e0(s.stress), e1(r.stress);
   CHECK((e0.eigenvalues() - e1.eigenvalues()).norm() < 1e-9 * e0.eigenvalues().norm());
   // Hughes-Winget turns the stress by exactly 2 atan(w dt / 2) per step (a Cayley rotation).

@@ -100,7 +100,7 @@ TEST_CASE("Johnson-Cook rate jump: the flow stress rises by the factor 1 + C ln(
   shear(1.0, D, W);
   int plastic = 0;
   for (int k = 0; k < 200; ++k) {  // gamma = 0.02
-    const auto n = cu.update(s, D, W, 1e-4);
+    const auto n = cu.update(s, D, W, 1e-4).state;
     if (n.plastic_strain > s.plastic_strain) {
       ++plastic;
       CHECK(q_of(n.stress) / static_flow(n.plastic_strain) == doctest::Approx(1.0).epsilon(1e-9));
@@ -113,7 +113,7 @@ TEST_CASE("Johnson-Cook rate jump: the flow stress rises by the factor 1 + C ln(
   int elastic = 0;
   plastic = 0;
   for (int k = 0; k < 1000; ++k) {  // gamma = 0.017 more
-    const auto n = cu.update(s, D, W, 1e-8);
+    const auto n = cu.update(s, D, W, 1e-8).state;
     if (n.plastic_strain > s.plastic_strain) {
       ++plastic;
       CHECK(q_of(n.stress) / static_flow(n.plastic_strain) == doctest::Approx(factor).epsilon(1e-9));

@@ -103,12 +103,12 @@ TEST_CASE("law tables: each bound rejects beyond it and, when closed, accepts on
 }
 
 TEST_CASE("law tables: the messages keep the validation's form") {
-  CHECK(ParameterInfo{"density", "kg/m^3", above(0)}.violation(0) == "density = 0 must be > 0 (kg/m^3)");
-  CHECK(ParameterInfo{"poisson_ratio", "1", between(-1, Bound::open, 0.5, Bound::open)}.violation(0.7) ==
+  CHECK(ParameterInfo{"density", "kg/m^3", above(0), ""}.violation(0) == "density = 0 must be > 0 (kg/m^3)");
+  CHECK(ParameterInfo{"poisson_ratio", "1", between(-1, Bound::open, 0.5, Bound::open), ""}.violation(0.7) ==
         "poisson_ratio = 0.7 must be in (-1, 0.5)");
-  CHECK(ParameterInfo{"eta_m", "1", between(0, Bound::closed, 1, Bound::open)}.violation(1) ==
+  CHECK(ParameterInfo{"eta_m", "1", between(0, Bound::closed, 1, Bound::open), ""}.violation(1) ==
         "eta_m = 1 must be in [0, 1)");
-  CHECK(ParameterInfo{"c3", "1/K", at_least(0)}.violation(-1) == "c3 = -1 must be >= 0 (1/K)");
+  CHECK(ParameterInfo{"c3", "1/K", at_least(0), ""}.violation(-1) == "c3 = -1 must be >= 0 (1/K)");
   auto p = valid<AnandGu>();
   p.cohesion_a = 2 * p.s_star;
   CHECK_THROWS_WITH_AS(AnandGu{p}, "cohesion_a = 1e+09 must be < s_star (the tension limit needs c < s*)",

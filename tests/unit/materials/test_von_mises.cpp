@@ -201,7 +201,7 @@ TEST_CASE("von_mises without an EOS: p = K ln(rho/rho0), K = E/(3(1 - 2 nu))") {
   const auto law = steel(400e6);
   VonMises::State s = law.initial_state();
   s.density = 7850.0 * 1.01;
-  const auto r = law.update(s, Mat3::Zero(), Mat3::Zero(), 1e-9);
+  const auto r = law.update(s, Mat3::Zero(), Mat3::Zero(), 1e-9).state;
   CHECK(-r.stress.trace() / 3.0 == doctest::Approx(K * std::log(1.01)).epsilon(1e-12));
   CHECK(law.bulk_sound_speed(r, 7850.0) == doctest::Approx(std::sqrt(K / 7850.0)).epsilon(1e-12));
   CHECK(law.stored_energy(r) == doctest::Approx(std::pow(K * std::log(1.01), 2) / (2 * K)).epsilon(1e-12));
