@@ -374,7 +374,17 @@ void Simulation::build_neighbors() {
   prepare();
 }
 
-void Simulation::prepare() {
+template <class Law>
+void Simulation::law_terms(const Law& law, const typename Law::State& st, Index i, double rho) {
+  pre_.c[i] = law.bulk_sound_speed(st, rho);
+  if (case_.contact.enabled) {  // of the permanent state: the contact energy is then a function of the positions
+    modulus_[i] = law.contact_modulus(st);
+    const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
+    spacing_[i] = std::sqrt(p_.m[i] / (rho0 * materials::permanent_compaction(law, st)));
+  }
+}
+
+void Simulation::prepare(bool with_law_terms) {
   const Index n = p_.size();
   pre_.A.resize(static_cast<std::size_t>(n));
   pre_.R.resize(static_cast<std::size_t>(n));
@@ -391,17 +401,10 @@ void Simulation::prepare() {
     modulus_.resize(static_cast<std::size_t>(n));
     spacing_.resize(static_cast<std::size_t>(n));
   }
-  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
-    for (Index i = b; i < e; ++i) {
-      const auto st = materials::load_state(law, p_, i);
-      pre_.c[i] = law.bulk_sound_speed(st, p_.rho[i]);
-      if (contact) {  // of the permanent state: the contact energy is then a function of the positions
-        modulus_[i] = law.contact_modulus(st);
-        const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
-        spacing_[i] = std::sqrt(p_.m[i] / (rho0 * materials::permanent_compaction(law, st)));
-      }
-    }
-  });
+  if (with_law_terms)
+    parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+      for (Index i = b; i < e; ++i) law_terms(law, materials::load_state(law, p_, i), i, p_.rho[i]);
+    });
   for (Index k = 0; k < p_.n_ghost(); ++k) {
     pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
     if (contact) {
@@ -483,6 +486,12 @@ void Simulation::update_materials(double dt) {
         continue;
       }
       materials::store_state(law, p_, i, r.state);
+      // The inputs as load_state would read them after the step's continuity update, so the
+      // terms equal prepare()'s from the stored state.
+      const double rho = p_.rho[i] + dt * kin_.drho[i];
+      if constexpr (requires { r.state.density; }) r.state.density = rho;
+      if constexpr (requires { r.state.energy; }) r.state.energy = p_.e[i];
+      law_terms(law, r.state, i, rho);
     }
   });
   material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -543,7 +552,7 @@ double Simulation::step() {
   set_rigid(t_ + dt, true);
   set_rigid(t_ + 0.5 * dt, false);  // the force pass sees the half-step velocity everywhere
   p_.refresh_ghosts();
-  prepare();
+  prepare(false);  // the law terms came with the update
 
   sph::force_pass(p_, nl_, case_.sph, pre_, force_);
   // Contact and pressure loads at the end-of-step configuration (the time t + dt), explicit in

@@ -118,7 +118,15 @@ class Simulation {
   void wrap_into_cell();     ///< real particles that left the sector or periodic box moved back in
   void build_neighbors();    ///< ghosts, the neighbour list, x_ref_ and prepare() at the positions as they are
   bool needs_rebuild(double dt) const;
-  void prepare();                        ///< A, R, c for all particles (ghosts included)
+  /// A, R, c (and the contact's modulus and spacing) for all particles, ghosts included. With
+  /// `law_terms` false the real particles' c, modulus and spacing are taken as update_materials
+  /// left them (the step: the state they come from was built there, once).
+  void prepare(bool with_law_terms = true);
+  /// c, modulus and spacing of real particle i from its law and state, at density rho.
+  template <class Law>
+  void law_terms(const Law& law, const typename Law::State& st, Index i, double rho);
+  /// The laws' step for every real particle and, from the same state, the law terms of prepare()
+  /// at the end-of-step density rho + dt drho (the step's continuity update, computed alike).
   void update_materials(double dt);
   void set_rigid(double t, bool positions);
   /// Non-finite values and the per-particle guards (speed, negative energy); throws NumericalError.
