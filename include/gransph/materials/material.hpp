@@ -88,7 +88,9 @@ double get_parameter(const Material& m, std::string_view name);
 /// Set a parameter (names as for find_parameter) of the material's law and rebuild the law from
 /// its Params. InputError for an unknown name (naming the nearest), a law without an [eos] for
 /// "eos.<key>", or a value outside the parameter's range or relations (the law's validation
-/// message, "name = value must be ..."); the material is then unchanged.
+/// message, "name = value must be ..."); the material is then unchanged. anand_gu's
+/// solid_density and initial_relative_density also move Material::density(); the bodies of an
+/// io::Case already read keep the density they were read with.
 void set_parameter(Material& m, std::string_view name, double value);
 
 /// Every law's parameter table and state variables in Markdown (`gransph laws`; the block of
