@@ -56,6 +56,11 @@ void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials
   });
 }
 
+/// Whether a law's wave speed depends on the particle's specific energy (a State with the
+/// energy as input: the J2 laws, through their EOS).
+template <class Law>
+constexpr bool wave_speed_reads_energy = requires(typename Law::State s) { s.energy; };
+
 }  // namespace
 
 std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::BodySpec& spec) {
@@ -377,6 +382,8 @@ void Simulation::build_neighbors() {
 template <class Law>
 void Simulation::law_terms(const Law& law, const typename Law::State& st, Index i, double rho) {
   pre_.c[i] = law.bulk_sound_speed(st, rho);
+  if constexpr (!wave_speed_reads_energy<Law>)
+    if (case_.simulation.dt <= 0) wave_speed_[i] = law.wave_speed(st, rho);  // a fixed step needs none
   if (case_.contact.enabled) {  // of the permanent state: the contact energy is then a function of the positions
     modulus_[i] = law.contact_modulus(st);
     const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
@@ -401,6 +408,7 @@ void Simulation::prepare(bool with_law_terms) {
     modulus_.resize(static_cast<std::size_t>(n));
     spacing_.resize(static_cast<std::size_t>(n));
   }
+  wave_speed_.resize(static_cast<std::size_t>(p_.n_real));
   if (with_law_terms)
     parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
       for (Index i = b; i < e; ++i) law_terms(law, materials::load_state(law, p_, i), i, p_.rho[i]);
@@ -433,7 +441,11 @@ double Simulation::next_dt() const {
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     double& dt = local[static_cast<std::size_t>(omp_get_thread_num())];
     for (Index i = b; i < e; ++i) {
-      const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      double cl;
+      if constexpr (wave_speed_reads_energy<std::decay_t<decltype(law)>>)
+        cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      else
+        cl = wave_speed_[i];  // prepare()'s or the material update's, of this state and density
       const double c = pre_.c[i];
       // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
       const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);

@@ -82,8 +82,8 @@ struct Violation {
   std::string message;
 };
 
-/// The first row (in table order) whose value is not finite or out of range, then the first
-/// relation that fails; nullopt when every value is valid.
+/// The first row (in table order) whose value is not finite or out of its range; nullopt when
+/// every row's value is valid.
 template <class P, std::size_t N>
 std::optional<Violation> check_rows(const P& p, const std::array<Parameter<P>, N>& rows) {
   for (const auto& r : rows) {
@@ -92,6 +92,7 @@ std::optional<Violation> check_rows(const P& p, const std::array<Parameter<P>, N
   }
   return std::nullopt;
 }
+/// The first relation (in order) that fails.
 template <class P, std::size_t N>
 std::optional<Violation> check_relations(const P& p, const std::array<Relation<P>, N>& rel) {
   for (const auto& r : rel)

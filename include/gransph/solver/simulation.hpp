@@ -118,11 +118,12 @@ class Simulation {
   void wrap_into_cell();     ///< real particles that left the sector or periodic box moved back in
   void build_neighbors();    ///< ghosts, the neighbour list, x_ref_ and prepare() at the positions as they are
   bool needs_rebuild(double dt) const;
-  /// A, R, c (and the contact's modulus and spacing) for all particles, ghosts included. With
-  /// `law_terms` false the real particles' c, modulus and spacing are taken as update_materials
-  /// left them (the step: the state they come from was built there, once).
+  /// A, R, c (and the contact's modulus and spacing) for all particles, ghosts included, and the
+  /// real particles' wave_speed_. With `with_law_terms` false the real particles' law terms are
+  /// taken as update_materials left them (the step: the state they come from was built there,
+  /// once).
   void prepare(bool with_law_terms = true);
-  /// c, modulus and spacing of real particle i from its law and state, at density rho.
+  /// c, modulus, spacing and wave_speed_ of real particle i from its law and state, at density rho.
   template <class Law>
   void law_terms(const Law& law, const typename Law::State& st, Index i, double rho);
   /// The laws' step for every real particle and, from the same state, the law terms of prepare()
@@ -187,6 +188,10 @@ class Simulation {
   std::vector<Vec> normal_;         ///< all particles: colour-gradient normal (ghosts rotated)
   std::vector<double> modulus_;     ///< all particles: the contact's P-wave modulus, Pa (Law::contact_modulus)
   std::vector<double> spacing_;     ///< all particles: the contact's spacing sqrt(m / rho_permanent), m
+  /// Real particles: the longitudinal wave speed of the state and density, m/s, for next_dt; only
+  /// for laws whose wave speed does not depend on the specific energy (next_dt computes the
+  /// others': the energy changes after the material update).
+  std::vector<double> wave_speed_;
   std::vector<Vec> v_half_;         ///< scratch: v^{n+1/2} of the reals
   double contact_work_ = 0.0;
   long face_crossings_ = 0;
