@@ -53,4 +53,9 @@ void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials
 }
 
 
+/// Whether a law's wave speed depends on the particle's specific energy (a State with the
+/// energy as input: the J2 laws, through their EOS).
+template <class Law>
+constexpr bool wave_speed_reads_energy = requires(typename Law::State s) { s.energy; };
+
 }  // namespace gransph::solver::detail

@@ -122,7 +122,19 @@ void Simulation::build_neighbors() {
   prepare();
 }
 
-void Simulation::prepare() {
+template <class Law>
+void Simulation::law_terms(const Law& law, const typename Law::State& st, Index i, double rho) {
+  pre_.c[i] = law.bulk_sound_speed(st, rho);
+  if constexpr (!wave_speed_reads_energy<Law>)
+    if (case_.simulation.dt <= 0) wave_speed_[i] = law.wave_speed(st, rho);  // a fixed step needs none
+  if (case_.contact.enabled) {  // of the permanent state: the contact energy is then a function of the positions
+    modulus_[i] = law.contact_modulus(st);
+    const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
+    spacing_[i] = std::sqrt(p_.m[i] / (rho0 * materials::permanent_compaction(law, st)));
+  }
+}
+
+void Simulation::prepare(bool with_law_terms) {
   const Index n = p_.size();
   pre_.A.resize(static_cast<std::size_t>(n));
   pre_.R.resize(static_cast<std::size_t>(n));
@@ -139,17 +151,11 @@ void Simulation::prepare() {
     modulus_.resize(static_cast<std::size_t>(n));
     spacing_.resize(static_cast<std::size_t>(n));
   }
-  parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
-    for (Index i = b; i < e; ++i) {
-      const auto st = materials::load_state(law, p_, i);
-      pre_.c[i] = law.bulk_sound_speed(st, p_.rho[i]);
-      if (contact) {  // of the permanent state: the contact energy is then a function of the positions
-        modulus_[i] = law.contact_modulus(st);
-        const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
-        spacing_[i] = std::sqrt(p_.m[i] / (rho0 * materials::permanent_compaction(law, st)));
-      }
-    }
-  });
+  wave_speed_.resize(static_cast<std::size_t>(p_.n_real));
+  if (with_law_terms)
+    parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
+      for (Index i = b; i < e; ++i) law_terms(law, materials::load_state(law, p_, i), i, p_.rho[i]);
+    });
   for (Index k = 0; k < p_.n_ghost(); ++k) {
     pre_.c[p_.n_real + k] = pre_.c[p_.ghost_source[k]];
     if (contact) {
@@ -178,7 +184,11 @@ double Simulation::next_dt() const {
   parallel_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     double& dt = local[static_cast<std::size_t>(omp_get_thread_num())];
     for (Index i = b; i < e; ++i) {
-      const double cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      double cl;
+      if constexpr (wave_speed_reads_energy<std::decay_t<decltype(law)>>)
+        cl = law.wave_speed(materials::load_state(law, p_, i), p_.rho[i]);
+      else
+        cl = wave_speed_[i];  // prepare()'s or the material update's, of this state and density
       const double c = pre_.c[i];
       // Monaghan (1992): signal speed with the viscous terms; force limit sqrt(h/|a|).
       const double sig = cl + p_.v[i].norm() + 0.6 * (visc.alpha * c + visc.beta * force_.mu_max[i]);
@@ -211,29 +221,45 @@ void Simulation::set_rigid(double t, bool positions) {
 
 void Simulation::update_materials(double dt) {
   const auto t0 = std::chrono::steady_clock::now();
-  // A law that fails (no admissible return, a non-finite state) must not throw out of the
-  // parallel region (std::terminate): the lowest failing particle is kept, whatever the thread
-  // count, and reported with its step after the loop.
+  // A law that fails (no admissible return) says so in its Status and its particle keeps its
+  // state: the lowest failing particle is kept, whatever the thread count, and reported with its
+  // step after the loop, with the law's message for that particle's state.
   Index failed = p_.n_real;
-  std::string why;
+  auto rates = [&](Index i, Mat3& D, Mat3& W) {
+    const Mat3 L3 = embed(kin_.L[i]);
+    D = 0.5 * (L3 + L3.transpose());
+    W = 0.5 * (L3 - L3.transpose());
+  };
   dynamic_by_law(p_, case_.materials, [&](const auto& law, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
-      try {
-        const Mat3 L3 = embed(kin_.L[i]);
-        const Mat3 D = 0.5 * (L3 + L3.transpose());
-        const Mat3 W = 0.5 * (L3 - L3.transpose());
-        materials::store_state(law, p_, i, law.update(materials::load_state(law, p_, i), D, W, dt));
-      } catch (const std::exception& ex) {
+      Mat3 D, W;
+      rates(i, D, W);
+      auto r = law.update(materials::load_state(law, p_, i), D, W, dt);
+      if (!r.ok()) {
 #pragma omp critical(gransph_material_failure)
-        if (i < failed) {
-          failed = i;
-          why = ex.what();
-        }
+        failed = std::min(failed, i);
+        continue;
       }
+      materials::store_state(law, p_, i, r.state);
+      // The inputs as load_state would read them after the step's continuity update, so the
+      // terms equal prepare()'s from the stored state.
+      const double rho = p_.rho[i] + dt * kin_.drho[i];
+      if constexpr (requires { r.state.density; }) r.state.density = rho;
+      if constexpr (requires { r.state.energy; }) r.state.energy = p_.e[i];
+      law_terms(law, r.state, i, rho);
     }
   });
   material_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (failed < p_.n_real) {
+    std::string why;
+    const auto& body = p_.bodies[static_cast<std::size_t>(p_.body[failed])];
+    std::visit(
+        [&](const auto& law) {
+          Mat3 D, W;
+          rates(failed, D, W);
+          why = materials::failure_message(law, materials::load_state(law, p_, failed), D, W, dt);
+        },
+        case_.materials[static_cast<std::size_t>(body.material)].law);
     throw NumericalError(particle_at(failed) + ": the material update failed: " + why);
   }
 }
@@ -278,7 +304,7 @@ double Simulation::step() {
   set_rigid(t_ + dt, true);
   set_rigid(t_ + 0.5 * dt, false);  // the force pass sees the half-step velocity everywhere
   p_.refresh_ghosts();
-  prepare();
+  prepare(false);  // the law terms came with the update
 
   sph::force_pass(p_, nl_, sph_, pre_, force_, p_.a);  // a^{n+1} of the SPH sums
   // Contact and pressure loads at the end-of-step configuration (the time t + dt), explicit in
