@@ -13,11 +13,10 @@ namespace gransph::discovery {
 //   cohesion_a = 0: c(eta) = 0 in eq. 8;  e2 = nu2 = 0: E = E(1), nu = nu(1) for every eta in eq. 3;
 //   cap_n = 0: the eta^n factor of p_c in eq. 23 is 1;
 //   copper c3 = 0: exp(-c3 T) = 1 (no thermal softening); c4 = 0: no rate term (Table 5).
-// Parameters of a term's form that no value switches off were tried as "companions" fitted with
-// it (2026-12-16): b of mu_s(eta) with friction evolution let it absorb a change of s* outside the
-// library (2 of 20 seeds then ended "consistent" with the wrong terms), and B of p_c(eta) absorbed
-// cap hardening's eta^n (with T_R hidden too the (n, B) refit went to n = 0, B = 147 MPa, chi2
-// 1.5e6 against 2.05e6 at the truth, and the pair was lost in 20 of 20 seeds). Not kept.
+// Parameters of a term's form that no value switches off are not fitted with it as companions:
+// b of mu_s(eta) fitted with friction evolution absorbed a change of s* outside the registry (the
+// workflow then ended "consistent" with the wrong terms), and B of p_c(eta) absorbed cap
+// hardening's eta^n (the (n, B) refit went to n = 0 with a better chi2 than the truth's).
 namespace {
 
 using materials::AnandGu;
