@@ -169,8 +169,7 @@ TEST_CASE("guard_non_finite") {
 TEST_CASE("guard_law_failure") {
   // The plate impact (4 um cell) with mu(0) = 0.3 < mu_cv and no friction evolution: beta < 0 for
   // ever (eq. 14), the powder contracts under shear towards full density, and at eta = 0.99998 the
-  // Anand-Gu return has no admissible state (step 4681; 4682 before the backward-Euler Duvaut-Lions
-  // of 2026-12-17 moved the T_R = 0.1 ps response by 1e-4). The law reports the failure in its
+  // Anand-Gu return has no admissible state (step 4681). The law reports the failure in its
   // Status inside the OpenMP loop of the material update (two threads here): the run must stop
   // like any other failure (exit 3, the particle, its body and the step named, failure.txt, the
   // last good state kept, no summary.json).

@@ -368,8 +368,8 @@ TEST_CASE("nothing hidden: nothing added; the same seed gives the same report") 
 
 TEST_CASE("an effect outside the library is reported as unexplained") {
   // s* = 300 MPa instead of 500 MPa (eq. 4): no candidate is that. A term may bend the model
-  // part of the way (friction evolution takes 72% of the excess in this seed, measured
-  // 2026-12-16, once a refused lower-chi2 try no longer hides it), but the analysis must end
+  // part of the way (friction evolution takes 72% of the excess in this seed, once a
+  // refused lower-chi2 try no longer hides it), but the analysis must end
   // "unexplained" with a misfit that is still not noise: never "consistent".
   const Report r = hidden({{"s_star", 300e6}}, 4);
   CHECK(r.outcome == "unexplained");
