@@ -5,7 +5,7 @@
 
 namespace gransph::io {
 
-std::string json_quote(std::string_view s) {
+std::string quote_escaped(std::string_view s, bool escape_del) {
   std::string o = "\"";
   o.reserve(s.size() + 2);
   for (const char ch : s) {
@@ -19,7 +19,7 @@ std::string json_quote(std::string_view s) {
       case '\r': o += "\\r"; break;
       case '\t': o += "\\t"; break;
       default:
-        if (u < 0x20) {
+        if (u < 0x20 || (escape_del && u == 0x7f)) {
           char buf[8];
           std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(u));
           o += buf;
@@ -30,6 +30,8 @@ std::string json_quote(std::string_view s) {
   }
   return o + "\"";
 }
+
+std::string json_quote(std::string_view s) { return quote_escaped(s, false); }
 
 std::string json_number(double x, int precision) {
   if (!std::isfinite(x)) return "null";

@@ -28,7 +28,8 @@ int main() {
   s0.stress = -p0 * Mat3::Identity();
   Mat3 D = Mat3::Zero();
   D(0, 0) = d;
-  const AnandGu::State s1 = law.update(s0, D, Mat3::Zero(), dt);
+  const auto r = law.update(s0, D, Mat3::Zero(), dt);
+  const AnandGu::State& s1 = r.state;
 
   const double E = p.dense_youngs_modulus * std::exp(p.e2 * (eta - 1.0));
   const double nu = p.dense_poisson_ratio * std::exp(-p.nu2 * (eta - 1.0));
@@ -36,8 +37,8 @@ int main() {
   const double expected[3] = {(K + 4.0 * G / 3.0) * d * dt, (K - 2.0 * G / 3.0) * d * dt,
                               (K - 2.0 * G / 3.0) * d * dt};
   const double tolerance = 1e-9;
-  bool ok = s1.active == static_cast<double>(AnandGu::elastic);
-  std::printf("active set %g (elastic = 0)\n", s1.active);
+  bool ok = r.ok() && s1.active == AnandGu::elastic;
+  std::printf("status %s, active set %d (elastic = 0)\n", r.ok() ? "ok" : "failed", static_cast<int>(s1.active));
   for (int k = 0; k < 3; ++k) {
     const double got = s1.stress(k, k) - s0.stress(k, k);
     const double rel = std::abs(got - expected[k]) / std::abs(expected[k]);

@@ -14,6 +14,10 @@
 
 namespace gransph::io {
 
+/// `s` between double quotes with the escapes JSON strings and TOML basic strings share: " and the backslash
+/// escaped, the control characters U+0000-U+001F as \b \f \n \r \t or \u00xx, and DEL (U+007F)
+/// as \u007f if `escape_del` (TOML requires it, JSON does not); every other byte unchanged.
+std::string quote_escaped(std::string_view s, bool escape_del);
 /// `s` as a JSON string, quotes included: " and \ escaped, the control characters U+0000-U+001F
 /// as \b \f \n \r \t or \u00XX; every other byte unchanged.
 std::string json_quote(std::string_view s);

@@ -1,6 +1,6 @@
 #pragma once
-// Text for the TOML files gransph writes (setup.toml): TOML's quoting is not JSON's (DEL must be
-// escaped, \u escapes are upper-case hex here), so it has its own function.
+// Text for the TOML files gransph writes (setup.toml): TOML's quoting is JSON's with DEL escaped
+// too (io::quote_escaped).
 #include <string>
 #include <string_view>
 

@@ -86,6 +86,6 @@ TEST_CASE("toml_quote is TOML's basic string: its escapes, DEL escaped too, UTF-
   CHECK(io::toml_quote("sic") == "\"sic\"");
   CHECK(io::toml_quote("a\"b\\c") == "\"a\\\"b\\\\c\"");
   CHECK(io::toml_quote("\b\t\n\f\r") == "\"\\b\\t\\n\\f\\r\"");
-  CHECK(io::toml_quote("\x01\x1f\x7f") == "\"\\u0001\\u001F\\u007F\"");
+  CHECK(io::toml_quote("\x01\x1f\x7f") == "\"\\u0001\\u001f\\u007f\"");
   CHECK(io::toml_quote("\xce\xb7") == "\"\xce\xb7\"");
 }
