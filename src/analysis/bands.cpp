@@ -8,26 +8,27 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
-#include "gransph/io/render.hpp"
-#include "gransph/io/toml_reader.hpp"
 #include "gransph/io/files.hpp"
 #include "gransph/io/json.hpp"
+#include "gransph/io/render.hpp"
+#include "gransph/io/toml_reader.hpp"
 
 namespace fs = std::filesystem;
 
 namespace gransph::analysis {
-static_assert(dim == 2, "analysis/bands: the bands are found in the plane of the ring (polar angle about the axis); a "
-                        "3D build needs a section of the tube here");
+static_assert(dim == 2,
+              "analysis/bands: the bands are found in the plane of the ring (polar angle about the axis); a "
+              "3D build needs a section of the tube here");
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -79,8 +80,10 @@ std::vector<BandCrossing> find_bands(const std::vector<double>& g, double ds, do
     const int span_l = ((m - prev) % n + n) % n == 0 ? n : ((m - prev) % n + n) % n;
     const int span_r = ((next - m) % n + n) % n == 0 ? n : ((next - m) % n + n) % n;
     int left = m, right = m;
-    for (int k = 1; k < span_l; ++k) if (at(m - k) < at(left)) left = m - k;
-    for (int k = 1; k < span_r; ++k) if (at(m + k) < at(right)) right = m + k;
+    for (int k = 1; k < span_l; ++k)
+      if (at(m - k) < at(left)) left = m - k;
+    for (int k = 1; k < span_r; ++k)
+      if (at(m + k) < at(right)) right = m + k;
     if (left == m) left = m - 1;
     if (right == m) right = m + 1;
     BandCrossing c;
@@ -90,11 +93,17 @@ std::vector<BandCrossing> find_bands(const std::vector<double>& g, double ds, do
     auto width = [&](double level) {
       double wl = 0, wr = 0;
       for (int k = m; k > left; --k)
-        if (at(k - 1) < level) { wl = (m - k) + (at(k) - level) / (at(k) - at(k - 1)); break; }
-        else wl = m - (k - 1);
+        if (at(k - 1) < level) {
+          wl = (m - k) + (at(k) - level) / (at(k) - at(k - 1));
+          break;
+        } else
+          wl = m - (k - 1);
       for (int k = m; k < right; ++k)
-        if (at(k + 1) < level) { wr = (k - m) + (at(k) - level) / (at(k) - at(k + 1)); break; }
-        else wr = (k + 1) - m;
+        if (at(k + 1) < level) {
+          wr = (k - m) + (at(k) - level) / (at(k) - at(k + 1));
+          break;
+        } else
+          wr = (k + 1) - m;
       return (wl + wr) * ds;
     };
     c.fwhm = width(c.background + 0.5 * (c.peak - c.background));
@@ -162,7 +171,13 @@ std::vector<Circle> analyse_frame(const LayerFrame& f, const BandSettings& s, do
       const auto [alpha, w] = orient[i];
       const double a = std::abs(alpha);
       if (a < 10 * deg || a > 80 * deg) continue;
-      if (alpha > 0) { sc += w * alpha; wc += w; } else { sw += w * alpha; ww += w; }
+      if (alpha > 0) {
+        sc += w * alpha;
+        wc += w;
+      } else {
+        sw += w * alpha;
+        ww += w;
+      }
     }
     c.weight_ccw = wc;
     c.weight_cw = ww;
@@ -300,8 +315,10 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
       layer = &b;
     }
   }
-  if (!layer) throw InputError("bands: no body " + (body.empty() ? std::string("with the anand_gu law") : "named '" + body + "'") +
-                               " in " + run_dir + "/setup.toml");
+  if (!layer)
+    throw InputError("bands: no body " +
+                     (body.empty() ? std::string("with the anand_gu law") : "named '" + body + "'") + " in " + run_dir +
+                     "/setup.toml");
   BandSettings s = settings;
   s.copies = setup.copies;
   s.axis = setup.axis;
@@ -375,7 +392,10 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
     double best = -1;
     for (const auto& c : rep.frames[fi])
       for (const auto& b : c.bands)
-        if (b.peak - b.background > best) { best = b.peak - b.background; rep.initiation_fraction = c.fraction; }
+        if (b.peak - b.background > best) {
+          best = b.peak - b.background;
+          rep.initiation_fraction = c.fraction;
+        }
     if (best >= 0) rep.initiation_time_s = rep.times[fi];
   }
   // Tip speed: the outermost circle with a band, measured from the inner boundary, against time,
@@ -386,7 +406,10 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
       double dist = -1;
       for (const auto& c : rep.frames[fi])
         if (!c.bands.empty()) dist = std::max(dist, c.radius - rep.r_in[fi]);
-      if (dist >= 0) { t.push_back(rep.times[fi]); d.push_back(dist); }
+      if (dist >= 0) {
+        t.push_back(rep.times[fi]);
+        d.push_back(dist);
+      }
     }
     const double dmax = d.empty() ? 0 : *std::max_element(d.begin(), d.end());
     std::size_t end = 0;
@@ -394,7 +417,12 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
     if (end >= 1) {
       const auto n = static_cast<double>(end + 1);
       double st = 0, sd = 0, stt = 0, std_ = 0;
-      for (std::size_t k = 0; k <= end; ++k) { st += t[k]; sd += d[k]; stt += t[k] * t[k]; std_ += t[k] * d[k]; }
+      for (std::size_t k = 0; k <= end; ++k) {
+        st += t[k];
+        sd += d[k];
+        stt += t[k] * t[k];
+        std_ += t[k] * d[k];
+      }
       const double den = n * stt - st * st;
       if (den > 0) rep.band_speed_m_per_s = (n * std_ - st * sd) / den;
     }
@@ -449,8 +477,10 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   const fs::path d(out_dir);
   io::JsonWriter j(6);
   const auto optional = [&](const std::optional<double>& v) {
-    if (v) j.number(*v);
-    else j.null();
+    if (v)
+      j.number(*v);
+    else
+      j.null();
   };
   j.begin_object();
   j.line(2).key("layer_body").string(r.body);
@@ -485,13 +515,18 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
 
   std::ostringstream circles, angles, history;
   circles << "time_s,radius_m,radial_fraction,bands_in_cell,band_count_full_circle,mean_spacing_m,mean_fwhm_m,"
-             "mean_width95_m,gamma1_min,gamma1_median,gamma1_max\n" << std::setprecision(8);
+             "mean_width95_m,gamma1_min,gamma1_median,gamma1_max\n"
+          << std::setprecision(8);
   history << "time_s,radial_fraction,radius_m,strongest_band_peak_gamma1,gamma1_median\n" << std::setprecision(8);
   for (std::size_t fi = 0; fi < r.frames.size(); ++fi)
     for (const auto& c : r.frames[fi]) {
       std::vector<double> fw, w9;
       double strongest = c.g_median;
-      for (const auto& b : c.bands) { fw.push_back(b.fwhm); w9.push_back(b.width95); strongest = std::max(strongest, b.peak); }
+      for (const auto& b : c.bands) {
+        fw.push_back(b.fwhm);
+        w9.push_back(b.width95);
+        strongest = std::max(strongest, b.peak);
+      }
       const double n = static_cast<double>(c.bands.size()) * r.copies;
       circles << r.times[fi] << ',' << c.radius << ',' << c.fraction << ',' << c.bands.size() << ',' << n << ','
               << (n > 0 ? kTwoPi * c.radius / n : 0.0) << ',' << mean(fw) << ',' << mean(w9) << ',' << c.g_min << ','
@@ -505,8 +540,9 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
     const double k = 180.0 / std::numbers::pi;
     const bool a = c.weight_ccw > 0, b = c.weight_cw > 0;
     angles << c.radius << ',' << c.fraction << ',' << (a ? num(c.psi_ccw * k) : std::string("")) << ','
-           << (b ? num(-c.psi_cw * k) : std::string("")) << ',' << (a && b ? num((c.psi_ccw - c.psi_cw) * k) : std::string(""))
-           << ',' << c.weight_ccw << ',' << c.weight_cw << '\n';
+           << (b ? num(-c.psi_cw * k) : std::string("")) << ','
+           << (a && b ? num((c.psi_ccw - c.psi_cw) * k) : std::string("")) << ',' << c.weight_ccw << ',' << c.weight_cw
+           << '\n';
   }
   io::write_atomically((d / "bands_circles.csv").string(), circles.str());
   io::write_atomically((d / "band_history.csv").string(), history.str());
@@ -528,10 +564,13 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   while (std::getline(ref, line)) {
     if (line.empty() || line[0] == '#') continue;
     auto cells = split_csv(line);
-    if (header.empty()) { header = cells; continue; }
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
     if (cells.size() != header.size())
-      throw InputError("bands: " + reference_csv + ": a row has " + std::to_string(cells.size()) + " cells, the header " +
-                       std::to_string(header.size()));
+      throw InputError("bands: " + reference_csv + ": a row has " + std::to_string(cells.size()) +
+                       " cells, the header " + std::to_string(header.size()));
     const std::string m = lower(cells[0]);
     const std::string want = lower(r.material);
     if (want.find(m) != std::string::npos || m.find(want) != std::string::npos) rows.push_back(cells);
@@ -542,16 +581,22 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   std::ostringstream label;
   label << "gransph_sph_" << std::lround(r.spacing * 1e6) << "um_"
         << (r.copies > 1 ? std::to_string(std::lround(360.0 / r.copies)) + "deg" : std::string("ring"));
-  std::vector<std::string> mine = {material, label.str(),
-                                   num(r.band_fwhm_m * 1e6), num(r.band_spacing_m * 1e3), num(r.band_count_full_circle),
-                                   num(r.total_band_displacement_m * 1e6), num(r.global_tangential_strain),
-                                   num(r.localized_strain), num(r.band_speed_m_per_s)};
-  for (auto& c : mine) if (c == "null") c.clear();
+  std::vector<std::string> mine = {material,
+                                   label.str(),
+                                   num(r.band_fwhm_m * 1e6),
+                                   num(r.band_spacing_m * 1e3),
+                                   num(r.band_count_full_circle),
+                                   num(r.total_band_displacement_m * 1e6),
+                                   num(r.global_tangential_strain),
+                                   num(r.localized_strain),
+                                   num(r.band_speed_m_per_s)};
+  for (auto& c : mine)
+    if (c == "null") c.clear();
   rows.insert(rows.begin(), mine);
   std::ostringstream csv, md;
   for (std::size_t k = 0; k < header.size(); ++k) csv << (k ? "," : "") << header[k];
   csv << '\n';
-  md << "| " ;
+  md << "| ";
   for (const auto& h : header) md << h << " | ";
   md << "\n|";
   for (std::size_t k = 0; k < header.size(); ++k) md << "---|";

@@ -1,26 +1,26 @@
 // gransph: the command-line program. Subcommands: run, check, point, render, profile, bands,
 // discover, synthesize, detectability.
-#include <CLI/CLI.hpp>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <csignal>
-#include <iomanip>
+#include <cstdio>
 #include <filesystem>
-#include <sstream>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "gransph/analysis/bands.hpp"
 #include "gransph/core/error.hpp"
-#include "gransph/io/case_file.hpp"
-#include "gransph/materials/material.hpp"
-#include "gransph/io/render.hpp"
-#include "gransph/io/vtk_writer.hpp"
-#include "gransph/particles/geometry.hpp"
 #include "gransph/discovery/report.hpp"
 #include "gransph/discovery/workflow.hpp"
+#include "gransph/io/case_file.hpp"
+#include "gransph/io/render.hpp"
+#include "gransph/io/vtk_writer.hpp"
+#include "gransph/materials/material.hpp"
+#include "gransph/particles/geometry.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
 #include "gransph/solver/simulation.hpp"
@@ -49,8 +49,9 @@ int check(const std::string& path, const std::vector<std::string>& sets) {
                 static_cast<long>(p.bodies[k].size()));
   }
   for (const auto& w : solver::interval_warnings(c, sim.next_dt())) std::printf("warning: %s\n", w.c_str());
-  std::printf("%s: valid (%zu materials, %zu bodies, %ld particles, end time %.4e s, first step %.3e s)\n", path.c_str(),
-              c.materials.size(), c.bodies.size(), static_cast<long>(p.n_real), c.simulation.end_time, sim.next_dt());
+  std::printf("%s: valid (%zu materials, %zu bodies, %ld particles, end time %.4e s, first step %.3e s)\n",
+              path.c_str(), c.materials.size(), c.bodies.size(), static_cast<long>(p.n_real), c.simulation.end_time,
+              sim.next_dt());
   return 0;
 }
 
@@ -78,7 +79,8 @@ int profile(const std::string& run_dir, std::string field, int axis, const std::
       ++rows;
     }
   }
-  const std::string out = out_path.empty() ? (std::filesystem::path(run_dir) / (field + "_profile.csv")).string() : out_path;
+  const std::string out =
+      out_path.empty() ? (std::filesystem::path(run_dir) / (field + "_profile.csv")).string() : out_path;
   make_parent(out);
   io::write_atomically(out, csv.str());
   std::printf("%s: %ld rows of %s from %zu frames\n", out.c_str(), rows, field.c_str(), series.size());
@@ -107,8 +109,9 @@ int render(const RenderArgs& a) {
         k = std::stoul(tok, &used);
         if (used != tok.size()) throw std::invalid_argument(tok);
       } catch (const std::exception&) {
-        throw InputError("render: --frames expects last, all or frame numbers like 0,10,50 (last may be one of them); got '" +
-                         a.frames + "'");
+        throw InputError(
+            "render: --frames expects last, all or frame numbers like 0,10,50 (last may be one of them); got '" +
+            a.frames + "'");
       }
       if (k >= series.size())
         throw InputError("render: frame " + tok + " does not exist (" + std::to_string(series.size()) + " frames)");
@@ -118,7 +121,8 @@ int render(const RenderArgs& a) {
   io::RenderOptions o;
   o.width = a.width;
   if (!a.range.empty()) {
-    if (a.range.size() != 2 || !(a.range[1] > a.range[0])) throw InputError("render: --range expects MIN,MAX with MAX > MIN");
+    if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
+      throw InputError("render: --range expects MIN,MAX with MAX > MIN");
     o.range = std::make_pair(a.range[0], a.range[1]);
   }
   const fs::path out = fs::path(a.run_dir) / "png";
@@ -129,8 +133,8 @@ int render(const RenderArgs& a) {
     std::snprintf(name, sizeof name, "%s%s_%06zu.png", a.field.c_str(),
                   a.component >= 0 ? ("_" + std::to_string(a.component)).c_str() : "", k);
     const auto [lo, hi] = io::render_png(pts, o, (out / name).string());
-    std::printf("%s  t = %.4e s  %s in [%.4e, %.4e]\n", (out / name).string().c_str(), series[k].first,
-                a.field.c_str(), lo, hi);
+    std::printf("%s  t = %.4e s  %s in [%.4e, %.4e]\n", (out / name).string().c_str(), series[k].first, a.field.c_str(),
+                lo, hi);
   }
   return 0;
 }
@@ -159,8 +163,9 @@ int bands(const BandArgs& a) {
               rep.peak_gamma1);
   std::printf("  global tangential strain %.4f (localized %.4f, homogeneous %.4f)\n", rep.global_tangential_strain,
               rep.localized_strain, rep.homogeneous_strain);
-  std::printf("  written: bands.json, bands_circles.csv, band_angles.csv, band_history.csv, bands_comparison.{csv,md} in %s\n",
-              out.c_str());
+  std::printf(
+      "  written: bands.json, bands_circles.csv, band_angles.csv, band_history.csv, bands_comparison.{csv,md} in %s\n",
+      out.c_str());
   return 0;
 }
 
@@ -186,7 +191,8 @@ discovery::Values parse_values(const std::vector<std::string>& items) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != t.size() - eq - 1 || !std::isfinite(x)) throw InputError("--truth " + t + ": not a finite number");
+    if (used == 0 || used != t.size() - eq - 1 || !std::isfinite(x))
+      throw InputError("--truth " + t + ": not a finite number");
     v[t.substr(0, eq)] = x;
   }
   return v;
@@ -209,7 +215,8 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
   if (truth.empty())
     for (const auto* e : pool)
       for (const double z : {0.2, 0.5, 0.8, 1.0}) rows.emplace_back(e->name, discovery::at_probe(*e, z));
-  std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance, draws);
+  std::printf("%zu points, significance %g, %d noise draws a value\n\n", prob.points(), prob.experiment().significance,
+              draws);
   std::printf("| effect | parameters | expected chi2 excess | chance the misfit is flagged |\n|---|---|---|---|\n");
   int failed = 0;
   for (const auto& [name, at] : rows) {
@@ -220,7 +227,8 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
       std::printf("| %s | %s | %.1f | %.3f |\n", name.c_str(), discovery::describe(at).c_str(), d.lambda, d.power);
     } catch (const NumericalError& e) {
       ++failed;
-      std::printf("| %s | %s | the model run failed: %s | - |\n", name.c_str(), discovery::describe(at).c_str(), e.what());
+      std::printf("| %s | %s | the model run failed: %s | - |\n", name.c_str(), discovery::describe(at).c_str(),
+                  e.what());
     }
     std::fflush(stdout);
   }
@@ -266,7 +274,9 @@ int main(int argc, char** argv) {
 
   RenderArgs ra;
   auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
-  ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  ren->add_option("run_dir", ra.run_dir, "Run directory (holding the .pvd series)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   ren->add_option("--field", ra.field, "Point array to colour by (default: pressure; vectors: magnitude)");
   ren->add_option("--component", ra.component, "Component of a vector or tensor field (0-based)");
   ren->add_option("--frames", ra.frames, "last (default), all, or frame numbers: 0,10,50,last");
@@ -276,14 +286,19 @@ int main(int argc, char** argv) {
   std::string prof_dir, prof_field, prof_out;
   int prof_axis = 1;
   auto* prof = app.add_subcommand("profile", "Write a field along one axis for every frame (CSV: time,position,value)");
-  prof->add_option("run_dir", prof_dir, "Run directory (holding the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  prof->add_option("run_dir", prof_dir, "Run directory (holding the .pvd series)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   prof->add_option("--field", prof_field, "Scalar point array (default: eta if the frames have it, else pressure)");
   prof->add_option("--axis", prof_axis, "0 = x, 1 = y (default)")->check(CLI::Range(0, 1));
   prof->add_option("--out", prof_out, "CSV file (default: RUN_DIR/<field>_profile.csv)");
 
   BandArgs ba;
-  auto* bnd = app.add_subcommand("bands", "Shear-band statistics of a cylinder-collapse run (bands.json, CSV, comparison table)");
-  bnd->add_option("run_dir", ba.run_dir, "Run directory (setup.toml and the .pvd series)")->required()->check(CLI::ExistingDirectory);
+  auto* bnd = app.add_subcommand(
+      "bands", "Shear-band statistics of a cylinder-collapse run (bands.json, CSV, comparison table)");
+  bnd->add_option("run_dir", ba.run_dir, "Run directory (setup.toml and the .pvd series)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   bnd->add_option("--body", ba.body, "The granular layer's body (default: the only anand_gu body)");
   bnd->add_option("--reference", ba.reference, "Tables 6-7 CSV (default: tables_6_7.csv beside the case file)");
   bnd->add_option("--circles", ba.circles, "Circles through the layer (default 8)")->check(CLI::Range(2, 100));
@@ -292,10 +307,13 @@ int main(int argc, char** argv) {
   bnd->add_option("--out", ba.out, "Output directory (default: the run directory)");
 
   std::string exp_path, disc_out, candidates_list;
-  auto* dis = app.add_subcommand("discover",
-                                 "Find where simulation and measurement disagree, name the missing effect, add it");
-  dis->add_option("--experiment", exp_path, "Experiment TOML (case, data, channels, windows)")->required()->check(CLI::ExistingFile);
-  dis->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
+  auto* dis =
+      app.add_subcommand("discover", "Find where simulation and measurement disagree, name the missing effect, add it");
+  dis->add_option("--experiment", exp_path, "Experiment TOML (case, data, channels, windows)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  dis->add_option("--candidates", candidates_list,
+                  "Comma-separated effect names (default: the experiment's, else all of its law)");
   dis->add_option("--out", disc_out, "Report directory (default: output/discover/<experiment name>)");
   bool with_profiles = false;
   dis->add_flag("--profile", with_profiles,
@@ -308,9 +326,12 @@ int main(int argc, char** argv) {
   std::string syn_out;
   std::vector<std::string> truth;
   unsigned long seed = 1;
-  auto* syn = app.add_subcommand("synthesize",
-                                 "Synthetic measurements: the experiment's model with parameters set, plus Gaussian noise of its data's sigma");
-  syn->add_option("--experiment", exp_path, "Experiment TOML (its data file gives the times and sigma)")->required()->check(CLI::ExistingFile);
+  auto* syn = app.add_subcommand(
+      "synthesize",
+      "Synthetic measurements: the experiment's model with parameters set, plus Gaussian noise of its data's sigma");
+  syn->add_option("--experiment", exp_path, "Experiment TOML (its data file gives the times and sigma)")
+      ->required()
+      ->check(CLI::ExistingFile);
   syn->add_option("--truth", truth, "A law parameter of the hidden model: name=value (repeatable)");
   syn->add_option("--seed", seed, "Noise seed (default 1)");
   syn->add_option("--out", syn_out, "CSV file to write")->required();
@@ -318,11 +339,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
 
   int draws = 1000;
-  auto* det = app.add_subcommand("detectability",
-                                 "Which candidate effects an experiment can see: the chance its misfit is flagged, before any data");
+  auto* det = app.add_subcommand(
+      "detectability",
+      "Which candidate effects an experiment can see: the chance its misfit is flagged, before any data");
   det->add_option("--experiment", exp_path, "Experiment TOML")->required()->check(CLI::ExistingFile);
-  det->add_option("--candidates", candidates_list, "Comma-separated effect names (default: the experiment's, else all of its law)");
-  det->add_option("--truth", truth, "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 and 1 of its range)");
+  det->add_option("--candidates", candidates_list,
+                  "Comma-separated effect names (default: the experiment's, else all of its law)");
+  det->add_option("--truth", truth,
+                  "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 "
+                  "and 1 of its range)");
   det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::Range(1, 100000000));
   det->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
       ->check(CLI::Range(1, 1024));
@@ -355,13 +380,15 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto r = discovery::discover(prob, split_list(candidates_list), stderr);
-      const std::string dir = disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
+      const std::string dir =
+          disc_out.empty() ? "output/discover/" + std::filesystem::path(exp_path).stem().string() : disc_out;
       discovery::write_report(prob, r, dir, with_profiles || prob.experiment().tier == discovery::Tier::point);
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
       for (const auto& a : r.added) std::printf(", added %s", a.c_str());
       if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());
       std::printf("; chi2/dof %.3f -> %.3f; %ld model evaluations in %.1f s\n",
-                  r.iterations.front().detection.chi2_per_dof(), r.final_detection.chi2_per_dof(), r.evaluations, r.wall_time);
+                  r.iterations.front().detection.chi2_per_dof(), r.final_detection.chi2_per_dof(), r.evaluations,
+                  r.wall_time);
       return 0;
     }
     if (pnt->parsed()) {
@@ -383,14 +410,15 @@ int main(int argc, char** argv) {
     if (restart_dir.empty() == case_path.empty())
       throw InputError("gransph run: give either a case file or --restart RUN_DIR");
     if (!restart_dir.empty() && (!sets.empty() || !out_dir.empty() || force))
-      throw InputError("gransph run --restart: the case, its --set overrides and the output directory come from "
-                       "the checkpoint; --set, --out and --force cannot be given");
-    const auto s = restart_dir.empty() ? solver::run_case(io::read_case(case_path, sets), o)
-                                       : solver::restart_run(restart_dir, o);
-    std::printf("done: %ld particles, %ld steps to t = %.4e s in %.2f s wall (%.3e particle-steps/s, %d threads), "
-                "%d frames\n",
-                s.particles, s.steps, s.simulated_time, s.wall_time, s.particle_steps_per_second, s.threads,
-                s.frames);
+      throw InputError(
+          "gransph run --restart: the case, its --set overrides and the output directory come from "
+          "the checkpoint; --set, --out and --force cannot be given");
+    const auto s =
+        restart_dir.empty() ? solver::run_case(io::read_case(case_path, sets), o) : solver::restart_run(restart_dir, o);
+    std::printf(
+        "done: %ld particles, %ld steps to t = %.4e s in %.2f s wall (%.3e particle-steps/s, %d threads), "
+        "%d frames\n",
+        s.particles, s.steps, s.simulated_time, s.wall_time, s.particle_steps_per_second, s.threads, s.frames);
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "gransph: input error: %s\n", e.what());
@@ -405,7 +433,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gransph: output error: %s\n", e.what());
     return 5;
   } catch (const solver::Interrupted& e) {
-    std::fprintf(stderr, "gransph: interrupted%s: %s\n", e.signal == SIGINT ? " (SIGINT)" : e.signal == SIGTERM ? " (SIGTERM)" : "",
+    std::fprintf(stderr, "gransph: interrupted%s: %s\n",
+                 e.signal == SIGINT    ? " (SIGINT)"
+                 : e.signal == SIGTERM ? " (SIGTERM)"
+                                       : "",
                  e.what());
     return e.signal != 0 ? 128 + e.signal : 4;
   } catch (const std::exception& e) {

@@ -22,8 +22,8 @@ Vec face_traction(const ImpedanceFace& f, const Vec& v, double t) {  // eq. 31
   return tn * f.normal + tt * f.tangent;
 }
 
-Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_int, double area, double mass,
-                       double dt, double t) {
+Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_int, double area, double mass, double dt,
+                       double t) {
   const Vec u = incoming_velocity(f, t);
   auto component = [&](const Vec& e, double Z) {
     const double k = 0.5 * dt * area * Z / mass;
@@ -39,8 +39,10 @@ FaceRows face_particles(const particles::ParticleSet& p, const particles::Body& 
   double next = -std::numeric_limits<double>::infinity();  // the nearest row inward
   for (Index i = body.begin; i < body.end; ++i) {
     const double d = p.x[i].dot(normal);
-    if (d > top - 0.5 * body.dx) out.ids.push_back(i);
-    else next = std::max(next, d);
+    if (d > top - 0.5 * body.dx)
+      out.ids.push_back(i);
+    else
+      next = std::max(next, d);
   }
   out.row_spacing = std::isfinite(next) ? top - next : body.dx;
   return out;
@@ -57,8 +59,8 @@ ImpedanceFaces::ImpedanceFaces(std::vector<ImpedanceFace> faces, const particles
     fs.ids = std::move(rows.ids);
     for (const Index i : fs.ids) {
       if (of_[i] >= 0)
-        throw InputError(path + ": impedance faces '" + faces_[static_cast<std::size_t>(of_[i])].name + "' and '" + f.name +
-                         "' share particle " + std::to_string(i) + " of body '" + b.name + "'");
+        throw InputError(path + ": impedance faces '" + faces_[static_cast<std::size_t>(of_[i])].name + "' and '" +
+                         f.name + "' share particle " + std::to_string(i) + " of body '" + b.name + "'");
       of_[i] = static_cast<int>(k);
       // The particle's share of the face: its volume over the row spacing normal to the face.
       fs.area.push_back(p.m[i] / p.rho[i] / rows.row_spacing);
@@ -122,7 +124,8 @@ void ImpedanceFaces::restore(io::BinaryReader& r) {
 }
 
 std::pair<double, double> flyer_particle_velocity(const Flyer& fl, double Zla, double Zsa) {  // eq. 32
-  const double un = fl.longitudinal_impedance / (fl.longitudinal_impedance + Zla) * fl.velocity * std::cos(fl.skew_angle);
+  const double un =
+      fl.longitudinal_impedance / (fl.longitudinal_impedance + Zla) * fl.velocity * std::cos(fl.skew_angle);
   const double ut = fl.shear_impedance / (fl.shear_impedance + Zsa) * fl.velocity * std::sin(fl.skew_angle);
   return {un, ut};
 }

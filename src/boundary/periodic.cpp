@@ -47,8 +47,9 @@ void make_ghosts(particles::ParticleSet& p, const std::vector<Periodic>& faces, 
   p.refresh_ghosts();
 }
 
-static_assert(dim == 2, "boundary/periodic: the rotational sector turns about z in the plane; a 3D build extrudes it "
-                        "along z here");
+static_assert(dim == 2,
+              "boundary/periodic: the rotational sector turns about z in the plane; a 3D build extrudes it "
+              "along z here");
 
 double Sector::angle() const { return 2.0 * std::numbers::pi / copies; }
 

@@ -43,8 +43,9 @@ std::vector<Index> find_surface(particles::ParticleSet& p, const neighbors::Neig
 
 Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i,
                         const Vec& normal) {
-  static_assert(dim == 2, "boundary::surface_area_vector: the face is the chord between the neighbouring surface "
-                          "particles (a 2D polygon); a 3D build needs a surface-patch area");
+  static_assert(dim == 2,
+                "boundary::surface_area_vector: the face is the chord between the neighbouring surface "
+                "particles (a 2D polygon); a 3D build needs a surface-patch area");
   const Vec u = normal.normalized();
   const Vec t(-u[1], u[0]);
   Vec plus = p.x[i], minus = p.x[i];
@@ -74,7 +75,8 @@ PressureLoads::PressureLoads(std::vector<PressureLoad> loads, const particles::P
     for (const Index i : surface)
       if (p.body[i] == l.body && normal[i].dot(p.x[i] - l.away_from) > 0) ids.push_back(i);
     if (ids.empty())
-      throw InputError(path + ": pressure load '" + l.name + "': body '" + p.bodies[static_cast<std::size_t>(l.body)].name +
+      throw InputError(path + ": pressure load '" + l.name + "': body '" +
+                       p.bodies[static_cast<std::size_t>(l.body)].name +
                        "' has no surface particle whose normal points away from normal_away_from");
     ids_.push_back(std::move(ids));
   }

@@ -39,7 +39,7 @@ Vec pair_force(const Side& a, const Side& b, double friction) {
   if (friction > 0) {
     const Vec dv = b.v - a.v;
     const Vec vt = dv - dv.dot(n) * n;
-    constexpr double v_reg = 1e-3;  // m/s
+    constexpr double v_reg = 1e-3;                         // m/s
     f += friction * fn * vt / std::max(vt.norm(), v_reg);  // drags a along b's sliding
   }
   return f;
@@ -47,8 +47,7 @@ Vec pair_force(const Side& a, const Side& b, double friction) {
 
 double contact_forces(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                       const std::vector<Vec>& normal, const std::vector<double>& modulus,
-                      const std::vector<double>& spacing, const Settings& s,
-                      std::vector<Vec>& force) {
+                      const std::vector<double>& spacing, const Settings& s, std::vector<Vec>& force) {
   const Index n = p.n_real;
   force.assign(static_cast<std::size_t>(n), Vec::Zero());
   if (!s.enabled || nl.contact_offsets.empty()) return std::numeric_limits<double>::infinity();

@@ -42,7 +42,8 @@ EffectParameter parameter(double L::Params::*member, double lower, double upper,
 
 template <class L>
 Effect one(const char* name, const char* meaning, double L::Params::*member, double lower, double upper, Scale scale) {
-  return Effect{std::string(name), std::string(L::model), std::string(meaning), {parameter<L>(member, lower, upper, scale)}};
+  return Effect{
+      std::string(name), std::string(L::model), std::string(meaning), {parameter<L>(member, lower, upper, scale)}};
 }
 
 /// Another parameter of the term.
@@ -56,15 +57,17 @@ Effect and_(Effect e, double L::Params::*member, double lower, double upper, Sca
 
 const std::vector<Effect>& effects() {
   static const std::vector<Effect> all = {
-      one<AnandGu>("rate_dependence",
-                   "Duvaut-Lions viscoplasticity: the stress relaxes to the yield surface over the time T_R (eqs. 27-29)",
-                   &AG::relaxation_time, 1e-11, 1e-7, Scale::log),
+      one<AnandGu>(
+          "rate_dependence",
+          "Duvaut-Lions viscoplasticity: the stress relaxes to the yield surface over the time T_R (eqs. 27-29)",
+          &AG::relaxation_time, 1e-11, 1e-7, Scale::log),
       one<AnandGu>("friction_evolution",
                    "the friction coefficient hardens from mu(0) towards mu_s(eta) with plastic shear (eqs. 9-11)",
                    &AG::h_mu, 10.0, 3000.0, Scale::log),
-      one<AnandGu>("dilatancy",
-                   "non-associated flow: the layer dilates (mu > mu_cv) or contracts (mu < mu_cv) as it shears (eqs. 12-14)",
-                   &AG::h_beta, 0.0, 5.0, Scale::linear),
+      one<AnandGu>(
+          "dilatancy",
+          "non-associated flow: the layer dilates (mu > mu_cv) or contracts (mu < mu_cv) as it shears (eqs. 12-14)",
+          &AG::h_beta, 0.0, 5.0, Scale::linear),
       one<AnandGu>("cohesion", "a density-dependent cohesion c(eta) adds to the frictional strength (eq. 8)",
                    &AG::cohesion_a, 0.0, 100e6, Scale::linear),
       and_<AnandGu>(one<AnandGu>("density_elasticity",

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <limits>
 #include <nlopt.hpp>
+#include <optional>
 
 #include "gransph/core/error.hpp"
 
@@ -16,8 +16,8 @@ double from_unit(const FitParameter& p, double z) {
 }
 
 double to_unit(const FitParameter& p, double x) {
-  const double z = p.scale == Scale::log ? std::log(x / p.lower) / std::log(p.upper / p.lower)
-                                         : (x - p.lower) / (p.upper - p.lower);
+  const double z =
+      p.scale == Scale::log ? std::log(x / p.lower) / std::log(p.upper / p.lower) : (x - p.lower) / (p.upper - p.lower);
   return std::clamp(z, 0.0, 1.0);
 }
 
@@ -166,7 +166,8 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
       const Eigen::MatrixXd J = unit_jacobian(p, free, best_z, fixed);
       const Eigen::VectorXd w = p.whitened(with(fixed, free, best_z));
       // w = y - model: d chi2/dz = 2 J^T w with J = dw/dz; Gauss-Newton dz = -(J^T J)^-1 J^T w.
-      const Eigen::MatrixXd A = J.transpose() * J + 1e-12 * Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+      const Eigen::MatrixXd A = J.transpose() * J + 1e-12 * Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(m),
+                                                                                      static_cast<Eigen::Index>(m));
       const Eigen::VectorXd dz = -A.ldlt().solve(J.transpose() * w);
       bool improved = false;
       for (double step = 1.0; step > 1e-3; step *= 0.5) {
@@ -201,7 +202,8 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
     out.covariance = inv.asDiagonal() * Fn.completeOrthogonalDecomposition().pseudoInverse() * inv.asDiagonal();
     out.correlation = out.covariance;
     for (std::size_t k = 0; k < m; ++k) {
-      const double s = std::sqrt(std::max(0.0, out.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
+      const double s =
+          std::sqrt(std::max(0.0, out.covariance(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k))));
       out.sigma.push_back(s);
       out.at_bound.push_back(best_z[k] < 1e-3 || best_z[k] > 1.0 - 1e-3);
     }
@@ -230,8 +232,8 @@ std::pair<std::vector<FitParameter>, std::vector<double>> others_of(const Fitted
 
 /// chi2 with parameter `k` of `f` at `value` and the others refit from `start` (moved to their
 /// optimum); a model that fails there is infinitely far off.
-double refit_chi2(const Problem& p, const Fitted& f, std::size_t k, double value, const std::vector<FitParameter>& others,
-                  std::vector<double>& start) {
+double refit_chi2(const Problem& p, const Fitted& f, std::size_t k, double value,
+                  const std::vector<FitParameter>& others, std::vector<double>& start) {
   Values fixed = f.all;
   fixed[f.parameters.at(k).name] = value;
   try {
@@ -259,11 +261,13 @@ ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double
   const auto& others = split.first;
   const auto& others_at = split.second;
   const double target = f.chi2 + delta;
-  auto chi2_at = [&](double z, std::vector<double>& start) { return refit_chi2(p, f, k, from_unit(par, z), others, start); };
+  auto chi2_at = [&](double z, std::vector<double>& start) {
+    return refit_chi2(p, f, k, from_unit(par, z), others, start);
+  };
   const double z0 = to_unit(par, f.values[k]);
   // The Jacobian's sigma on the unit scale, for the first step.
-  const double dz = par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower))
-                                            : 1.0 / (par.upper - par.lower);
+  const double dz =
+      par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower)) : 1.0 / (par.upper - par.lower);
   const double s = std::sqrt(delta) * f.sigma.at(k) * dz;
   const double first = std::isfinite(s) && s > 0 ? std::clamp(s, 1e-4, 0.1) : 1e-2;
   ProfileInterval out;

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "gransph/core/error.hpp"
-#include "gransph/io/toml_reader.hpp"
 #include "gransph/io/files.hpp"
+#include "gransph/io/toml_reader.hpp"
 
 namespace gransph::discovery {
 
@@ -99,9 +99,15 @@ Dataset read_measurements(const std::string& path, const std::vector<std::string
       seen_correlated[ci] = true;
     }
     if (!s.t.empty() && !(v[0] > s.t.back()))
-      fail(no, "t", "times of channel '" + s.channel + "' must increase (line " + std::to_string(s.lines.back()) +
-                        " has t = " + [&] { std::ostringstream o; o << std::setprecision(12) << s.t.back(); return o.str(); }() +
-                        " s)");
+      fail(
+          no, "t",
+          "times of channel '" + s.channel + "' must increase (line " + std::to_string(s.lines.back()) + " has t = " +
+              [&] {
+                std::ostringstream o;
+                o << std::setprecision(12) << s.t.back();
+                return o.str();
+              }() +
+              " s)");
     s.t.push_back(v[0]);
     s.y.push_back(v[1]);
     s.sigma.push_back(v[2]);
@@ -143,7 +149,8 @@ toml::value with_base(const std::string& path, int depth) {
   if (depth >= 8) throw InputError(at + "bases nest deeper than 8 (a cycle?)");
   const auto base = (std::filesystem::path(path).parent_path() / b.as_string().str).lexically_normal().string();
   if (!std::filesystem::exists(base)) throw InputError(at + "file " + base + " does not exist");
-  if (!std::filesystem::is_regular_file(base)) throw InputError(at + base + " is not a file (a directory?), not an experiment");
+  if (!std::filesystem::is_regular_file(base))
+    throw InputError(at + base + " is not a file (a directory?), not an experiment");
   toml::value merged = with_base(base, depth + 1);
   if (!merged.is_table() || !merged.contains("experiment") || !merged.at("experiment").is_table())
     throw InputError(at + base + " has no [experiment] table");
@@ -179,7 +186,8 @@ Experiment read_experiment(const std::string& path) {
   e.data_path = resolve(ex.raw("data"));
   e.tier = ex.choice("tier", {"point", "sph"}, "point") == "sph" ? Tier::sph : Tier::point;
   e.material = ex.string("material", "");
-  if (e.tier == Tier::sph && e.material.empty()) ex.fail("material", "the sph tier needs the material that carries the effects");
+  if (e.tier == Tier::sph && e.material.empty())
+    ex.fail("material", "the sph tier needs the material that carries the effects");
   auto strings = [](io::TableReader& t, const std::string& key) {
     std::vector<std::string> out;
     if (!t.has(key)) return out;
@@ -219,8 +227,8 @@ Experiment read_experiment(const std::string& path) {
       Window x{w.string("name"), w.string("phase", ""), w.string("channel", ""), w.number("start"), w.number("end")};
       if (x.phase.empty()) x.phase = x.name;
       if (!(x.end > x.start)) w.fail("end", "must be > start");
-      if (!x.channel.empty() && std::none_of(e.channels.begin(), e.channels.end(),
-                                             [&](const ChannelSpec& c) { return c.name == x.channel; }))
+      if (!x.channel.empty() &&
+          std::none_of(e.channels.begin(), e.channels.end(), [&](const ChannelSpec& c) { return c.name == x.channel; }))
         w.fail("channel", "unknown channel '" + x.channel + "'");
       e.windows.push_back(x);
       w.finish();

@@ -92,7 +92,8 @@ void put(materials::Material& m, const Values& v, const std::string& where) {
         continue;
       }
       if (m.density() != rho)
-        throw InputError(where + ": parameter '" + name + "' changes the material's density, which the case's bodies "
+        throw InputError(where + ": parameter '" + name +
+                         "' changes the material's density, which the case's bodies "
                          "took when it was read: it cannot be fitted");
     }
     if (failed.size() == left.size()) throw at(where, *last);

@@ -22,8 +22,9 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)), 
       const double f2 = s.correlated * s.correlated;
       for (Eigen::Index i = 0; i < n; ++i)
         for (Eigen::Index j = 0; j < n; ++j)
-          C(i, j) = f2 * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(j)] +
-                    (i == j ? (1.0 - f2) * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(i)] : 0.0);
+          C(i, j) =
+              f2 * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(j)] +
+              (i == j ? (1.0 - f2) * s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(i)] : 0.0);
       chol_.push_back(C.llt().matrixL());
     } else {
       chol_.emplace_back();
@@ -41,8 +42,7 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)), 
         if (d_.channels[c].t[i] >= w.start && d_.channels[c].t[i] <= w.end)
           wp.index.push_back(offsets_[c] + static_cast<Eigen::Index>(i));
     }
-    if (wp.index.empty())
-      throw InputError(e_.path + ": window '" + w.name + "' holds no measurement");
+    if (wp.index.empty()) throw InputError(e_.path + ": window '" + w.name + "' holds no measurement");
     windows_.push_back(std::move(wp));
   }
   // One evaluation now: the quantities exist and the path covers the data.
@@ -105,7 +105,8 @@ Eigen::VectorXd Problem::whiten(const std::vector<std::vector<double>>& model) c
     const Series& s = d_.channels[c];
     const auto n = static_cast<Eigen::Index>(s.t.size());
     Eigen::VectorXd r(n);
-    for (Eigen::Index i = 0; i < n; ++i) r[i] = s.y[static_cast<std::size_t>(i)] - model[c][static_cast<std::size_t>(i)];
+    for (Eigen::Index i = 0; i < n; ++i)
+      r[i] = s.y[static_cast<std::size_t>(i)] - model[c][static_cast<std::size_t>(i)];
     if (chol_[c].size() == 0) {
       for (Eigen::Index i = 0; i < n; ++i) r[i] /= s.sigma[static_cast<std::size_t>(i)];
     } else {

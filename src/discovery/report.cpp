@@ -138,15 +138,17 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
     m << "| " << label << " | " << d.chi2_per_dof() << " | " << d.p_value << " | " << d.runs.p_value << " | "
       << d.ljung_box.p_value << " | " << (fl.empty() ? "none" : fl) << " |\n";
   };
-  for (std::size_t i = 0; i < r.iterations.size(); ++i) row("iteration " + std::to_string(i + 1) + " (before)", r.iterations[i].detection);
+  for (std::size_t i = 0; i < r.iterations.size(); ++i)
+    row("iteration " + std::to_string(i + 1) + " (before)", r.iterations[i].detection);
   row("final", r.final_detection);
   if (!r.final.parameters.empty()) {
     m << "\nFinal fit (sigma from the Jacobian; the profile-likelihood interval, delta chi2 = 1, is "
-      << (profiles ? "the honest one where the model is not linear over a sigma" : "not computed: `--profile`") << "):\n\n";
+      << (profiles ? "the honest one where the model is not linear over a sigma" : "not computed: `--profile`")
+      << "):\n\n";
     m << "| parameter | value | sigma | profile interval (delta chi2 = 1) |\n|---|---|---|---|\n";
     for (std::size_t k = 0; k < r.final.parameters.size(); ++k) {
-      m << "| " << r.final.parameters[k].name << " | " << r.final.values[k] << (r.final.at_bound[k] ? " (at its bound)" : "")
-        << " | " << r.final.sigma[k] << " | ";
+      m << "| " << r.final.parameters[k].name << " | " << r.final.values[k]
+        << (r.final.at_bound[k] ? " (at its bound)" : "") << " | " << r.final.sigma[k] << " | ";
       if (k < prof.size())  // six digits: the interval is often narrower than the value's fourth
         m << std::setprecision(6) << (prof[k].lower_open ? "(range end) " : "") << prof[k].lower << " .. "
           << prof[k].upper << (prof[k].upper_open ? " (range end)" : "") << std::setprecision(4);
@@ -161,13 +163,13 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
     for (const auto& w : it.detection.windows)
       if (w.flagged)
         m << "- disagreement in window `" << w.window << "` (phase " << w.phase << ", channel "
-          << (w.channel.empty() ? "all" : w.channel) << "): chi2 " << w.chi2 << " on " << w.dof
-          << " dof, Holm p " << w.p_holm << ", mean residual " << w.mean_residual << " sigma, largest " << w.max_residual
-          << " sigma\n";
+          << (w.channel.empty() ? "all" : w.channel) << "): chi2 " << w.chi2 << " on " << w.dof << " dof, Holm p "
+          << w.p_holm << ", mean residual " << w.mean_residual << " sigma, largest " << w.max_residual << " sigma\n";
     if (!it.scores.empty()) {
       m << "\n| candidate | LM score | p | share of excess misfit | probe value |\n|---|---|---|---|---|\n";
       for (const auto& s : it.scores)
-        m << "| " << s.effect << " | " << s.lm << " | " << s.p_value << " | " << s.explained << " | " << s.probe << " |\n";
+        m << "| " << s.effect << " | " << s.lm << " | " << s.p_value << " | " << s.explained << " | " << s.probe
+          << " |\n";
     }
     for (const auto& d : it.tried) {
       m << "\nTried `" << d.effect << "`: chi2 " << it.before.chi2 << " -> " << d.fit.chi2 << ", LRT p " << d.lrt_p

@@ -74,7 +74,8 @@ TestResult ljung_box(const std::vector<double>& r, int h) {
   double q = 0;
   for (int k = 1; k <= h; ++k) {
     double ck = 0;
-    for (std::size_t i = static_cast<std::size_t>(k); i < r.size(); ++i) ck += r[i] * r[i - static_cast<std::size_t>(k)];
+    for (std::size_t i = static_cast<std::size_t>(k); i < r.size(); ++i)
+      ck += r[i] * r[i - static_cast<std::size_t>(k)];
     const double rho = ck / c0;
     q += rho * rho / (n - k);
   }

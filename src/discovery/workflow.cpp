@@ -19,7 +19,8 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   // An infinite or nan misfit has no p-value (nan, which no test flagged: the outcome was
   // "consistent"): it is an error, never a verdict.
   if (!std::isfinite(d.chi2))
-    throw NumericalError("discover: the misfit chi2 = " + std::to_string(d.chi2) + " over " + std::to_string(f.w.size()) +
+    throw NumericalError("discover: the misfit chi2 = " + std::to_string(d.chi2) + " over " +
+                         std::to_string(f.w.size()) +
                          " points is not finite (a model value that is not finite, or a sigma too small for its "
                          "residual): the fit cannot be judged");
   d.dof = n - k;
@@ -174,7 +175,8 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
     for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
       const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
       if (std::abs(r) > 0.95)
-        d.flags.push_back(e.name + ": " + free[k_new].name + " correlation " + std::to_string(r) + " with " + free[k].name);
+        d.flags.push_back(e.name + ": " + free[k_new].name + " correlation " + std::to_string(r) + " with " +
+                          free[k].name);
     }
     if (before.sigma[k] > 0 && std::abs(d.fit.values[k] - before.values[k]) > 3 * before.sigma[k])
       d.flags.push_back(e.name + ": " + free[k].name + " moved by " +
@@ -191,7 +193,8 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
   // a hidden change of the cap's shape M drew rate dependence, 35% of the excess) is not that effect.
   const double excess = before.chi2 - static_cast<double>(p.points() - before.parameters.size());
   d.explained = excess > 0 ? d.lrt / excess : 0.0;
-  if (d.explained < 0.5) d.flags.push_back(e.name + ": removes only " + std::to_string(d.explained) + " of the excess misfit");
+  if (d.explained < 0.5)
+    d.flags.push_back(e.name + ": removes only " + std::to_string(d.explained) + " of the excess misfit");
   d.accepted = d.lrt_p < significance && d.delta_bic > 0 && !stands_in && d.explained >= 0.5;
   return d;
 }
@@ -314,8 +317,8 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     // The best and every rival whose score is within a factor 2 of it: refit each.
     for (std::size_t k = 0; k < ns; ++k)
       if (k == 0 || (step.scores[k].p_value < ex.significance && step.scores[k].lm > 0.5 * step.scores[0].lm))
-        step.tried.push_back(try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].refit_start, ex.starts,
-                                        ex.significance));
+        step.tried.push_back(
+            try_effect(p, cur, effect(step.scores[k].effect), step.scores[k].refit_start, ex.starts, ex.significance));
     // Accepted tries first (a refused one, e.g. a term fitted to its bound, must not hide an
     // accepted rival: measured with friction evolution and E2 hidden together), each by chi2.
     std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) {
@@ -324,7 +327,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     const Decision& best = step.tried.front();
     if (!best.accepted) {
       finish("unexplained", "the best candidate (" + best.effect +
-                                 ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
+                                ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
       break;
     }
     // Ambiguity: a rival within a chi^2 of 9 (three sigma) of the best that is accepted too, or

@@ -1,6 +1,5 @@
 #include "gransph/io/binary.hpp"
 
-
 namespace gransph::io {
 
 std::uint64_t fnv1a(const char* data, std::size_t n, std::uint64_t h) {

@@ -1,14 +1,14 @@
 #include "gransph/io/case_file.hpp"
 
-#include <filesystem>
 #include <array>
-#include <optional>
-#include <string_view>
-#include <type_traits>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 
 #include "gransph/io/toml_reader.hpp"
 #include "gransph/materials/law_parameters.hpp"
@@ -42,7 +42,8 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
   skin_over_h = t.non_negative("neighbor_skin_over_h", 0.2);
   // The search radius is (support + skin) h: past a skin of 2h the lists only grow, as its square
   // (1e3 listed every pair, and check ran for minutes).
-  if (skin_over_h > 2.0) t.fail("neighbor_skin_over_h", "must be in [0, 2] (a skin of up to twice h: the lists grow as its square)");
+  if (skin_over_h > 2.0)
+    t.fail("neighbor_skin_over_h", "must be in [0, 2] (a skin of up to twice h: the lists grow as its square)");
   s.correct_gradient = t.boolean("correct_velocity_gradient", true);
   s.xsph_epsilon = t.non_negative("xsph", 0.0);
   if (s.xsph_epsilon > 1.0) t.fail("xsph", "must be in [0, 1]");
@@ -99,8 +100,10 @@ L read_typed_law(TableReader& t) {
              "give hardening_coefficient and hardening_exponent together (the power term k eps_p^n)");
   }
   if constexpr (requires { p.eos; }) {
-    if constexpr (std::is_same_v<decltype(p.eos), materials::MieGruneisen>) p.eos = read_mie_gruneisen(t.table("eos"), p.density);
-    else if (auto e = t.optional_table("eos")) p.eos = read_mie_gruneisen(*e, p.density);
+    if constexpr (std::is_same_v<decltype(p.eos), materials::MieGruneisen>)
+      p.eos = read_mie_gruneisen(t.table("eos"), p.density);
+    else if (auto e = t.optional_table("eos"))
+      p.eos = read_mie_gruneisen(*e, p.density);
   }
   if (const auto bad = materials::check_parameters<L>(p)) {
     const std::string_view key = bad->key;
@@ -154,8 +157,10 @@ void merge_keys(toml::value& into, const toml::value& from, const std::string& k
     const std::string at = key + "." + k;
     if (!into.contains(k)) throw InputError(where(v) + ": key '" + at + "': not a key of the material file " + file);
     toml::value& old = into.as_table()[k];
-    if (v.is_table() && old.is_table()) merge_keys(old, v, at, file);
-    else old = v;
+    if (v.is_table() && old.is_table())
+      merge_keys(old, v, at, file);
+    else
+      old = v;
   }
 }
 
@@ -176,8 +181,10 @@ toml::value merged_material_file(TableReader& t, const std::string& case_path) {
     if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
     const toml::value& v = t.raw(key);
     toml::value& old = root.as_table()[key];
-    if (v.is_table() && old.is_table()) merge_keys(old, v, t.key_path(key), path);
-    else old = v;
+    if (v.is_table() && old.is_table())
+      merge_keys(old, v, t.key_path(key), path);
+    else
+      old = v;
   }
   return root;
 }
@@ -249,7 +256,7 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
   b.group = t.string("group", b.name);
   b.shape = read_shape(t.table("geometry"));
   b.lattice = t.choice("lattice", {"square", "polar"}, "square") == "polar" ? particles::Lattice::polar
-                                                                          : particles::Lattice::square;
+                                                                            : particles::Lattice::square;
   if (b.lattice == particles::Lattice::polar) {
     const auto ph = t.choice("row_phase", {"aligned", "golden", "scattered", "mirrored"}, "aligned");
     b.row_phase = ph == "golden"      ? particles::RowPhase::golden
@@ -260,8 +267,10 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
     // crowds the rows (and 2^32 + 1, wrapped into the int, was read as 1).
     b.lattice_symmetry = static_cast<int>(t.integer("lattice_symmetry", 1, 3600, 1));
   }
-  if (spacing > 0 && !t.has("dx")) b.dx = spacing;
-  else b.dx = t.positive("dx");  // names the key when neither is given
+  if (spacing > 0 && !t.has("dx"))
+    b.dx = spacing;
+  else
+    b.dx = t.positive("dx");  // names the key when neither is given
   const auto& mat = mats[static_cast<std::size_t>(b.material_index)];
   b.density = t.positive("density", mat.density());
   // The granular law carries the relative density itself (eq. 25): the body must start at it.
@@ -467,17 +476,19 @@ std::map<std::string, double> material_numbers(const std::string& path, const st
   const toml::value m = t.has("file") ? merged_material_file(t, path) : t.value();
   std::map<std::string, double> out;
   for (const auto& [k, x] : m.as_table())
-    if (x.is_floating()) out[k] = x.as_floating();
-    else if (x.is_integer()) out[k] = static_cast<double>(x.as_integer());
+    if (x.is_floating())
+      out[k] = x.as_floating();
+    else if (x.is_integer())
+      out[k] = static_cast<double>(x.as_integer());
   return out;
 }
-
 
 PointCase read_point_case(const std::string& path, const std::vector<std::string>& overrides) {
   toml::value root = parse_file(path);
   for (const auto& o : overrides) apply_override(root, o);
   TableReader top(root, "");
-  PointCase c{path, std::filesystem::path(path).stem().string(), read_material(top.table("material"), path), {}, {}, 0.0, {}};
+  PointCase c{
+      path, std::filesystem::path(path).stem().string(), read_material(top.table("material"), path), {}, {}, 0.0, {}};
   TableReader pt = top.table("point");
   c.settings.dt = pt.positive("dt");
   c.settings.output_every = pt.integer("output_every", 1, std::numeric_limits<long>::max(), 1);
@@ -499,22 +510,26 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   c.name = std::filesystem::path(path).stem().string();
   c.simulation = read_simulation(top.table("simulation"));
   c.sph = read_sph(top.table("sph"), c.skin_over_h);
-  c.materials = read_named(top, "materials", "material", [&](TableReader t) { return read_material(std::move(t), path); });
+  c.materials =
+      read_named(top, "materials", "material", [&](TableReader t) { return read_material(std::move(t), path); });
   if (c.materials.empty()) top.fail("", "no [[materials]] given");
   // `spacing` (m): the particle spacing of every body that gives no dx of its own.
   const double spacing = top.has("spacing") ? top.positive("spacing") : 0.0;
-  c.bodies = read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials, spacing); });
+  c.bodies =
+      read_named(top, "bodies", "body", [&](TableReader t) { return read_body(std::move(t), c.materials, spacing); });
   if (c.bodies.empty()) top.fail("", "no [[bodies]] given");
   for (auto& p : top.array_of_tables("periodic")) c.periodic.push_back(read_periodic(std::move(p)));
   if (auto s = top.optional_table("periodic_sector")) {
     if (!c.periodic.empty()) top.fail("periodic_sector", "cannot be combined with [[periodic]]");
     c.sector = read_sector(*s);
     for (const auto& b : c.bodies)
-      if (b.motion == Motion::rigid) top.fail("periodic_sector", "body \"" + b.name + "\" moves rigidly: not in a sector");
+      if (b.motion == Motion::rigid)
+        top.fail("periodic_sector", "body \"" + b.name + "\" moves rigidly: not in a sector");
     for (const auto& b : c.bodies)
       if (b.lattice_symmetry % c.sector.copies != 0 && b.lattice_symmetry != 1)
-        top.fail("periodic_sector", "body \"" + b.name + "\": lattice_symmetry = " + std::to_string(b.lattice_symmetry) +
-                                        " is not a multiple of the sector's " + std::to_string(c.sector.copies) + " copies");
+        top.fail("periodic_sector",
+                 "body \"" + b.name + "\": lattice_symmetry = " + std::to_string(b.lattice_symmetry) +
+                     " is not a multiple of the sector's " + std::to_string(c.sector.copies) + " copies");
   }
   c.pressure_loads = read_named(top, "pressure_loads", "pressure load",
                                 [&](TableReader t) { return read_pressure_load(std::move(t), c.bodies); });

@@ -50,8 +50,10 @@ void write_whole(const std::string& path, const std::string& bytes, bool durable
   int err = 0;
   const char* what = "writing";
   const std::string* on = &tmp;
-  if (!write_all(fd, bytes.data(), bytes.size())) err = errno;
-  else if (durable && ::fsync(fd) != 0) err = errno, what = "syncing";
+  if (!write_all(fd, bytes.data(), bytes.size()))
+    err = errno;
+  else if (durable && ::fsync(fd) != 0)
+    err = errno, what = "syncing";
   if (::close(fd) != 0 && err == 0) err = errno, what = "closing";
   if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno, what = "renaming onto", on = &path;
   if (err != 0) {

@@ -11,13 +11,27 @@ std::string quote_escaped(std::string_view s, bool escape_del) {
   for (const char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
     switch (ch) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\b': o += "\\b"; break;
-      case '\f': o += "\\f"; break;
-      case '\n': o += "\\n"; break;
-      case '\r': o += "\\r"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\b':
+        o += "\\b";
+        break;
+      case '\f':
+        o += "\\f";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\r':
+        o += "\\r";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
         if (u < 0x20 || (escape_del && u == 0x7f)) {
           char buf[8];
@@ -48,8 +62,10 @@ void JsonWriter::element() {
   }
   if (!counts_.empty()) {
     if (counts_.back() > 0) out_ += ',';
-    if (indent_ >= 0) out_ += '\n' + std::string(static_cast<std::size_t>(indent_), ' ');
-    else if (counts_.back() > 0) out_ += ' ';
+    if (indent_ >= 0)
+      out_ += '\n' + std::string(static_cast<std::size_t>(indent_), ' ');
+    else if (counts_.back() > 0)
+      out_ += ' ';
     ++counts_.back();
   }
   indent_ = -1;

@@ -22,8 +22,10 @@ void Progress::update(double t, long step, bool final) {
   char line[200];
   std::snprintf(line, sizeof line, "[%5.1f%%] t = %.4e s  step %ld  %.0f steps/s  ETA %.0f s", 100.0 * frac, t, step,
                 rate, eta);
-  if (tty_) std::fprintf(stderr, "\r%s   %s", line, final ? "\n" : "");
-  else std::fprintf(stderr, "%s\n", line);
+  if (tty_)
+    std::fprintf(stderr, "\r%s   %s", line, final ? "\n" : "");
+  else
+    std::fprintf(stderr, "%s\n", line);
   std::fflush(stderr);
 }
 

@@ -34,10 +34,9 @@ constexpr double kViridis[9][3] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458},
 // 3x5 bitmap digits and signs for the colour-bar labels (rows top to bottom, 3 bits each).
 int glyph_row(char c, int row) {
   static const char* chars = "0123456789.-+e";
-  static const int rows[14][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
-                                  {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
-                                  {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}, {0, 0, 0, 0, 2}, {0, 0, 7, 0, 0},
-                                  {0, 2, 7, 2, 0}, {0, 7, 5, 6, 7}};
+  static const int rows[14][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
+                                  {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7},
+                                  {0, 0, 0, 0, 2}, {0, 0, 7, 0, 0}, {0, 2, 7, 2, 0}, {0, 7, 5, 6, 7}};
   const char* p = std::strchr(chars, c);
   return p ? rows[p - chars][row] : 0;
 }
@@ -49,7 +48,9 @@ struct Raster {
   void set(int x, int y, const std::array<unsigned char, 3>& c) {
     if (x < 0 || y < 0 || x >= w || y >= h) return;
     auto* p = &rgb[static_cast<std::size_t>((y * w + x) * 3)];
-    p[0] = c[0]; p[1] = c[1]; p[2] = c[2];
+    p[0] = c[0];
+    p[1] = c[1];
+    p[2] = c[2];
   }
   void text(int x, int y, const std::string& s, int scale) {  // y: top of the text
     for (char ch : s) {

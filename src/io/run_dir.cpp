@@ -17,7 +17,8 @@ namespace gransph::io {
 DirLock::DirLock(const fs::path& dir) {
   const fs::path f = dir / ".lock";
   fd_ = ::open(f.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError("output directory " + dir.string() + ": cannot open its lock file: " + std::strerror(errno));
+  if (fd_ < 0)
+    throw InputError("output directory " + dir.string() + ": cannot open its lock file: " + std::strerror(errno));
   struct flock l {};
   l.l_type = F_WRLCK;
   l.l_whence = SEEK_SET;
@@ -28,7 +29,8 @@ DirLock::DirLock(const fs::path& dir) {
   const bool known = ::fcntl(fd_, F_GETLK, &q) == 0 && q.l_type != F_UNLCK;
   ::close(fd_);
   fd_ = -1;
-  throw InputError(dir.string() + " is in use by " + (known ? "pid " + std::to_string(q.l_pid) : std::string("another run")));
+  throw InputError(dir.string() + " is in use by " +
+                   (known ? "pid " + std::to_string(q.l_pid) : std::string("another run")));
 }
 
 DirLock::DirLock(DirLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
@@ -60,7 +62,8 @@ void check_run_dir(const fs::path& dir, bool force) {
     fs::path up = fs::absolute(dir).parent_path();
     while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
     if (!fs::is_directory(up, ec))
-      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not a directory");
+      throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() +
+                       " is not a directory");
     if (::access(up.c_str(), W_OK) != 0)
       throw InputError("output directory " + dir.string() + " cannot be created: " + up.string() + " is not writable");
     return;

@@ -1,9 +1,8 @@
 #include "gransph/io/toml_reader.hpp"
 
-#include <cstdio>
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,12 +32,10 @@ std::string TableReader::key_path(const std::string& key) const {
 void TableReader::fail(const std::string& key, const std::string& what) const {
   const toml::value& at = (!key.empty() && has(key)) ? v_.as_table().at(key) : v_;
   const std::string k = key_path(key);
-  throw InputError(where(at) + ": " + (k.empty() ? std::string("top level") : "key '" + k + "'") +
-                   ": " + what);
+  throw InputError(where(at) + ": " + (k.empty() ? std::string("top level") : "key '" + k + "'") + ": " + what);
 }
 
 bool TableReader::has(const std::string& key) const { return v_.as_table().count(key) != 0; }
-
 
 const toml::value& TableReader::raw(const std::string& key) {
   if (!has(key)) {
@@ -58,25 +55,24 @@ const toml::value& TableReader::raw(const std::string& key) {
 
 double TableReader::to_number(const toml::value& x, const std::string& key) const {
   double d;
-  if (x.is_floating()) d = x.as_floating();
-  else if (x.is_integer()) d = static_cast<double>(x.as_integer());
-  else fail(key, std::string("expected a number, got ") + toml::stringize(x.type()));
+  if (x.is_floating())
+    d = x.as_floating();
+  else if (x.is_integer())
+    d = static_cast<double>(x.as_integer());
+  else
+    fail(key, std::string("expected a number, got ") + toml::stringize(x.type()));
   check_finite(d, key);
   return d;
 }
 
 double TableReader::number(const std::string& key) { return to_number(raw(key), key); }
-double TableReader::number(const std::string& key, double fallback) {
-  return has(key) ? number(key) : fallback;
-}
+double TableReader::number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
 double TableReader::positive(const std::string& key) {
   const double d = number(key);
   if (!(d > 0)) fail(key, "must be > 0, got " + toml::format(raw(key)));
   return d;
 }
-double TableReader::positive(const std::string& key, double fallback) {
-  return has(key) ? positive(key) : fallback;
-}
+double TableReader::positive(const std::string& key, double fallback) { return has(key) ? positive(key) : fallback; }
 double TableReader::non_negative(const std::string& key, double fallback) {
   if (!has(key)) return fallback;
   const double d = number(key);
@@ -88,7 +84,8 @@ long TableReader::integer(const std::string& key, long lo, long hi) {
   const toml::value& x = raw(key);
   if (!x.is_integer()) fail(key, std::string("expected an integer, got ") + toml::stringize(x.type()));
   const auto v = x.as_integer();
-  if (v < lo || v > hi) fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+  if (v < lo || v > hi)
+    fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
   return static_cast<long>(v);
 }
 long TableReader::integer(const std::string& key, long lo, long hi, long fallback) {
@@ -122,7 +119,8 @@ std::string TableReader::identifier(const std::string& key) {
   const bool ok = !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](unsigned char c) {
     return std::isalnum(c) || c == '_' || c == '-';
   });
-  if (!ok) fail(key, "\"" + s + "\" is not a name: 1 to 64 of the characters A-Z a-z 0-9 _ - (names become file names)");
+  if (!ok)
+    fail(key, "\"" + s + "\" is not a name: 1 to 64 of the characters A-Z a-z 0-9 _ - (names become file names)");
   return s;
 }
 
@@ -159,9 +157,7 @@ Vec TableReader::vec(const std::string& key) {
   for (int d = 0; d < dim; ++d) out[d] = n[static_cast<std::size_t>(d)];
   return out;
 }
-Vec TableReader::vec(const std::string& key, const Vec& fallback) {
-  return has(key) ? vec(key) : fallback;
-}
+Vec TableReader::vec(const std::string& key, const Vec& fallback) { return has(key) ? vec(key) : fallback; }
 
 TableReader TableReader::table(const std::string& key) {
   const toml::value& x = raw(key);
@@ -178,8 +174,8 @@ std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
   std::vector<TableReader> out;
   if (!has(key)) return out;
   const toml::value& x = raw(key);
-  if (!x.is_array()) fail(key, std::string("expected an array of tables ([[") + key + "]]), got " +
-                                   toml::stringize(x.type()));
+  if (!x.is_array())
+    fail(key, std::string("expected an array of tables ([[") + key + "]]), got " + toml::stringize(x.type()));
   std::size_t k = 0;
   for (const auto& e : x.as_array()) {
     const std::string p = key_path(key) + "[" + std::to_string(k++) + "]";
@@ -215,16 +211,20 @@ void check_utf8(const std::string& text, const std::string& name) {
     for (int k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
     if (ok && len >= 3) {
       const auto c1 = static_cast<unsigned char>(text[i + 1]);
-      if (b == 0xE0) ok = c1 >= 0xA0;        // overlong
-      else if (b == 0xED) ok = c1 < 0xA0;    // a surrogate
-      else if (b == 0xF0) ok = c1 >= 0x90;   // overlong
-      else if (b == 0xF4) ok = c1 < 0x90;    // above U+10FFFF
+      if (b == 0xE0)
+        ok = c1 >= 0xA0;  // overlong
+      else if (b == 0xED)
+        ok = c1 < 0xA0;  // a surrogate
+      else if (b == 0xF0)
+        ok = c1 >= 0x90;  // overlong
+      else if (b == 0xF4)
+        ok = c1 < 0x90;  // above U+10FFFF
     }
     if (!ok) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(b));
-      throw InputError(name + ":" + std::to_string(line) + ": not valid UTF-8 (byte " + hex +
-                       " at offset " + std::to_string(i) + "): TOML files are UTF-8 text");
+      throw InputError(name + ":" + std::to_string(line) + ": not valid UTF-8 (byte " + hex + " at offset " +
+                       std::to_string(i) + "): TOML files are UTF-8 text");
     }
     i += static_cast<std::size_t>(len);
   }
@@ -356,8 +356,7 @@ toml::value* array_element(toml::array& arr, const std::string& seg) {
 
 void apply_override(toml::value& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + assignment + ": expected dotted.key=value");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment + ": expected dotted.key=value");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   std::vector<std::string> parts;

@@ -79,12 +79,11 @@ void write_vtp(const std::string& path, const particles::ParticleSet& p) {
     body->SetValue(i, p.body[i]);
     mat->SetValue(i, p.material[i]);
   }
-  for (vtkDataArray* a : {static_cast<vtkDataArray*>(vel), static_cast<vtkDataArray*>(acc),
-                          static_cast<vtkDataArray*>(sig), static_cast<vtkDataArray*>(pres),
-                          static_cast<vtkDataArray*>(vm), static_cast<vtkDataArray*>(rho),
-                          static_cast<vtkDataArray*>(mass), static_cast<vtkDataArray*>(hh),
-                          static_cast<vtkDataArray*>(ee), static_cast<vtkDataArray*>(body),
-                          static_cast<vtkDataArray*>(mat)})
+  for (vtkDataArray* a :
+       {static_cast<vtkDataArray*>(vel), static_cast<vtkDataArray*>(acc), static_cast<vtkDataArray*>(sig),
+        static_cast<vtkDataArray*>(pres), static_cast<vtkDataArray*>(vm), static_cast<vtkDataArray*>(rho),
+        static_cast<vtkDataArray*>(mass), static_cast<vtkDataArray*>(hh), static_cast<vtkDataArray*>(ee),
+        static_cast<vtkDataArray*>(body), static_cast<vtkDataArray*>(mat)})
     pd->AddArray(a);
   pd->SetActiveVectors("velocity");
   pd->SetActiveTensors("stress");

@@ -103,8 +103,7 @@ double stress_scale(const Params& p, const Arr3& trial) {
 
 /// Koiter (multiplier >= 0), eta in (0, 1), an active cap on its defined branch p-bar > p_c/2
 /// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state.
-bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S,
-                Scope scope) {
+bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
@@ -160,7 +159,8 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
     const double den = r + (1.0 - r) * u, dtau_du = tau_t * r / (den * den);
     const double R = std::max(e.R, 1e-300);
     const double j11 = e.A / mod.K, j12 = 1.0 - (1.0 - u) * dA_dy / mod.K;
-    const double j21 = (e.a * e.A + e.tau * dtau_du / (M * M)) / (R * S), j22 = (e.a * u * dA_dy / R - 0.5 * dpc_dy) / S;
+    const double j21 = (e.a * e.A + e.tau * dtau_du / (M * M)) / (R * S),
+                 j22 = (e.a * u * dA_dy / R - 0.5 * dpc_dy) / S;
     const double det = j11 * j22 - j12 * j21;
     if (!(std::abs(det) > 0)) return std::nullopt;
     const double du = (-e.g1 * j22 + j12 * e.g2) / det, dy = (-j11 * e.g2 + j21 * e.g1) / det;
@@ -180,7 +180,11 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
   if (!converged) return std::nullopt;
   const double x = (1.0 / u - 1.0) / mod.K, shrink = u / (r + (1.0 - r) * u), pbar = e.a + 0.5 * e.pc;
   AnandGu::Return out{{-pbar + shrink * dev_t[0], -pbar + shrink * dev_t[1], -pbar + shrink * dev_t[2]},
-                      mu_n, e.eta, 0.0, x * e.R, AnandGu::cap};
+                      mu_n,
+                      e.eta,
+                      0.0,
+                      x * e.R,
+                      AnandGu::cap};
   if (!(e.a > 0) || !admissible(p, out, x, true, S, scope)) return std::nullopt;
   return out;
 }
@@ -244,10 +248,11 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
     const double trf = flow[0] + flow[1] + flow[2];
     for (int i = 0; i < 3; ++i)  // s = s_trial - C : (sum dgamma M)
       r[i] = (s[static_cast<std::size_t>(i)] - trial[static_cast<std::size_t>(i)] + mod.lambda * trf +
-              2.0 * mod.G * flow[static_cast<std::size_t>(i)]) / S;
+              2.0 * mod.G * flow[static_cast<std::size_t>(i)]) /
+             S;
     hardening = friction_hardening(p_, mu, eta);
-    r[3 + k] = mu - mu_n - dg1 * hardening;                         // eqs. 9-10, implicit
-    r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;                // eq. 25, implicit
+    r[3 + k] = mu - mu_n - dg1 * hardening;          // eqs. 9-10, implicit
+    r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;  // eq. 25, implicit
     return r;
   };
   // The analytic Jacobian of the residual at y (its last evaluation).
@@ -280,8 +285,10 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
       }
       const PlaneFlow& f = planes[static_cast<std::size_t>(j)];
       dg1 += dg;
-      dF(sf.a, sf.a) += dg * f.dMa_da; dF(sf.a, sf.b) += dg * f.dMa_db;
-      dF(sf.b, sf.a) += dg * f.dMb_da; dF(sf.b, sf.b) += dg * f.dMb_db;
+      dF(sf.a, sf.a) += dg * f.dMa_da;
+      dF(sf.a, sf.b) += dg * f.dMa_db;
+      dF(sf.b, sf.a) += dg * f.dMb_da;
+      dF(sf.b, sf.b) += dg * f.dMb_db;
       dFmu[sf.a] += dg * f.dMa_dmu;
       dFmu[sf.b] += dg * f.dMb_dmu;
       // yield rows: r = phi1/S
@@ -347,13 +354,16 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
 }
 
 /// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
-std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n,
-                                       double eta_n, const Candidate& cand, Scope scope) {
+std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
+                                       const Candidate& cand, Scope scope) {
   if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
   switch (cand.surfaces.size()) {
-    case 1: return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope);
-    case 2: return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope);
-    default: return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope);
+    case 1:
+      return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope);
+    case 2:
+      return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope);
+    default:
+      return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope);
   }
 }
 
@@ -458,7 +468,8 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
     if (!cone_ok) {
       std::optional<Return> r;
       for (const auto& cand : candidates())
-        if (!r && (cand.active == AnandGu::main_plane || cand.active == AnandGu::upper_edge || cand.active == AnandGu::lower_edge))
+        if (!r && (cand.active == AnandGu::main_plane || cand.active == AnandGu::upper_edge ||
+                   cand.active == AnandGu::lower_edge))
           r = try_set(p_, mod, cur.s, cur.mu, cur.eta, cand, Scope::cone);
       if (!r) r = apex_return(p_, mod, cur.s, cur.mu, cur.eta, Scope::cone);
       if (!r) break;
@@ -550,13 +561,13 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
                              phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S) <= 1e-9 * S;
   const Mat3 trial_sym = 0.5 * (trial + trial.transpose());
   // The rate-independent return (Tbar, qbar) of the trial; an elastic trial is its own return.
-  const std::optional<Return> returned =
-      elastic_trial ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
-                    : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  const std::optional<Return> returned = elastic_trial
+                                             ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
+                                             : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
   if (!returned) return {s0, Status::failed};
   const Return& ret = *returned;
-  const Mat3 Tbar = elastic_trial ? trial_sym
-                                  : Mat3(V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose());
+  const Mat3 Tbar =
+      elastic_trial ? trial_sym : Mat3(V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose());
   // Duvaut-Lions (eqs. 27-29) by backward Euler (Simo & Hughes 1998, Sect. 2.7; the paper's
   // exponential eq. 28 is inconsistent between its limits, see README "Rate dependence"):
   //   T = (T_trial + (dt/T_R) Tbar) / (1 + dt/T_R),   q = (q_n + (dt/T_R) qbar) / (1 + dt/T_R),

@@ -141,8 +141,8 @@ Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu
   out.mu_tilde = mt;
   out.tanh_x = t;
   out.sech2_x = th.sech2;
-  out.tau = 0.5 * cos_phi * d;                                 // eq. 5
-  out.phi1 = out.tau - (c + p.s_star * t);                     // eq. 4: s(sigma) = c + s* tanh(mu sigma/s*)
+  out.tau = 0.5 * cos_phi * d;              // eq. 5
+  out.phi1 = out.tau - (c + p.s_star * t);  // eq. 4: s(sigma) = c + s* tanh(mu sigma/s*)
   const double a = 0.5 * cos_phi, sn2 = 0.5 * (1.0 + sin_phi), cs2 = 0.5 * (1.0 - sin_phi);
   switch (corner) {
     case Corner::none:  // eqs. 16-17
@@ -177,7 +177,7 @@ PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double 
   const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi, cos3 = cos_phi * cos_phi * cos_phi;
   // sigma's equation g = sigma + (s_a + s_b)/2 + (d/2) sin(phi(mu~(sigma, mu))) = 0.
   const double m_s = -2.0 * mu * mu / p.s_star * sech2 * t;  // d mu~/d sigma at fixed mu
-  const double m_mu = sech2 * (1.0 - 2.0 * x * t);            // d mu~/d mu at fixed sigma
+  const double m_mu = sech2 * (1.0 - 2.0 * x * t);           // d mu~/d mu at fixed sigma
   const double g_s = 1.0 + 0.5 * dd * cos3 * m_s;
   const double ds_da = -(0.5 + 0.5 * sin_phi) / g_s, ds_db = -(0.5 - 0.5 * sin_phi) / g_s;
   const double ds_dmu = -0.5 * dd * cos3 * m_mu / g_s;
@@ -239,9 +239,10 @@ Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extend
   // t_i = dev_i/(2 tau-bar), so dB_i/ds_j = [(delta_ij - 1/3)/(2 tau-bar) - M^2 B_i B_j/tau-bar]/M.
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = 0; j < 3; ++j) {
-      const double dB = out.tau_bar > 0
-          ? (((i == j ? 1.0 : 0.0) - 1.0 / 3.0) / (2.0 * out.tau_bar) - M * M * B[i] * B[j] / out.tau_bar) / M
-          : 0.0;
+      const double dB =
+          out.tau_bar > 0
+              ? (((i == j ? 1.0 : 0.0) - 1.0 / 3.0) / (2.0 * out.tau_bar) - M * M * B[i] * B[j] / out.tau_bar) / M
+              : 0.0;
       out.dM2_ds[i][j] = (A * A + B[i] * B[j] + b * dB - out.M2[i] * out.M2[j]) / R;
     }
   const double dpc = eta > p.eta_m ? pc * cap_pressure_log_slope(p, eta) : 0.0, da = clipped ? 0.0 : -0.5 * dpc;

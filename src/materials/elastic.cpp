@@ -5,8 +5,8 @@
 #include <string>
 
 #include "gransph/core/tensor.hpp"
-#include "gransph/materials/objective.hpp"
 #include "gransph/materials/law_parameters.hpp"
+#include "gransph/materials/objective.hpp"
 
 namespace gransph::materials {
 
@@ -19,14 +19,11 @@ Elastic::Elastic(const Params& p) : p_(p) {
 
 Update<Elastic::State> Elastic::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
   State s;
-  s.stress = rotate_hughes_winget(s0.stress, W, dt) +
-             dt * (lambda_ * D.trace() * Mat3::Identity() + 2.0 * G_ * D);
+  s.stress = rotate_hughes_winget(s0.stress, W, dt) + dt * (lambda_ * D.trace() * Mat3::Identity() + 2.0 * G_ * D);
   return {s};
 }
 
-double Elastic::wave_speed(const State&, double rho) const {
-  return std::sqrt((K_ + 4.0 * G_ / 3.0) / rho);
-}
+double Elastic::wave_speed(const State&, double rho) const { return std::sqrt((K_ + 4.0 * G_ / 3.0) / rho); }
 
 double Elastic::bulk_sound_speed(const State&, double rho) const { return std::sqrt(K_ / rho); }
 

@@ -4,8 +4,8 @@
 
 namespace gransph::materials {
 
-J2Plasticity::J2Plasticity(double density, double youngs_modulus, double poisson_ratio,
-                           const std::optional<Heat>& heat, const std::optional<MieGruneisen>& eos)
+J2Plasticity::J2Plasticity(double density, double youngs_modulus, double poisson_ratio, const std::optional<Heat>& heat,
+                           const std::optional<MieGruneisen>& eos)
     : rho0_(density), heat_(heat.value_or(Heat{})), eos_(eos) {
   // The laws check these through their tables; rho0 of an EOS is not a key (the reader sets it
   // to the density), so a law built from code is checked here.

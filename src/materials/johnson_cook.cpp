@@ -15,8 +15,8 @@ JohnsonCook::JohnsonCook(const Params& p)
 
 JohnsonCook::FlowAt JohnsonCook::flow_at(double temperature, double strain_rate) const {
   const double rate = std::max(strain_rate / p_.reference_strain_rate, 1.0);
-  const double homologous = std::clamp((temperature - p_.room_temperature) /
-                                           (p_.melting_temperature - p_.room_temperature), 0.0, 1.0);
+  const double homologous =
+      std::clamp((temperature - p_.room_temperature) / (p_.melting_temperature - p_.room_temperature), 0.0, 1.0);
   return {p_.a, p_.b, p_.n, (1.0 + p_.c * std::log(rate)) * (1.0 - std::pow(homologous, p_.m))};
 }
 

@@ -13,10 +13,18 @@ std::string format_time(double t) {
 Mat3 path_velocity_gradient(const PathSegment& s, const std::vector<double>& u) {
   Mat3 L = Mat3::Zero();
   switch (s.kind) {
-    case PathKind::velocity_gradient: L = s.L; break;
-    case PathKind::hydrostatic: L = s.rate * Mat3::Identity(); break;
-    case PathKind::uniaxial_strain: L(0, 0) = s.rate; break;
-    case PathKind::simple_shear: L(0, 1) = s.rate; break;  // v_x = gamma_dot y: D_xy = W_xy = rate/2
+    case PathKind::velocity_gradient:
+      L = s.L;
+      break;
+    case PathKind::hydrostatic:
+      L = s.rate * Mat3::Identity();
+      break;
+    case PathKind::uniaxial_strain:
+      L(0, 0) = s.rate;
+      break;
+    case PathKind::simple_shear:
+      L(0, 1) = s.rate;
+      break;  // v_x = gamma_dot y: D_xy = W_xy = rate/2
     case PathKind::simple_shear_constant_normal_stress:
       L(0, 1) = s.rate;
       L(1, 1) = u.at(0);
@@ -36,19 +44,27 @@ Mat3 path_velocity_gradient(const PathSegment& s, const std::vector<double>& u) 
 
 std::vector<int> mixed_components(const PathSegment& s) {
   switch (s.kind) {
-    case PathKind::simple_shear_constant_normal_stress: return {1};
-    case PathKind::plane_strain_compression: return {0};
-    case PathKind::triaxial: return {1, 2};
-    default: return {};
+    case PathKind::simple_shear_constant_normal_stress:
+      return {1};
+    case PathKind::plane_strain_compression:
+      return {0};
+    case PathKind::triaxial:
+      return {1, 2};
+    default:
+      return {};
   }
 }
 
 std::vector<double> mixed_targets(const PathSegment& s) {
   switch (s.kind) {
-    case PathKind::simple_shear_constant_normal_stress: return {s.normal_stress};
-    case PathKind::plane_strain_compression: return {0.0};
-    case PathKind::triaxial: return {s.confining_stress, s.confining_stress};
-    default: return {};
+    case PathKind::simple_shear_constant_normal_stress:
+      return {s.normal_stress};
+    case PathKind::plane_strain_compression:
+      return {0.0};
+    case PathKind::triaxial:
+      return {s.confining_stress, s.confining_stress};
+    default:
+      return {};
   }
 }
 

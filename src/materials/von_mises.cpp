@@ -6,7 +6,8 @@
 
 namespace gransph::materials {
 
-VonMises::VonMises(const Params& p) : J2Law(J2Plasticity(p.density, p.youngs_modulus, p.poisson_ratio, std::nullopt, p.eos)), p_(p) {
+VonMises::VonMises(const Params& p)
+    : J2Law(J2Plasticity(p.density, p.youngs_modulus, p.poisson_ratio, std::nullopt, p.eos)), p_(p) {
   throw_violation(check_parameters<VonMises>(p));
 }
 

@@ -1,8 +1,8 @@
 #include "gransph/neighbors/neighbor_list.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <nanoflann.hpp>
-#include <omp.h>
 
 #include "gransph/core/parallel.hpp"
 #include "gransph/particles/particle_set.hpp"
@@ -16,7 +16,10 @@ struct PositionsAdaptor {
   std::size_t n;
   std::size_t kdtree_get_point_count() const { return n; }
   double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
-  template <class Box> bool kdtree_get_bbox(Box&) const { return false; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionsAdaptor>,
@@ -84,7 +87,7 @@ void compress(Index n, const std::vector<std::vector<std::int32_t>>& buffers, st
               std::vector<std::int32_t>& index) {
   for (Index i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
   index.resize(static_cast<std::size_t>(offsets[n]));
-#pragma omp parallel num_threads(static_cast<int>(buffers.size()))
+#pragma omp parallel num_threads(static_cast <int>(buffers.size()))
   {
     const auto [b, e] = thread_block(n);
     (void)e;
@@ -97,8 +100,10 @@ void compress(Index n, const std::vector<std::vector<std::int32_t>>& buffers, st
 template <class Collect>
 void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
   nl.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  if (with_contact) nl.contact_offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  else nl.contact_offsets.clear();
+  if (with_contact)
+    nl.contact_offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  else
+    nl.contact_offsets.clear();
   const int nt = omp_get_max_threads();
   nl.build_buffers.resize(static_cast<std::size_t>(nt));
   nl.contact_buffers.resize(static_cast<std::size_t>(nt));
@@ -121,8 +126,10 @@ void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
     }
   }
   compress(n, nl.build_buffers, nl.offsets, nl.index);
-  if (with_contact) compress(n, nl.contact_buffers, nl.contact_offsets, nl.contact_index);
-  else nl.contact_index.clear();
+  if (with_contact)
+    compress(n, nl.contact_buffers, nl.contact_offsets, nl.contact_index);
+  else
+    nl.contact_index.clear();
   index_pairs(nl);
 }
 
@@ -131,7 +138,9 @@ void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
 void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, NeighborList& out) {
   const Index n = p.n_real;
   const bool with_contact = r.contact_radius > 0;
-  if (p.size() == 0) return assemble(0, with_contact, [](Index, auto&, auto&) {}, out);
+  if (p.size() == 0)
+    return assemble(
+        0, with_contact, [](Index, auto&, auto&) {}, out);
   PositionsAdaptor adaptor{p.x.data(), static_cast<std::size_t>(p.size())};
   Tree tree(dim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double h_max = *std::max_element(p.h.begin(), p.h.end());

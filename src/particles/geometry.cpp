@@ -18,14 +18,14 @@ struct Round {  // a round shape as centre, radii and an angular range
 
 Round as_round(const Shape& s) {
   if (auto d = std::get_if<Disc>(&s)) return {d->center, 0.0, d->radius, 0.0, 2 * pi, true};
-  if (auto a = std::get_if<Annulus>(&s))
-    return {a->center, a->inner_radius, a->outer_radius, 0.0, 2 * pi, true};
+  if (auto a = std::get_if<Annulus>(&s)) return {a->center, a->inner_radius, a->outer_radius, 0.0, 2 * pi, true};
   const auto& q = std::get<AnnularSector>(s);
   return {q.center, q.inner_radius, q.outer_radius, q.start_angle, q.end_angle, false};
 }
 
-static_assert(dim == 2, "particles/geometry: the shapes and their lattices are 2D (rectangles, discs, annuli and "
-                        "their sectors); a 3D build needs its own shapes here");
+static_assert(dim == 2,
+              "particles/geometry: the shapes and their lattices are 2D (rectangles, discs, annuli and "
+              "their sectors); a 3D build needs its own shapes here");
 
 bool in_angle(double t, double t0, double t1) {
   // Angle of the point measured from t0 into [0, 2 pi).
@@ -43,8 +43,7 @@ std::vector<LatticePoint> fill_rectangle(const Rectangle& r, double dx) {
   const double ax = ext[0] / static_cast<double>(nx), ay = ext[1] / static_cast<double>(ny);
   for (Index j = 0; j < ny; ++j)
     for (Index i = 0; i < nx; ++i)
-      out.push_back({r.lower + Vec((static_cast<double>(i) + 0.5) * ax, (static_cast<double>(j) + 0.5) * ay),
-                     ax * ay});
+      out.push_back({r.lower + Vec((static_cast<double>(i) + 0.5) * ax, (static_cast<double>(j) + 0.5) * ay), ax * ay});
   return out;
 }
 
@@ -100,10 +99,14 @@ std::uint64_t mix(Index k) {
 
 double row_phase(RowPhase phase, Index k) {
   switch (phase) {
-    case RowPhase::aligned: return 0.5;
-    case RowPhase::golden: return std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0);
-    case RowPhase::scattered: return static_cast<double>(mix(k) >> 11) * 0x1.0p-53;
-    case RowPhase::mirrored: return (mix(k) >> 63) != 0 ? 0.5 : 0.0;
+    case RowPhase::aligned:
+      return 0.5;
+    case RowPhase::golden:
+      return std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0);
+    case RowPhase::scattered:
+      return static_cast<double>(mix(k) >> 11) * 0x1.0p-53;
+    case RowPhase::mirrored:
+      return (mix(k) >> 63) != 0 ? 0.5 : 0.0;
   }
   return 0.5;
 }

@@ -12,12 +12,10 @@ double* StateBlock::field(const std::string& n) {
   return nullptr;
 }
 
-const double* StateBlock::field(const std::string& n) const {
-  return const_cast<StateBlock*>(this)->field(n);
-}
+const double* StateBlock::field(const std::string& n) const { return const_cast<StateBlock*>(this)->field(n); }
 
-Index ParticleSet::add(const Vec& pos, double mass, double density, double smoothing, int body_id,
-                       int mat_id, int group_id) {
+Index ParticleSet::add(const Vec& pos, double mass, double density, double smoothing, int body_id, int mat_id,
+                       int group_id) {
   assert(n_ghost() == 0);
   x.push_back(pos);
   v.push_back(Vec::Zero());
@@ -37,10 +35,18 @@ Index ParticleSet::add(const Vec& pos, double mass, double density, double smoot
 
 void ParticleSet::resize(Index n) {
   const auto s = static_cast<std::size_t>(n);
-  x.resize(s); v.resize(s); a.resize(s);
-  m.resize(s); rho.resize(s); h.resize(s); e.resize(s);
+  x.resize(s);
+  v.resize(s);
+  a.resize(s);
+  m.resize(s);
+  rho.resize(s);
+  h.resize(s);
+  e.resize(s);
   stress.resize(s);
-  body.resize(s); material.resize(s); group.resize(s); flags.resize(s);
+  body.resize(s);
+  material.resize(s);
+  group.resize(s);
+  flags.resize(s);
 }
 
 void ParticleSet::clear_ghosts() {

@@ -11,11 +11,11 @@
 
 namespace gransph::solver::detail {
 
-
 /// z x d: the velocity of a spin about z (the bodies' initial and rigid spins are in the plane).
 inline Vec perp(const Vec& d) {
-  static_assert(dim == 2, "solver: a body's spin is a rate about z (angular_velocity, rigid motion); a 3D build needs "
-                          "an angular velocity vector");
+  static_assert(dim == 2,
+                "solver: a body's spin is a rate about z (angular_velocity, rigid motion); a 3D build needs "
+                "an angular velocity vector");
   return Vec(-d[1], d[0]);
 }
 
@@ -52,10 +52,11 @@ void dynamic_by_law(const particles::ParticleSet& p, const std::vector<materials
   });
 }
 
-
 /// Whether a law's wave speed depends on the particle's specific energy (a State with the
 /// energy as input: the J2 laws, through their EOS).
 template <class Law>
-constexpr bool wave_speed_reads_energy = requires(typename Law::State s) { s.energy; };
+constexpr bool wave_speed_reads_energy = requires(typename Law::State s) {
+  s.energy;
+};
 
 }  // namespace gransph::solver::detail

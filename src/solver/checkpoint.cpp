@@ -86,7 +86,8 @@ void Simulation::restore(io::BinaryReader& r) {
   for (std::size_t b = 0; b < p_.state.size(); ++b) {
     auto& blk = p_.state[b];
     const auto k_saved = r.get<std::uint64_t>("state fields");
-    if (k_saved != blk.fields.size()) r.fail("state fields", "of body '" + p_.bodies[b].name + "' do not match its law");
+    if (k_saved != blk.fields.size())
+      r.fail("state fields", "of body '" + p_.bodies[b].name + "' do not match its law");
     for (std::size_t k = 0; k < blk.fields.size(); ++k) {
       if (r.get_string("state name") != blk.names[k])
         r.fail("state name", "of body '" + p_.bodies[b].name + "' differs from its law's field '" + blk.names[k] + "'");

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string>
 
+#include "by_law.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/solver/simulation.hpp"
-#include "by_law.hpp"
 
 namespace gransph::solver {
 using namespace detail;
@@ -43,7 +43,8 @@ void Simulation::set_plausibility_reference() {
   balance_closed_ = true;
   for (std::size_t a = 0; a < p_.bodies.size(); ++a)
     for (std::size_t b = 0; b < p_.bodies.size(); ++b)
-      if (p_.bodies[a].rigid && !p_.bodies[b].rigid && p_.bodies[a].group == p_.bodies[b].group) balance_closed_ = false;
+      if (p_.bodies[a].rigid && !p_.bodies[b].rigid && p_.bodies[a].group == p_.bodies[b].group)
+        balance_closed_ = false;
 }
 
 Simulation::DeformableEnergy Simulation::deformable_energy() const {
@@ -62,7 +63,8 @@ void Simulation::check_energy_balance() {
   const double limit = case_.guards.energy_balance;
   const DeformableEnergy d = deformable_energy();
   const double work = boundary_work_ + contact_work_;
-  const double scale = std::abs(energy0_) + std::abs(boundary_work_) + std::abs(contact_work_) + d.kinetic + d.abs_internal;
+  const double scale =
+      std::abs(energy0_) + std::abs(boundary_work_) + std::abs(contact_work_) + d.kinetic + d.abs_internal;
   if (!(scale > 0.0)) return;
   const double E = d.total();
   const double error = std::abs(E - energy0_ - work) / scale;
@@ -70,8 +72,9 @@ void Simulation::check_energy_balance() {
   if (limit > 0.0 && error > limit) {
     std::ostringstream m;
     m << "step " << step_ << ", t = " << t_ << " s: the energy balance is off by " << error
-      << " of its scale (key 'guards.energy_balance' = " << limit << "): the bodies hold " << E << " J/m, they started with "
-      << energy0_ << " J/m and the faces, loads and contact did " << work << " J/m of work";
+      << " of its scale (key 'guards.energy_balance' = " << limit << "): the bodies hold " << E
+      << " J/m, they started with " << energy0_ << " J/m and the faces, loads and contact did " << work
+      << " J/m of work";
     throw NumericalError(m.str());
   }
 }
@@ -130,16 +133,17 @@ void Simulation::check_finite() {
         << " x (the largest initial wave speed " << c_ref_ << " m/s + the largest initial speed " << v_ref_
         << " m/s) = " << v_max << " m/s";
     else
-      m << " has a specific internal energy of " << p_.e[i] << " J/kg, below -(key 'guards.negative_energy' = "
-        << g.negative_energy << ") x c_ref^2 = " << e_min << " J/kg (c_ref = " << c_ref_ << " m/s)";
+      m << " has a specific internal energy of " << p_.e[i]
+        << " J/kg, below -(key 'guards.negative_energy' = " << g.negative_energy << ") x c_ref^2 = " << e_min
+        << " J/kg (c_ref = " << c_ref_ << " m/s)";
     m << ": the run has gone unstable (a smaller cfl or more artificial viscosity may hold it)";
     throw NumericalError(m.str());
   }
   if (bad == n) return;
   const Index i = bad;
-  const std::string what = !p_.x[i].allFinite()       ? "position"
-                           : !p_.v[i].allFinite()     ? "velocity"
-                           : !p_.a[i].allFinite()     ? "acceleration"
+  const std::string what = !p_.x[i].allFinite()        ? "position"
+                           : !p_.v[i].allFinite()      ? "velocity"
+                           : !p_.a[i].allFinite()      ? "acceleration"
                            : !p_.stress[i].allFinite() ? "stress"
                            : !std::isfinite(p_.rho[i]) ? "density"
                            : !(p_.rho[i] > 0.0)        ? "density (not positive)"

@@ -31,7 +31,8 @@ const std::vector<std::string>& shared_columns() {
     };
     [&]<std::size_t... I>(std::index_sequence<I...>) {
       (add(std::type_identity<std::variant_alternative_t<I, materials::Law>>{}), ...);
-    }(std::make_index_sequence<std::variant_size_v<materials::Law>>{});
+    }
+    (std::make_index_sequence<std::variant_size_v<materials::Law>>{});
     return out;
   }();
   return all;
@@ -74,8 +75,13 @@ Table point_table(const io::PointCase& c) {
         const double nan = std::numeric_limits<double>::quiet_NaN();
         for (const auto& r : rows) {
           const Mat3 S = deviator(r.stress);
-          std::vector<double> row{r.time, r.stress(0, 0), r.stress(1, 1), r.stress(2, 2), r.stress(0, 1),
-                                  pressure(r.stress), std::sqrt(0.5 * ddot(S, S))};
+          std::vector<double> row{r.time,
+                                  r.stress(0, 0),
+                                  r.stress(1, 1),
+                                  r.stress(2, 2),
+                                  r.stress(0, 1),
+                                  pressure(r.stress),
+                                  std::sqrt(0.5 * ddot(S, S))};
           for (const long k : from) row.push_back(k < 0 ? nan : r.state[static_cast<std::size_t>(k)]);
           row.push_back(r.density);
           row.push_back(r.energy);
@@ -95,8 +101,10 @@ long run_point(const io::PointCase& c, const std::string& csv_path) {
   for (const auto& row : t.rows) {
     for (std::size_t k = 0; k < row.size(); ++k) {
       out << (k ? "," : "");
-      if (std::isnan(row[k])) out << "nan";
-      else out << row[k];
+      if (std::isnan(row[k]))
+        out << "nan";
+      else
+        out << row[k];
     }
     out << '\n';
   }

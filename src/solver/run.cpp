@@ -6,10 +6,10 @@
 
 #include <cerrno>
 #include <chrono>
-#include <csignal>
-#include <cstring>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -44,14 +44,12 @@ double advance_schedule(double next, double interval, double t, double slack) {
   return next;
 }
 
-
 /// The process's peak resident set size (getrusage), bytes.
 long peak_memory_bytes() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss * 1024L;  // Linux reports kilobytes
 }
-
 
 /// setup.toml: what a post-processor (gransph bands) needs to know of the run beyond the frames:
 /// the bodies' names, ids, materials and spacings, and the axis of a rotational periodicity.
@@ -72,7 +70,6 @@ void write_setup(const fs::path& dir, const io::Case& c, const Simulation& sim) 
   }
   io::write_atomically((dir / "setup.toml").string(), s.str());
 }
-
 
 // ---- Interruption (SIGINT, SIGTERM): the loop checks the flag after every step. ----
 
@@ -96,8 +93,10 @@ class SignalGuard {
   }
   SignalGuard(const SignalGuard&) = delete;
   SignalGuard& operator=(const SignalGuard&) = delete;
+
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 /// Steps between the in-memory copies of the state a failed step falls back to.
@@ -108,16 +107,23 @@ class Runner {
  public:
   /// inputs: the case's files and their hashes, recorded in every checkpoint.
   Runner(const io::Case& c, const RunOptions& o, fs::path dir, std::vector<io::InputFile> inputs, io::DirLock lock)
-      : o_(o), dir_(std::move(dir)), inputs_(std::move(inputs)), lock_(std::move(lock)), sim_(c), c_(sim_.config()),
-        pvd_((dir_ / (c.name + ".pvd")).string()), progress_(c.simulation.end_time, c.outputs.progress_interval) {}
+      : o_(o),
+        dir_(std::move(dir)),
+        inputs_(std::move(inputs)),
+        lock_(std::move(lock)),
+        sim_(c),
+        c_(sim_.config()),
+        pvd_((dir_ / (c.name + ".pvd")).string()),
+        progress_(c.simulation.end_time, c.outputs.progress_interval) {}
 
   /// A fresh run: the directory emptied, setup.toml, the opening rows and frame.
   void start() {
     io::create_run_dir(dir_, lock_);
     write_setup(dir_, c_, sim_);
     open_streams(false);
-    hist_.append("time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
-                 "angular_momentum,closest_contact\n");
+    hist_.append(
+        "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+        "angular_momentum,closest_contact\n");
     for (auto& p : probes_) p.append("time,normal_stress,shear_stress,normal_velocity,shear_velocity\n");
     next_probe_.assign(c_.impedance_faces.size(), 0.0);
     write_history(0.0);
@@ -146,8 +152,7 @@ class Runner {
     pvd_.reset(pvd_frames_);
     frames_ = static_cast<int>(pvd_frames_.size());
     fs::resize_file(dir_ / "histories.csv", hist_bytes_);
-    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k)
-      fs::resize_file(probe_path(k), probe_bytes_[k]);
+    for (std::size_t k = 0; k < c_.impedance_faces.size(); ++k) fs::resize_file(probe_path(k), probe_bytes_[k]);
     open_streams(true);
   }
 
@@ -169,7 +174,8 @@ class Runner {
       if (bytes > 0) {
         std::ifstream in(f, std::ios::binary);
         in.seekg(static_cast<std::streamoff>(bytes - 1));
-        if (in.get() != '\n') refuse(f.string() + " does not end a row at byte " + std::to_string(bytes) + ": it was edited");
+        if (in.get() != '\n')
+          refuse(f.string() + " does not end a row at byte " + std::to_string(bytes) + ": it was edited");
       }
     };
     appended(dir_ / "histories.csv", hist_bytes_);
@@ -188,7 +194,8 @@ class Runner {
     } catch (const IoError& e) {
       std::ostringstream m;
       m << e.what() << "; the run stopped at step " << sim_.steps() << ". Kept: the frames the .pvd lists and "
-        << (checkpoint_step_ >= 0 ? "checkpoint.bin (step " + std::to_string(checkpoint_step_) + ")" : std::string("no checkpoint"))
+        << (checkpoint_step_ >= 0 ? "checkpoint.bin (step " + std::to_string(checkpoint_step_) + ")"
+                                  : std::string("no checkpoint"))
         << "; free space and continue with gransph run --restart " << dir_.string();
       throw IoError(m.str());
     }
@@ -226,8 +233,7 @@ class Runner {
       progress_.update(sim_.time(), sim_.steps());
       const auto now = std::chrono::steady_clock::now();
       bool due = out.checkpoint_interval > 0 && sim_.time() >= next_checkpoint_ * (1.0 - 1e-12);
-      if (due)
-        next_checkpoint_ = advance_schedule(next_checkpoint_, out.checkpoint_interval, sim_.time(), 1e-12);
+      if (due) next_checkpoint_ = advance_schedule(next_checkpoint_, out.checkpoint_interval, sim_.time(), 1e-12);
       due = due || (out.checkpoint_wall_interval > 0 &&
                     std::chrono::duration<double>(now - last_checkpoint).count() >= out.checkpoint_wall_interval);
       const bool stop_here = o_.stop_at_step >= 0 && sim_.steps() >= o_.stop_at_step;
@@ -290,10 +296,10 @@ class Runner {
     history_step_ = sim_.steps();
     const auto E = sim_.energies();
     std::ostringstream row;
-    row << std::setprecision(12) << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ',' << E.strain << ','
-          << E.internal << ',' << E.total() << ',' << sim_.boundary_work() << ',' << E.momentum[0] << ','
-          << E.momentum[1] << ',' << sim_.contact_work() << ',' << sim_.angular_momentum() << ','
-          << (std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0) << '\n';
+    row << std::setprecision(12) << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ','
+        << E.strain << ',' << E.internal << ',' << E.total() << ',' << sim_.boundary_work() << ',' << E.momentum[0]
+        << ',' << E.momentum[1] << ',' << sim_.contact_work() << ',' << sim_.angular_momentum() << ','
+        << (std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0) << '\n';
     hist_.append(row.str());
   }
 
@@ -420,7 +426,7 @@ class Runner {
   int frames_ = 0;
   long history_step_ = -1;  ///< the step of the last history row
   double next_frame_ = 0, next_hist_ = 0, next_checkpoint_ = 0;
-  std::string snapshot_;    ///< checkpoint bytes of the last good state
+  std::string snapshot_;       ///< checkpoint bytes of the last good state
   long checkpoint_step_ = -1;  ///< the step checkpoint.bin holds (-1: none written by this process)
 };
 
@@ -453,14 +459,18 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
   j.key("total").number(E.total()).key("boundary_work").number(sim.boundary_work());
   j.key("contact_work").number(sim.contact_work());
   j.end_object();
-  j.line(2).key("closest_contact_over_spacing").number(std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0);
+  j.line(2)
+      .key("closest_contact_over_spacing")
+      .number(std::isfinite(sim.closest_contact()) ? sim.closest_contact() : -1.0);
   j.line(2).key("guards_worst").begin_object();
   j.key("speed_over_reference").number(sim.plausibility().speed);
   j.key("specific_energy_over_c_ref_squared")
       .number(std::isfinite(sim.plausibility().energy) ? sim.plausibility().energy : 0.0);
   j.key("energy_balance_error");
-  if (sim.energy_balance_closed()) j.number(sim.plausibility().energy_balance);
-  else j.null();  // a rigid body in a deformable body's SPH group: not closed, not checked
+  if (sim.energy_balance_closed())
+    j.number(sim.plausibility().energy_balance);
+  else
+    j.null();  // a rigid body in a deformable body's SPH group: not closed, not checked
   j.end_object();
   j.line(0).end_object();
   io::write_atomically((dir / "summary.json").string(), j.str() + "\n");
@@ -477,10 +487,12 @@ RunSummary finish(Runner& r, const fs::path& dir, const io::Case& c, const RunOp
 }  // namespace
 
 std::vector<std::string> interval_warnings(const io::Case& c, double dt) {
-  std::vector<std::pair<std::string, double>> intervals = {{"outputs.history_interval", c.outputs.history_interval},
-                                                           {"outputs.vtk_interval", c.outputs.vtk_interval},
-                                                           {"outputs.checkpoint_interval", c.outputs.checkpoint_interval}};
-  for (const auto& f : c.impedance_faces) intervals.push_back({"impedance_faces." + f.name + ".probe_interval", f.probe_interval});
+  std::vector<std::pair<std::string, double>> intervals = {
+      {"outputs.history_interval", c.outputs.history_interval},
+      {"outputs.vtk_interval", c.outputs.vtk_interval},
+      {"outputs.checkpoint_interval", c.outputs.checkpoint_interval}};
+  for (const auto& f : c.impedance_faces)
+    intervals.push_back({"impedance_faces." + f.name + ".probe_interval", f.probe_interval});
   std::vector<std::string> out;
   for (const auto& [key, v] : intervals)
     if (v > 0 && v < dt) {
@@ -490,7 +502,6 @@ std::vector<std::string> interval_warnings(const io::Case& c, double dt) {
     }
   return out;
 }
-
 
 RunSummary run_case(const io::Case& c, const RunOptions& o) {
   const fs::path dir = o.out_dir.empty() ? fs::path("output") / c.name : fs::path(o.out_dir);
@@ -504,7 +515,8 @@ RunSummary run_case(const io::Case& c, const RunOptions& o) {
   // The case's particles, bodies, surfaces and loads are built before anything is written: a
   // case that cannot be set up leaves no directory behind.
   Runner r(c, o, dir, io::hash_inputs(c.inputs), std::move(lock));
-  for (const auto& w : interval_warnings(c, r.sim().next_dt())) std::fprintf(stderr, "gransph: warning: %s\n", w.c_str());
+  for (const auto& w : interval_warnings(c, r.sim().next_dt()))
+    std::fprintf(stderr, "gransph: warning: %s\n", w.c_str());
   r.start();
   return finish(r, dir, c, o, t_start);
 }

@@ -6,10 +6,10 @@
 #include <sstream>
 #include <string>
 
+#include "by_law.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/particles/geometry.hpp"
 #include "gransph/solver/simulation.hpp"
-#include "by_law.hpp"
 
 namespace gransph::solver {
 using namespace detail;
@@ -34,7 +34,6 @@ std::vector<particles::LatticePoint> body_points(const io::Case& c, const io::Bo
   return pts;
 }
 
-
 namespace {
 
 /// The particle count the bodies' areas and spacings make, estimated before any is allocated,
@@ -55,8 +54,8 @@ void check_memory(const io::Case& c) {
     std::ostringstream m;
     m.precision(3);
     m << c.path << ": the bodies' spacings (keys 'bodies[..].dx' or the top-level 'spacing') make about " << count
-      << " particles, which need about " << count * kBytesPerParticle / 1e9 << " GB; this machine has "
-      << have / 1e9 << " GB";
+      << " particles, which need about " << count * kBytesPerParticle / 1e9 << " GB; this machine has " << have / 1e9
+      << " GB";
     throw InputError(m.str());
   }
 }
@@ -73,8 +72,8 @@ void check_in_periodic_box(const particles::ParticleSet& p, const io::Case& c) {
         const double x = p.x[i][f.axis];
         if (x >= f.lower && x < f.upper) continue;
         std::ostringstream m;
-        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at " << Point{p.x[i]}
-          << " m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
+        m << c.path << ": body '" << b.name << "' (key 'bodies[" << bi << "].geometry') has a particle at "
+          << Point{p.x[i]} << " m, outside the periodic box [" << f.lower << ", " << f.upper << ") m in "
           << (f.axis == 0 ? "x" : "y") << " of keys 'periodic[" << k << "].lower' and 'periodic[" << k
           << "].upper': it would be wrapped onto whatever lies there; place the body inside the box";
         throw InputError(m.str());
@@ -105,9 +104,9 @@ void check_overlap_by_shape(const particles::ParticleSet& p, const io::Case& c) 
       }
       if (deepest < 0) continue;
       std::ostringstream m;
-      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << ka << "].geometry' and 'bodies["
-        << kb << "].geometry') overlap: particle " << deepest - a.begin << " of '" << a.name << "' at "
-        << Point{p.x[deepest]} << " m lies " << most << " m inside the geometry of '" << b.name
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << ka
+        << "].geometry' and 'bodies[" << kb << "].geometry') overlap: particle " << deepest - a.begin << " of '"
+        << a.name << "' at " << Point{p.x[deepest]} << " m lies " << most << " m inside the geometry of '" << b.name
         << "' (bodies may touch, not overlap)";
       throw InputError(m.str());
     }
@@ -136,9 +135,9 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
       const auto& b = p.bodies[static_cast<std::size_t>(p.body[j])];
       if (&a == &b || (p.x[i] - p.x[j]).norm() >= 0.5 * std::max(a.dx, b.dx)) continue;
       std::ostringstream m;
-      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << p.body[i] << "].geometry' and 'bodies["
-        << p.body[j] << "].geometry') overlap: particles at " << Point{p.x[i]} << " and " << Point{p.x[j]}
-        << " m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
+      m << c.path << ": bodies '" << a.name << "' and '" << b.name << "' (keys 'bodies[" << p.body[i]
+        << "].geometry' and 'bodies[" << p.body[j] << "].geometry') overlap: particles at " << Point{p.x[i]} << " and "
+        << Point{p.x[j]} << " m lie " << (p.x[i] - p.x[j]).norm() << " m apart, less than half the coarser spacing "
         << std::max(a.dx, b.dx) << " m (bodies may touch, not overlap)";
       throw InputError(m.str());
     }
@@ -170,8 +169,7 @@ void Simulation::build_particles() {
     b.rigid = spec.motion == io::Motion::rigid;
     Vec centroid = Vec::Zero();
     for (const auto& q : pts) {
-      p_.add(q.x, spec.density * q.area, spec.density, S.h_over_dx * spec.dx, body_id, spec.material_index,
-             group_id);
+      p_.add(q.x, spec.density * q.area, spec.density, S.h_over_dx * spec.dx, body_id, spec.material_index, group_id);
       centroid += q.x;
     }
     b.end = p_.n_real;
@@ -192,13 +190,11 @@ void Simulation::build_particles() {
   x0_ = p_.x;
   // A prestress holds stored energy: it is part of the specific internal energy from the start.
   for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {
-    for (Index i = b.begin; i < b.end; ++i)
-      p_.e[i] = law.stored_energy(materials::load_state(law, p_, i)) / p_.rho[i];
+    for (Index i = b.begin; i < b.end; ++i) p_.e[i] = law.stored_energy(materials::load_state(law, p_, i)) / p_.rho[i];
   });
   check_in_periodic_box(p_, case_);
   check_overlap_by_shape(p_, case_);
   check_overlap(p_, case_);
 }
-
 
 }  // namespace gransph::solver

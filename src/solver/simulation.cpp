@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -57,8 +57,8 @@ void Simulation::build_loads() {
 void Simulation::external_forces(double t) {
   const Index n = p_.n_real;
   if (case_.contact.enabled) {
-    closest_contact_ = std::min(closest_contact_,
-                                contact::contact_forces(p_, nl_, kin_.normal, modulus_, spacing_, case_.contact, contact_force_));
+    closest_contact_ = std::min(closest_contact_, contact::contact_forces(p_, nl_, kin_.normal, modulus_, spacing_,
+                                                                          case_.contact, contact_force_));
     // A particle in contact drifts with its own velocity, without XSPH: the contact force is a
     // function of the positions, and its work on the particle is F.v only if the particle moves
     // by v (with XSPH the foot of a Taylor bar ran into the anvil faster than it moved, and the
@@ -84,8 +84,7 @@ void Simulation::kick_work(double dt, const std::vector<Vec>& v) {
 bool Simulation::needs_rebuild(double dt) const {
   const Index n = p_.n_real;
   const double disp = parallel_max(n, [&](Index i) { return (p_.x[i] - x_ref_[i]).norm(); });
-  const double speed =
-      parallel_max(n, [&](Index i) { return (p_.v[i] + 0.5 * dt * p_.a[i] + force_.xsph[i]).norm(); });
+  const double speed = parallel_max(n, [&](Index i) { return (p_.v[i] + 0.5 * dt * p_.a[i] + force_.xsph[i]).norm(); });
   // Half the skin: two particles moving toward each other may close the gap by twice this.
   return disp + dt * speed > 0.5 * skin_;
 }
@@ -109,13 +108,14 @@ void Simulation::wrap_into_cell() {
 
 void Simulation::build_neighbors() {
   const double h_max = *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real);
-  const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; },
-                                    sph_.kernel);
+  const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; }, sph_.kernel);
   // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
   const double contact_radius = case_.contact.enabled ? 1.5 * h_max / sph_.h_over_dx : 0.0;
   const double band = std::max(support * h_max, contact_radius) + skin_;
-  if (case_.sector.copies > 1) boundary::make_sector_ghosts(p_, case_.sector, band);
-  else boundary::make_ghosts(p_, case_.periodic, band);
+  if (case_.sector.copies > 1)
+    boundary::make_sector_ghosts(p_, case_.sector, band);
+  else
+    boundary::make_ghosts(p_, case_.periodic, band);
   neighbors::build_kdtree(p_, {support, skin_, contact_radius}, nl_);
   x_ref_.assign(p_.x.begin(), p_.x.begin() + p_.n_real);
   ++rebuilds_;

@@ -35,16 +35,22 @@ struct PairH {
   explicit PairH(const std::vector<double>& h)
       : inv_h0(h.empty() ? 0.0 : 1.0 / h.front()), grad0(K::norm_inv(inv_h0) * inv_h0), w0(K::norm_inv(inv_h0)) {}
   double inv_h(double hi, double hj) const {
-    if constexpr (UniformH) return inv_h0;
-    else return 2.0 / (hi + hj);
+    if constexpr (UniformH)
+      return inv_h0;
+    else
+      return 2.0 / (hi + hj);
   }
   double grad(double inv_h) const {  // norm(h)/h
-    if constexpr (UniformH) return grad0;
-    else return K::norm_inv(inv_h) * inv_h;
+    if constexpr (UniformH)
+      return grad0;
+    else
+      return K::norm_inv(inv_h) * inv_h;
   }
   double w(double inv_h) const {  // norm(h)
-    if constexpr (UniformH) return w0;
-    else return K::norm_inv(inv_h);
+    if constexpr (UniformH)
+      return w0;
+    else
+      return K::norm_inv(inv_h);
   }
 };
 
@@ -57,10 +63,12 @@ bool uniform(const std::vector<double>& h) {
 template <class F>
 void dispatch(const Settings& s, const particles::ParticleSet& p, F&& f) {
   const bool u = uniform(p.h);
-  std::visit([&](const auto& k) {
-    using K = std::decay_t<decltype(k)>;
-    u ? f.template operator()<K, true>() : f.template operator()<K, false>();
-  }, s.kernel);
+  std::visit(
+      [&](const auto& k) {
+        using K = std::decay_t<decltype(k)>;
+        u ? f.template operator()<K, true>() : f.template operator()<K, false>();
+      },
+      s.kernel);
 }
 
 /// grad_i W = f (x_i - x_j) for every unordered pair (the kinematics pass's symmetric term).
@@ -135,8 +143,8 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 // the terms that are not symmetric (stresses, velocities, masses). Both stages write only to
 // their own rows, so the result does not depend on the thread count.
 template <class K, bool UniformH>
-void force_pair_terms(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                      const Settings& s, const Prepared& pre, std::vector<PairTerm>& t) {
+void force_pair_terms(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                      const Prepared& pre, std::vector<PairTerm>& t) {
   const Index n = p.n_real;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -227,8 +235,8 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
 
 }  // namespace
 
-void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                     const Settings& s, KinematicRates& out) {
+void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                     KinematicRates& out) {
   out.resize(p.n_real);
   out.pair_f.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   if (s.surface_normals) out.normal.resize(static_cast<std::size_t>(p.size()));
@@ -239,8 +247,8 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
       out.normal[p.n_real + k] = p.ghost_transform[k].Q * out.normal[p.ghost_source[k]];
 }
 
-void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                const Settings& s, const Prepared& pre, ForceRates& out, std::vector<Vec>& a) {
+void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                const Prepared& pre, ForceRates& out, std::vector<Vec>& a) {
   out.resize(p.n_real);
   out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   dispatch(s, p, [&]<class K, bool U>() { force_pair_terms<K, U>(p, nl, s, pre, out.pairs); });

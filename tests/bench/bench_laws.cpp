@@ -18,8 +18,10 @@ void bench(const std::string& name, const Law& law, typename Law::State s, const
   int plastic = 0;
   for (int k = 0; k < n; ++k) {
     const auto next = law.update(s, D_plastic, Mat3::Zero(), dt).state;
-    if constexpr (requires { next.active; }) plastic += next.active != 0;
-    else if constexpr (requires { next.plastic_strain; }) plastic += next.plastic_strain > s.plastic_strain;
+    if constexpr (requires { next.active; })
+      plastic += next.active != 0;
+    else if constexpr (requires { next.plastic_strain; })
+      plastic += next.plastic_strain > s.plastic_strain;
     s = next;
   }
   const double tp = std::chrono::duration<double>(clock::now() - t0).count();
@@ -39,10 +41,13 @@ void bench(const std::string& name, const Law& law, typename Law::State s, const
 int main(int argc, char** argv) {
   const std::string src = argc > 1 ? argv[1] : ".";
   auto material = [&](const std::string& file) {
-    const std::string text = "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n"
-                             "[[materials]]\nname = \"m\"\nfile = \"" + src + "/cases/materials/" + file + "\"\n"
-                             "[[bodies]]\nname = \"b\"\nmaterial = \"m\"\ndx = 1e-3\n"
-                             "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
+    const std::string text =
+        "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n"
+        "[[materials]]\nname = \"m\"\nfile = \"" +
+        src + "/cases/materials/" + file +
+        "\"\n"
+        "[[bodies]]\nname = \"b\"\nmaterial = \"m\"\ndx = 1e-3\n"
+        "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
     const std::string tmp = "/tmp/gransph_bench_laws.toml";
     FILE* f = std::fopen(tmp.c_str(), "w");
     std::fputs(text.c_str(), f);

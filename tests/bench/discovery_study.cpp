@@ -45,7 +45,8 @@ Values truth_values(const std::string& effect, Tier tier) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]\n");
+    std::fprintf(stderr,
+                 "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]\n");
     return 2;
   }
   const std::string exp = argv[1];
@@ -57,7 +58,10 @@ int main(int argc, char** argv) {
   const Tier tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
-  std::printf("| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, 10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) |\n");
+  std::printf(
+      "| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, "
+      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) "
+      "|\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
@@ -79,7 +83,8 @@ int main(int argc, char** argv) {
       right += r.added.size() == 1 && r.added[0] == name;
       const Recovery ok = recovery(r, truth, &p);
       const auto& fitted = r.final.parameters;
-      const bool fitted_ok = ok.parameters && std::any_of(fitted.begin(), fitted.end(), [&](const FitParameter& f) { return f.name == param; });
+      const bool fitted_ok = ok.parameters && std::any_of(fitted.begin(), fitted.end(),
+                                                          [&](const FitParameter& f) { return f.name == param; });
       param_ok += fitted_ok;
       profiled += fitted_ok && ok.by_profile > 0;
       chi_ok += ok.chi2;
@@ -97,7 +102,9 @@ int main(int argc, char** argv) {
     for (const auto* c : pool)
       if (detectability(reference, pool, c->name, truth_values(c->name, tier), 1000).power >= 0.95)
         seen_names.push_back(c->name);
-    std::printf("\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
+    std::printf(
+        "\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by the "
+        "likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     for (std::size_t a = 0; a < seen_names.size(); ++a)
       for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
@@ -137,7 +144,9 @@ int main(int argc, char** argv) {
     // Changes the registry has no term for: the answer must be "unexplained".
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};
-    std::printf("\n| hidden change outside the library | seeds | unexplained | nothing added | added |\n|---|---|---|---|---|\n");
+    std::printf(
+        "\n| hidden change outside the library | seeds | unexplained | nothing added | added "
+        "|\n|---|---|---|---|---|\n");
     for (const auto& [param, value] : outside) {
       int unexplained = 0, nothing = 0;
       std::string added;

@@ -34,16 +34,15 @@ int main() {
   const double E = p.dense_youngs_modulus * std::exp(p.e2 * (eta - 1.0));
   const double nu = p.dense_poisson_ratio * std::exp(-p.nu2 * (eta - 1.0));
   const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
-  const double expected[3] = {(K + 4.0 * G / 3.0) * d * dt, (K - 2.0 * G / 3.0) * d * dt,
-                              (K - 2.0 * G / 3.0) * d * dt};
+  const double expected[3] = {(K + 4.0 * G / 3.0) * d * dt, (K - 2.0 * G / 3.0) * d * dt, (K - 2.0 * G / 3.0) * d * dt};
   const double tolerance = 1e-9;
   bool ok = r.ok() && s1.active == AnandGu::elastic;
   std::printf("status %s, active set %d (elastic = 0)\n", r.ok() ? "ok" : "failed", static_cast<int>(s1.active));
   for (int k = 0; k < 3; ++k) {
     const double got = s1.stress(k, k) - s0.stress(k, k);
     const double rel = std::abs(got - expected[k]) / std::abs(expected[k]);
-    std::printf("dsigma_%d%d: got %.17g Pa, closed form %.17g Pa, relative difference %.3g (tolerance %g)\n", k, k,
-                got, expected[k], rel, tolerance);
+    std::printf("dsigma_%d%d: got %.17g Pa, closed form %.17g Pa, relative difference %.3g (tolerance %g)\n", k, k, got,
+                expected[k], rel, tolerance);
     ok = ok && rel <= tolerance;
   }
   double off = 0;

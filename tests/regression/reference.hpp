@@ -29,8 +29,8 @@ struct Curve {
 };
 
 struct Reference {
-  std::map<std::string, std::string> header;  ///< "# key: value" lines (tolerance aside)
-  std::map<std::string, Tolerance> tolerance; ///< "# tolerance: COLUMN rel=R abs=A"
+  std::map<std::string, std::string> header;   ///< "# key: value" lines (tolerance aside)
+  std::map<std::string, Tolerance> tolerance;  ///< "# tolerance: COLUMN rel=R abs=A"
   Curve curve;
 };
 
@@ -70,8 +70,8 @@ Curve read_curve(const std::filesystem::path& p, F&& on_comment) {
     }
     std::vector<double> row;
     for (const auto& f : split(line, ',')) row.push_back(number(f));
-    REQUIRE_MESSAGE(row.size() == c.columns.size(), p.string() << ": a row of " << row.size() << " values under "
-                                                               << c.columns.size() << " columns");
+    REQUIRE_MESSAGE(row.size() == c.columns.size(),
+                    p.string() << ": a row of " << row.size() << " values under " << c.columns.size() << " columns");
     c.rows.push_back(std::move(row));
   }
   return c;
@@ -90,12 +90,14 @@ inline Reference read_reference(const std::filesystem::path& p) {
     std::stringstream s(value);
     std::string column, rel, abs;
     s >> column >> rel >> abs;
-    REQUIRE_MESSAGE((rel.rfind("rel=", 0) == 0 && abs.rfind("abs=", 0) == 0), p.string() << ": bad tolerance line '"
-                                                                                           << line << "'");
+    REQUIRE_MESSAGE((rel.rfind("rel=", 0) == 0 && abs.rfind("abs=", 0) == 0),
+                    p.string() << ": bad tolerance line '" << line << "'");
     r.tolerance[column] = {number(rel.substr(4)), number(abs.substr(4))};
   });
-  for (const char* key : {"command", "file"}) REQUIRE_MESSAGE(r.header.count(key), p.string() << " has no '# " << key << ":' line");
-  for (const auto& c : r.curve.columns) REQUIRE_MESSAGE(r.tolerance.count(c), p.string() << " states no tolerance for " << c);
+  for (const char* key : {"command", "file"})
+    REQUIRE_MESSAGE(r.header.count(key), p.string() << " has no '# " << key << ":' line");
+  for (const auto& c : r.curve.columns)
+    REQUIRE_MESSAGE(r.tolerance.count(c), p.string() << " states no tolerance for " << c);
   return r;
 }
 
@@ -154,7 +156,8 @@ inline void check_reference(const std::string& name) {
   MESSAGE(name << ": " << samples << " samples compared, " << failures << " outside the tolerance; largest difference "
                << worst << " of the tolerance");
   CHECK_MESSAGE(failures == 0, name << ": " << failures << " samples differ from tests/reference/" << name
-                                    << ".csv, the first:\n" << report.str());
+                                    << ".csv, the first:\n"
+                                    << report.str());
   std::filesystem::remove_all(out);
 }
 

@@ -49,5 +49,4 @@ inline int compare_runs(const std::filesystem::path& a, const std::filesystem::p
   return n;
 }
 
-
 }  // namespace gransph::testing

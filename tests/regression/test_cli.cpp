@@ -35,8 +35,9 @@ TEST_CASE("cli_run") {
   std::ifstream hist(out / "histories.csv");
   std::string header;
   std::getline(hist, header);
-  CHECK(header == "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
-                  "angular_momentum,closest_contact");
+  CHECK(header ==
+        "time,step,dt,kinetic,strain,internal,total,boundary_work,momentum_x,momentum_y,contact_work,"
+        "angular_momentum,closest_contact");
   std::ifstream js(out / "summary.json");
   std::stringstream ss;
   ss << js.rdbuf();
@@ -68,7 +69,8 @@ TEST_CASE("cli_run") {
   CHECK(r.code == 0);
   CHECK(fs::exists(fresh / "p.csv"));
   CHECK(r.out.find("rows of pressure") != std::string::npos);  // the rings have no eta: pressure
-  r = sh(bin() + " point " + src() + "/cases/point/al2o3_compaction.toml --out " + (fresh / "point" / "x.csv").string());
+  r = sh(bin() + " point " + src() + "/cases/point/al2o3_compaction.toml --out " +
+         (fresh / "point" / "x.csv").string());
   CHECK(r.code == 0);
   CHECK(fs::exists(fresh / "point" / "x.csv"));
 }
@@ -93,8 +95,10 @@ TEST_CASE("cli_bad_overrides") {
       {rings + " --set \"$(printf 'simulation.end_time=1e-6\\n[evil]')\"",
        "--set simulation.end_time: the value holds a control character (code 10, a newline?)"},
       {rings + " --set sph.artificial_stress.exponent=4294967300",
-       "--set sph.artificial_stress.exponent:1: key 'sph.artificial_stress.exponent': must be in 1..12, got 4294967300"},
-      {point + " --out " + csv + " --set point.dt=1e-300", "key 'segments[0].duration': 1e-06 s in steps of point.dt = 1e-300 s needs 1e+294 steps"},
+       "--set sph.artificial_stress.exponent:1: key 'sph.artificial_stress.exponent': must be in 1..12, got "
+       "4294967300"},
+      {point + " --out " + csv + " --set point.dt=1e-300",
+       "key 'segments[0].duration': 1e-06 s in steps of point.dt = 1e-300 s needs 1e+294 steps"},
   };
   for (const auto& b : bad) {
     const auto r = sh(b.cmd);

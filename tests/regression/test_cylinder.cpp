@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <numbers>
+#include <vector>
 
 #include "gransph/core/tensor.hpp"
 #include "gransph/io/case_file.hpp"
@@ -24,7 +24,9 @@ void run_to_end(solver::Simulation& sim) {
 
 /// Hoop stress of the particles with radius in [lo, hi): mean, mean radius, and the largest
 /// deviation from the mean.
-struct Hoop { double mean, radius, spread; };
+struct Hoop {
+  double mean, radius, spread;
+};
 Hoop hoop_stats(const solver::Simulation& sim, double lo, double hi) {
   const auto& p = sim.particles();
   std::vector<double> st;
@@ -108,7 +110,8 @@ TEST_CASE("sector_spinning_ring") {
   };
   const std::string golden = "bodies.ring.row_phase=\"golden\"", ring = "periodic_sector.angle_deg=360";
   solver::Simulation sector(with({golden})), tiled(with({golden, ring, "bodies.ring.lattice_symmetry=12"}));
-  solver::Simulation aligned(with({})), full(with({golden, ring})), mirrored(with({"bodies.ring.row_phase=\"mirrored\""}));
+  solver::Simulation aligned(with({})), full(with({golden, ring})),
+      mirrored(with({"bodies.ring.row_phase=\"mirrored\""}));
   REQUIRE(tiled.particles().n_real == 12 * sector.particles().n_real);
   std::vector<double> L0;
   for (auto* s : {&sector, &tiled, &aligned, &full, &mirrored}) L0.push_back(s->angular_momentum());
@@ -149,12 +152,18 @@ TEST_CASE("contact_bars") {
     if (sim.time() > 0.25e-6 && sxx == 0) {  // both waves 1.5 mm from the interface
       int n = 0;
       for (Index i = 0; i < p.n_real; ++i)
-        if (std::abs(p.x[i][0] - 2e-3) < 0.8e-3 && std::abs(p.x[i][0] - 2e-3) > 0.1e-3) { sxx += p.stress[i](0, 0); ++n; }
+        if (std::abs(p.x[i][0] - 2e-3) < 0.8e-3 && std::abs(p.x[i][0] - 2e-3) > 0.1e-3) {
+          sxx += p.stress[i](0, 0);
+          ++n;
+        }
       sxx /= n;
     }
   }
   double v_left = 0, m_left = 0;
-  for (Index i = p.bodies[0].begin; i < p.bodies[0].end; ++i) { v_left += p.m[i] * p.v[i][0]; m_left += p.m[i]; }
+  for (Index i = p.bodies[0].begin; i < p.bodies[0].end; ++i) {
+    v_left += p.m[i] * p.v[i][0];
+    m_left += p.m[i];
+  }
   v_left /= m_left;
   MESSAGE("stress behind the contact ", sxx, " Pa (rho c V/2 = ", expected, "); worst momentum ", worst_momentum,
           "; closest approach ", sim.closest_contact(), " spacings; left bar's final velocity ", v_left, " m/s");
@@ -193,7 +202,7 @@ TEST_CASE("contact_rigid_anvil") {
     MESSAGE("KE0 ", ke0, " J/m; largest stored ", stored, "; largest contact work ", worst, "; final ", work.back(),
             "; closest ", sim.closest_contact());
     CHECK(stored > 0.02 * ke_normal);  // the contact carried the impact
-    CHECK(left);                 // and the bar has left the anvil
+    CHECK(left);                       // and the bar has left the anvil
     CHECK(worst <= 1e-4 * stored);
     CHECK(std::abs(work.back()) <= 1e-4 * stored);
     CHECK(std::abs(work.back()) <= 1e-3 * ke0);
@@ -206,7 +215,8 @@ TEST_CASE("cylinder_short") {
   // layer's inner boundary moves in, no particle of one body comes within half a spacing of
   // another's, and the applied pressure's work = kinetic + strain + internal energy - contact
   // work within 2% (the contact work itself under 1% of it).
-  io::Case c = io::read_case(source("cases/cylinder_collapse/sic.toml"), {"spacing=100e-6", "simulation.end_time=6e-6"});
+  io::Case c =
+      io::read_case(source("cases/cylinder_collapse/sic.toml"), {"spacing=100e-6", "simulation.end_time=6e-6"});
   solver::Simulation sim(c);
   const auto& layer = sim.particles().bodies[1];
   auto inner_radius = [&]() {

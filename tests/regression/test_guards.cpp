@@ -15,20 +15,27 @@ namespace fs = std::filesystem;
 using namespace gransph::testing;
 
 TEST_CASE("guard_plausibility") {
-  const std::string impact = " run " + src() + "/cases/verification/copper_impact.toml --threads 2 --no-frames"
+  const std::string impact = " run " + src() +
+                             "/cases/verification/copper_impact.toml --threads 2 --no-frames"
                              " --set bodies.flyer.velocity=[8000.0,0.0] --set sph.viscosity.alpha=0"
                              " --set sph.viscosity.beta=0";
-  struct Job { std::string what, args; std::vector<std::string> parts; };
+  struct Job {
+    std::string what, args;
+    std::vector<std::string> parts;
+  };
   const std::vector<Job> jobs = {
       // A fixed step 1.35 h / c_l: the energy grows from nothing (NaN at step 98 without the guard;
       // at a stable 2.5e-8 s the balance holds to 0.17%).
-      {"unstable step", " run " + src() + "/tests/data/unstable_ring.toml --threads 1",
+      {"unstable step",
+       " run " + src() + "/tests/data/unstable_ring.toml --threads 1",
        {"step 10,", "energy balance is off by", "key 'guards.energy_balance' = 0.1", "last good state (step 0"}},
       // The inviscid 8 km/s impact: the first particle to go below -1e-3 c_ref^2.
-      {"negative energy", impact,
+      {"negative energy",
+       impact,
        {"step 56,", "particle 48 of body 'flyer'", "key 'guards.negative_energy' = 0.001", "c_ref = 4774.5"}},
       // The same run with the energy guard off and a speed bound of 1.5 (c_ref + v_ref).
-      {"speed", impact + " --set guards.negative_energy=0 --set guards.speed_factor=1.5",
+      {"speed",
+       impact + " --set guards.negative_energy=0 --set guards.speed_factor=1.5",
        {"faster than key 'guards.speed_factor' = 1.5", "the largest initial speed 8000 m/s"}},
   };
   int n = 0;
@@ -46,7 +53,8 @@ TEST_CASE("guard_plausibility") {
     fs::remove_all(out);
   }
   // A bound below 1 is refused (an input error naming the key).
-  const auto bad = sh(bin() + " check " + src() + "/cases/verification/copper_impact.toml --set guards.speed_factor=0.5");
+  const auto bad =
+      sh(bin() + " check " + src() + "/cases/verification/copper_impact.toml --set guards.speed_factor=0.5");
   CAPTURE(bad.out);
   CHECK(bad.code == 2);
   CHECK(bad.out.find("key 'guards.speed_factor': must be >= 1") != std::string::npos);

@@ -63,7 +63,8 @@ TEST_CASE("install_find_package") {
   CAPTURE(link);
   CHECK(link.find("libgransph_core.a") != std::string::npos);
   CHECK(link.find("omp.so") != std::string::npos);  // libgomp.so (GCC) or libomp.so (clang)
-  for (const char* absent : {"libgransph_io", "libgransph_discovery", "vtk", "nlopt"}) CHECK(link.find(absent) == std::string::npos);
+  for (const char* absent : {"libgransph_io", "libgransph_discovery", "vtk", "nlopt"})
+    CHECK(link.find(absent) == std::string::npos);
   r = sh("ldd " + program);
   CAPTURE(r.out);
   REQUIRE(r.code == 0);

@@ -20,7 +20,8 @@ using namespace gransph::testing;
 
 namespace {
 
-const std::string kPlate = " run " + src() + "/cases/plate_impact/ss9402.toml --threads 1"
+const std::string kPlate = " run " + src() +
+                           "/cases/plate_impact/ss9402.toml --threads 1"
                            " --set simulation.end_time=2e-7 --set outputs.vtk_interval=5e-8"
                            " --set outputs.checkpoint_interval=6e-8";
 
@@ -29,7 +30,8 @@ std::vector<std::string> pvd_frames(const fs::path& pvd) {
   const std::string t = slurp(pvd);
   std::vector<std::string> out;
   const std::regex re("file=\"([^\"]+)\"");
-  for (auto it = std::sregex_iterator(t.begin(), t.end(), re); it != std::sregex_iterator(); ++it) out.push_back((*it)[1]);
+  for (auto it = std::sregex_iterator(t.begin(), t.end(), re); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
   return out;
 }
 
@@ -59,9 +61,15 @@ TEST_CASE("output_faults") {
   const fs::path whole = root / "whole";
   REQUIRE(sh(bin() + kPlate + " --out " + whole.string()).code == 0);
   // Where the device fills: the file (a part of its path) and the bytes it takes before.
-  struct Fault { std::string match; long bytes; };
-  const std::vector<Fault> faults = {{"frame_000002", 5000},  {"histories.csv", 3000}, {"rear_anvil.csv", 6000},
-                                     {"ss9402.pvd", 700},      {"checkpoint.bin", 100000}};
+  struct Fault {
+    std::string match;
+    long bytes;
+  };
+  const std::vector<Fault> faults = {{"frame_000002", 5000},
+                                     {"histories.csv", 3000},
+                                     {"rear_anvil.csv", 6000},
+                                     {"ss9402.pvd", 700},
+                                     {"checkpoint.bin", 100000}};
   int n = 0;
   for (const auto& f : faults) {
     CAPTURE(f.match);
@@ -78,7 +86,8 @@ TEST_CASE("output_faults") {
     CAPTURE(back.out);
     REQUIRE(back.code == 0);
     const int files = compare_runs(whole, dir);
-    MESSAGE("device full at ", f.match, " after ", f.bytes, " bytes: exit 5, restarted: ", files, " files byte-identical");
+    MESSAGE("device full at ", f.match, " after ", f.bytes, " bytes: exit 5, restarted: ", files,
+            " files byte-identical");
     CHECK(files >= 8);
   }
   fs::remove_all(root);
@@ -93,7 +102,10 @@ TEST_CASE("restart_checks_outputs") {
   fs::create_directories(root);
   const fs::path stopped = root / "stopped";
   REQUIRE(sh(bin() + kPlate + " --stop-at-step 600 --out " + stopped.string()).code == 4);
-  struct Damage { std::string name, message; void (*apply)(const fs::path&); };
+  struct Damage {
+    std::string name, message;
+    void (*apply)(const fs::path&);
+  };
   const std::vector<Damage> damages = {
       {"histories cut short", "histories.csv holds",
        [](const fs::path& d) { fs::resize_file(d / "histories.csv", fs::file_size(d / "histories.csv") / 2); }},
@@ -143,8 +155,9 @@ TEST_CASE("restart_checks_inputs") {
   fs::copy_file(src() + "/cases/plate_impact/hampden_steel.toml", plate / "hampden_steel.toml");
   fs::copy_file(src() + "/cases/materials/al2o3_text_mu_cv.toml", mats / "al2o3_text_mu_cv.toml");
   const fs::path stopped = root / "stopped";
-  const auto r = sh("cd " + plate.string() + " && " + bin() +
-                    " run ss9402.toml --threads 1 --set simulation.end_time=1e-7 --stop-at-step 300 --out ../../stopped");
+  const auto r =
+      sh("cd " + plate.string() + " && " + bin() +
+         " run ss9402.toml --threads 1 --set simulation.end_time=1e-7 --stop-at-step 300 --out ../../stopped");
   CAPTURE(r.out);
   REQUIRE(r.code == 4);
   const auto copy = [&](const std::string& name) {
@@ -155,7 +168,8 @@ TEST_CASE("restart_checks_inputs") {
   const auto ok = sh("cd / && " + bin() + " run --threads 1 --restart " + same.string());
   CAPTURE(ok.out);
   CHECK(ok.code == 0);
-  for (const auto& [dir, file] : {std::pair{al2o3, mats / "al2o3_text_mu_cv.toml"}, std::pair{steel, plate / "hampden_steel.toml"}}) {
+  for (const auto& [dir, file] :
+       {std::pair{al2o3, mats / "al2o3_text_mu_cv.toml"}, std::pair{steel, plate / "hampden_steel.toml"}}) {
     CAPTURE(file);
     const std::string was = slurp(file);
     std::ofstream(file, std::ios::app) << "# edited\n";

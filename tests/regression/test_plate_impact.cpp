@@ -60,12 +60,12 @@ TEST_CASE("plate_granular_ss9402") {
   // compacted thin layer transmits the full stress once its reverberations settle); the shear
   // stress, arriving at 0.7 us, levels off below the no-slip bound 0.675 GPa (the powder sets
   // it) and within 3% over the last 0.2 us; energy with the faces' work within 1%.
-  const io::Case c = io::read_case(plate_case("ss9402.toml"),
-                                   {"bodies.powder.dx=4e-6", "bodies.rear_anvil.dx=4e-6", "bodies.front_anvil.dx=4e-6",
-                                    "bodies.powder.geometry.upper=[16e-6, 120e-6]",
-                                    "bodies.rear_anvil.geometry.lower=[0.0, -12e-6]",
-                                    "bodies.rear_anvil.geometry.upper=[16e-6, 0.0]",
-                                    "bodies.front_anvil.geometry.upper=[16e-6, 132e-6]", "periodic.0.upper=16e-6"});
+  const io::Case c =
+      io::read_case(plate_case("ss9402.toml"),
+                    {"bodies.powder.dx=4e-6", "bodies.rear_anvil.dx=4e-6", "bodies.front_anvil.dx=4e-6",
+                     "bodies.powder.geometry.upper=[16e-6, 120e-6]", "bodies.rear_anvil.geometry.lower=[0.0, -12e-6]",
+                     "bodies.rear_anvil.geometry.upper=[16e-6, 0.0]",
+                     "bodies.front_anvil.geometry.upper=[16e-6, 132e-6]", "periodic.0.upper=16e-6"});
   solver::Simulation sim(c);
   const double E0 = sim.energies().total();
   double sn_early = 0, sn_late = 0, ss_min = 1e300, ss_max = 0, worst = 0;

@@ -38,9 +38,17 @@ TEST_CASE("restart_bit_identical") {
   // states). The cylinder also stops 1, 60 and 300 steps after its first particle crossed a
   // sector face (found here by stepping a Simulation: the crossing is asserted): a restart that
   // wrapped the face particles again rotated their velocities (4.4 m/s off, a bug found and fixed).
-  struct Job { std::string file; std::vector<std::string> sets; std::vector<long> stops; bool after_crossing; };
+  struct Job {
+    std::string file;
+    std::vector<std::string> sets;
+    std::vector<long> stops;
+    bool after_crossing;
+  };
   const std::vector<Job> jobs = {
-      {"cases/cylinder_collapse/sic.toml", {"spacing=100e-6", "simulation.end_time=3e-6", "outputs.vtk_interval=1e-6"}, {437}, true},
+      {"cases/cylinder_collapse/sic.toml",
+       {"spacing=100e-6", "simulation.end_time=3e-6", "outputs.vtk_interval=1e-6"},
+       {437},
+       true},
       {"cases/plate_impact/ss9402.toml", {"simulation.end_time=2e-7", "outputs.vtk_interval=5e-8"}, {1111}, false}};
   const fs::path root = fs::temp_directory_path() / "gransph_restart";
   fs::remove_all(root);
@@ -104,7 +112,8 @@ TEST_CASE("restart_sigterm") {
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec " + run + cut.string() + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", ("exec " + run + cut.string() + " >/dev/null 2>&1").c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Signal once the stepping loop runs (histories.csv has rows beyond the first).
@@ -155,8 +164,8 @@ TEST_CASE("guard_non_finite") {
                     " --set guards.energy_balance=0 --set guards.speed_factor=0 --set guards.negative_energy=0");
   CAPTURE(r.out);
   CHECK(r.code == 3);
-  for (const char* part : {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity",
-                           "last good state (step 90"})
+  for (const char* part :
+       {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity", "last good state (step 90"})
     CHECK(r.out.find(part) != std::string::npos);
   CHECK(fs::exists(out / "failure.txt"));
   CHECK(slurp(out / "failure.txt").find("particle 18 of body 'ring'") != std::string::npos);
@@ -179,8 +188,8 @@ TEST_CASE("guard_law_failure") {
   for (const char* s : {"bodies.rear_anvil.dx=4e-6", "bodies.powder.dx=4e-6", "bodies.front_anvil.dx=4e-6",
                         "materials.al2o3.mu0=0.3", "materials.al2o3.h_mu=0"})
     sets += std::string(" --set ") + s;
-  const auto r = sh(bin() + " run " + src() + "/cases/plate_impact/ss9402.toml" + sets + " --threads 2 --no-frames --out " +
-                    out.string());
+  const auto r = sh(bin() + " run " + src() + "/cases/plate_impact/ss9402.toml" + sets +
+                    " --threads 2 --no-frames --out " + out.string());
   CAPTURE(r.out);
   CHECK(r.code == 3);
   for (const char* part : {"step 4681,", "particle 58 of body 'powder'", "the material update failed",
@@ -198,14 +207,16 @@ TEST_CASE("run_dir_lock") {
   // other's files mixed in); once it has stopped, --force replaces it.
   const fs::path out = fs::temp_directory_path() / "gransph_lock";
   fs::remove_all(out);
-  const std::string run = bin() + " run " + src() + "/cases/verification/taylor_bar.toml --threads 1 --out " + out.string();
+  const std::string run =
+      bin() + " run " + src() + "/cases/verification/taylor_bar.toml --threads 1 --out " + out.string();
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c", ("exec " + run + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int k = 0; k < 300 && !fs::exists(out / "histories.csv"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (int k = 0; k < 300 && !fs::exists(out / "histories.csv"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   REQUIRE(fs::exists(out / "histories.csv"));
   const std::string holder = "is in use by pid " + std::to_string(pid);
   for (const std::string& cmd : {run + " --force", run, bin() + " run --restart " + out.string()}) {
@@ -233,8 +244,8 @@ TEST_CASE("interval_below_step") {
   const fs::path out = fs::temp_directory_path() / "gransph_tiny_interval";
   fs::remove_all(out);
   std::string sets;
-  for (const char* s : {"outputs.history_interval=1e-30", "outputs.vtk_interval=1e-30", "outputs.checkpoint_interval=1e-30",
-                        "impedance_faces.rear_anvil.probe_interval=1e-30"})
+  for (const char* s : {"outputs.history_interval=1e-30", "outputs.vtk_interval=1e-30",
+                        "outputs.checkpoint_interval=1e-30", "impedance_faces.rear_anvil.probe_interval=1e-30"})
     sets += std::string(" --set ") + s;
   const std::string file = src() + "/cases/plate_impact/elastic_limit.toml";
   const auto chk = sh(bin() + " check " + file + sets);
@@ -284,12 +295,18 @@ TEST_CASE("bad_inputs") {
     fs::remove_all(out);
     std::string args;
     fs::path written = out;
-    if (cmd == "run") args = "run " + input + " --out " + out.string();
-    else if (cmd == "discover") args = "discover --experiment " + input + " --out " + out.string();
-    else if (cmd == "point") args = "point " + input + " --out " + out.string() + ".csv", written = out.string() + ".csv";
-    else if (cmd == "cli") args = input;  // a command line as it stands
-    else if (cmd == "out") args = "run " + src() + "/cases/verification/rings.toml --out " + input, written = dir / input;
-    else FAIL("unknown command in manifest: ", cmd);
+    if (cmd == "run")
+      args = "run " + input + " --out " + out.string();
+    else if (cmd == "discover")
+      args = "discover --experiment " + input + " --out " + out.string();
+    else if (cmd == "point")
+      args = "point " + input + " --out " + out.string() + ".csv", written = out.string() + ".csv";
+    else if (cmd == "cli")
+      args = input;  // a command line as it stands
+    else if (cmd == "out")
+      args = "run " + src() + "/cases/verification/rings.toml --out " + input, written = dir / input;
+    else
+      FAIL("unknown command in manifest: ", cmd);
     const auto r = sh("cd " + dir.string() + " && " + bin() + " " + args);
     CAPTURE(line);
     CAPTURE(r.out);

@@ -1,9 +1,9 @@
 // Verification cases of cases/verification/, run through the library, against physical facts.
 #include <doctest/doctest.h>
 
+#include <omp.h>
 #include <Eigen/Eigenvalues>
 #include <numbers>
-#include <omp.h>
 
 #include "gransph/io/case_file.hpp"
 #include "gransph/materials/point_driver.hpp"
@@ -22,8 +22,8 @@ TEST_CASE("rings_energy") {
   // to 3e-4 s: the rings collide (kinetic energy below 10% of its start at ~1.4e-4 s) and
   // rebound (above 60% at the end). Energy: kinetic + strain + internal within 1% throughout;
   // momentum to round-off.
-  io::Case c = io::read_case(case_path("rings.toml"),
-                             {"bodies.left_ring.dx=1.25e-3", "bodies.right_ring.dx=1.25e-3", "simulation.end_time=3e-4"});
+  io::Case c = io::read_case(case_path("rings.toml"), {"bodies.left_ring.dx=1.25e-3", "bodies.right_ring.dx=1.25e-3",
+                                                       "simulation.end_time=3e-4"});
   c.simulation.dt = 0.0;
   c.simulation.cfl = 0.3;
   solver::Simulation sim(c);
@@ -76,7 +76,10 @@ TEST_CASE("wave_speed") {
   const double n = static_cast<double>(ts.size());
   double st = 0, sx = 0, stt = 0, stx = 0;
   for (std::size_t k = 0; k < ts.size(); ++k) {
-    st += ts[k]; sx += xs[k]; stt += ts[k] * ts[k]; stx += ts[k] * xs[k];
+    st += ts[k];
+    sx += xs[k];
+    stt += ts[k] * ts[k];
+    stx += ts[k] * xs[k];
   }
   const double speed = (n * stx - st * sx) / (n * stt - st * st);
   MESSAGE("wave: measured ", speed, " m/s, c_l = ", cl, " m/s, ratio ", speed / cl);
@@ -85,7 +88,10 @@ TEST_CASE("wave_speed") {
   double vmean = 0;
   int cnt = 0;
   for (Index i = 0; i < p.n_real; ++i)
-    if (std::abs(p.x[i][0] - (xs.back() - 0.01)) < 1e-3) { vmean += p.v[i][0]; ++cnt; }
+    if (std::abs(p.x[i][0] - (xs.back() - 0.01)) < 1e-3) {
+      vmean += p.v[i][0];
+      ++cnt;
+    }
   REQUIRE(cnt > 0);
   CHECK(vmean / cnt == doctest::Approx(0.5 * V).epsilon(0.05));
 }
@@ -180,8 +186,8 @@ TEST_CASE("copper_hugoniot") {
     ++n;
   }
   REQUIRE(n > 50);
-  MESSAGE("copper: -sigma_xx = ", -sxx / n, " Pa (Hugoniot ", sigma_h, "), u_p = ", vx / n, " m/s, shock ",
-          shock_speed, " m/s (U_s ", Us, "), energy error ", sim.energies().total() / E0 - 1);
+  MESSAGE("copper: -sigma_xx = ", -sxx / n, " Pa (Hugoniot ", sigma_h, "), u_p = ", vx / n, " m/s, shock ", shock_speed,
+          " m/s (U_s ", Us, "), energy error ", sim.energies().total() / E0 - 1);
   CHECK(-sxx / n == doctest::Approx(sigma_h).epsilon(0.03));
   CHECK(vx / n == doctest::Approx(up).epsilon(0.02));
   CHECK(shock_speed == doctest::Approx(Us).epsilon(0.05));
@@ -193,9 +199,8 @@ TEST_CASE("powder_column") {
   // the interior's stress at its relative density matches the material-point driver's
   // uniaxial-strain path at the same eta within 3%; and the law's eta and
   // the SPH density agree to the elastic volume change.
-  io::Case c = io::read_case(case_path("powder_column.toml"),
-                             {"simulation.end_time=6e-5", "bodies.piston.dx=2e-4", "bodies.powder.dx=2e-4",
-                              "bodies.wall.dx=2e-4"});
+  io::Case c = io::read_case(case_path("powder_column.toml"), {"simulation.end_time=6e-5", "bodies.piston.dx=2e-4",
+                                                               "bodies.powder.dx=2e-4", "bodies.wall.dx=2e-4"});
   solver::Simulation sim(c);
   while (sim.time() < c.simulation.end_time) sim.step();
   const auto& p = sim.particles();

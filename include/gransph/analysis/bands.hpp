@@ -36,8 +36,8 @@ struct BandCrossing {
 };
 
 struct Circle {
-  double radius;      ///< m (current)
-  double fraction;    ///< radial position in the layer, 0 = inner boundary
+  double radius;    ///< m (current)
+  double fraction;  ///< radial position in the layer, 0 = inner boundary
   double g_min, g_max, g_median;
   std::vector<BandCrossing> bands;
   double psi_ccw = 0, psi_cw = 0;  ///< mean band angles to the radial direction, rad (0: no data)
@@ -55,10 +55,10 @@ struct LayerFrame {
 
 struct BandSettings {
   Vec axis = Vec::Zero();
-  int copies = 1;               ///< rotational copies (1: the full ring is simulated)
-  double sector_start = 0.0;    ///< rad
+  int copies = 1;             ///< rotational copies (1: the full ring is simulated)
+  double sector_start = 0.0;  ///< rad
   int circles = 8;
-  double min_prominence = 0.02; ///< absolute floor of a band's prominence (gamma1)
+  double min_prominence = 0.02;  ///< absolute floor of a band's prominence (gamma1)
 };
 
 /// Sample and detect the bands of one frame.
@@ -81,23 +81,23 @@ struct BandReport {
   std::string material;   ///< its material's name (matched against the reference table)
   std::string case_file;  ///< the case the run came from (setup.toml)
   int copies = 1;
-  double spacing = 0;     ///< the layer's particle spacing, m
+  double spacing = 0;  ///< the layer's particle spacing, m
   std::vector<double> times;
-  std::vector<std::vector<Circle>> frames;   ///< per frame, per circle
-  std::vector<double> r_in, r_out;           ///< per frame: mean radius of the initial inner/outer rows, m
-  std::vector<double> bore;                  ///< per frame: the bore's radius (closest particle to the axis), m
+  std::vector<std::vector<Circle>> frames;  ///< per frame, per circle
+  std::vector<double> r_in, r_out;          ///< per frame: mean radius of the initial inner/outer rows, m
+  std::vector<double> bore;                 ///< per frame: the bore's radius (closest particle to the axis), m
   // Final frame, over all circles:
-  double band_count_full_circle = 0;     ///< mean over circles of bands x copies
-  double band_spacing_m = 0;             ///< mean arc spacing between adjacent band centres
+  double band_count_full_circle = 0;  ///< mean over circles of bands x copies
+  double band_spacing_m = 0;          ///< mean arc spacing between adjacent band centres
   double band_spacing_std_m = 0;
   double band_fwhm_m = 0, band_width95_m = 0;
   double peak_gamma1 = 0;
   std::optional<double> initiation_time_s, initiation_fraction;  ///< first frame with a band
-  std::optional<double> band_speed_m_per_s;  ///< slope of the outermost band radius - r_in
-  double global_tangential_strain = 0;       ///< r_in(t)/r_in(0) - 1, final
-  double localized_strain = 0;               ///< e_s (README formula), final, inner circle
-  double homogeneous_strain = 0;             ///< e_h = e_t - e_s
-  double total_band_displacement_m = 0;      ///< copies x sum cos(psi) D on the inner circle
+  std::optional<double> band_speed_m_per_s;                      ///< slope of the outermost band radius - r_in
+  double global_tangential_strain = 0;                           ///< r_in(t)/r_in(0) - 1, final
+  double localized_strain = 0;                                   ///< e_s (README formula), final, inner circle
+  double homogeneous_strain = 0;                                 ///< e_h = e_t - e_s
+  double total_band_displacement_m = 0;                          ///< copies x sum cos(psi) D on the inner circle
 };
 
 /// Read a run directory (setup.toml, the .pvd series and its frames) and analyse every frame.

@@ -24,16 +24,16 @@ namespace gransph::boundary {
 
 struct ImpedanceFace {
   std::string name;
-  int body = -1;                      ///< index of the body whose face it is
-  Vec normal = Vec::Zero();           ///< outward unit normal of the body's face
-  Vec tangent = Vec::Zero();          ///< unit shear direction, orthogonal to normal
-  double longitudinal_impedance = 0;  ///< Z_l = rho c_l of the half-space, Pa s/m
-  double shear_impedance = 0;         ///< Z_s = rho c_s, Pa s/m
+  int body = -1;                        ///< index of the body whose face it is
+  Vec normal = Vec::Zero();             ///< outward unit normal of the body's face
+  Vec tangent = Vec::Zero();            ///< unit shear direction, orthogonal to normal
+  double longitudinal_impedance = 0;    ///< Z_l = rho c_l of the half-space, Pa s/m
+  double shear_impedance = 0;           ///< Z_s = rho c_s, Pa s/m
   double incoming_normal_velocity = 0;  ///< u_n, m/s (negative: into the body)
   double incoming_shear_velocity = 0;   ///< u_t, m/s
-  double normal_arrival_time = 0;     ///< s: u_n acts from this time on
-  double shear_arrival_time = 0;      ///< s: u_t acts from this time on
-  double probe_interval = 0;          ///< s between probe rows (0: every step)
+  double normal_arrival_time = 0;       ///< s: u_n acts from this time on
+  double shear_arrival_time = 0;        ///< s: u_t acts from this time on
+  double probe_interval = 0;            ///< s between probe rows (0: every step)
 };
 
 /// The incoming particle velocity at time t (eq. 32), a vector in the plane.
@@ -44,8 +44,8 @@ Vec face_traction(const ImpedanceFace& f, const Vec& v, double t);
 
 /// The velocity after the closing half kick v = v_half + dt/2 (a_int + A t(v)/m), solved for v:
 /// per face direction, v_c = [v_half,c + dt/2 (a_int,c + 2 A Z_c u_c / m)] / (1 + dt A Z_c / (2 m)).
-Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_int, double area, double mass,
-                       double dt, double t);
+Vec implicit_face_kick(const ImpedanceFace& f, const Vec& v_half, const Vec& a_int, double area, double mass, double dt,
+                       double t);
 
 /// The particles of `body` on the face (within half a spacing of its extreme along `normal`) and
 /// the spacing of the rows along `normal` there (the distance to the next row inward; the body's

@@ -19,9 +19,9 @@
 namespace gransph::boundary {
 
 struct Periodic {
-  int axis = 0;         ///< 0 = x, 1 = y
-  double lower = 0.0;   ///< m
-  double upper = 0.0;   ///< m
+  int axis = 0;        ///< 0 = x, 1 = y
+  double lower = 0.0;  ///< m
+  double upper = 0.0;  ///< m
   double period() const { return upper - lower; }
 };
 

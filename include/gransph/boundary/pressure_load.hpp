@@ -13,8 +13,12 @@
 #include "gransph/core/types.hpp"
 #include "gransph/io/binary.hpp"
 
-namespace gransph::neighbors { struct NeighborList; }
-namespace gransph::particles { struct ParticleSet; }
+namespace gransph::neighbors {
+struct NeighborList;
+}
+namespace gransph::particles {
+struct ParticleSet;
+}
 
 namespace gransph::boundary {
 
@@ -39,8 +43,7 @@ std::vector<Index> find_surface(particles::ParticleSet& p, const neighbors::Neig
 /// the chord between its nearest surface neighbours of the same body on either side along the
 /// surface (ghosts included), i.e. the vertex share of the surface polygon through the particles.
 /// A missing side (the end of an open face) uses the particle itself.
-Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i,
-                        const Vec& normal);
+Vec surface_area_vector(const particles::ParticleSet& p, const neighbors::NeighborList& nl, Index i, const Vec& normal);
 
 /// The pressure loads of a run and the particles each acts on.
 class PressureLoads {

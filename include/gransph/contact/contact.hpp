@@ -29,8 +29,12 @@
 
 #include "gransph/core/types.hpp"
 
-namespace gransph::neighbors { struct NeighborList; }
-namespace gransph::particles { struct ParticleSet; }
+namespace gransph::neighbors {
+struct NeighborList;
+}
+namespace gransph::particles {
+struct ParticleSet;
+}
 
 namespace gransph::contact {
 
@@ -41,9 +45,9 @@ struct Settings {
 
 /// What the contact law needs of one particle.
 struct Side {
-  Vec x, v, n;       ///< position, velocity, outward normal (any length)
-  double spacing;    ///< particle spacing sqrt(m / rho), m
-  double modulus;    ///< P-wave modulus rho c_l^2, Pa
+  Vec x, v, n;         ///< position, velocity, outward normal (any length)
+  double spacing;      ///< particle spacing sqrt(m / rho), m
+  double modulus;      ///< P-wave modulus rho c_l^2, Pa
   bool rigid = false;  ///< of a body in imposed rigid motion: its normal is the contact's
 };
 
@@ -56,7 +60,6 @@ Vec pair_force(const Side& a, const Side& b, double friction);
 /// (infinity if there is none).
 double contact_forces(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
                       const std::vector<Vec>& normal, const std::vector<double>& modulus,
-                      const std::vector<double>& spacing, const Settings& s,
-                      std::vector<Vec>& force);
+                      const std::vector<double>& spacing, const Settings& s, std::vector<Vec>& force);
 
 }  // namespace gransph::contact

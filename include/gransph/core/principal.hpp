@@ -39,9 +39,15 @@ inline Principal principal(const Mat3& s) {
     const double h = 0.5 * (s(0, 0) - s(1, 1)), b = 0.5 * (s(0, 1) + s(1, 0));
     double c = h >= 0 ? h + r : b, sn = h >= 0 ? b : r - h;
     const double len = std::sqrt(c * c + sn * sn);
-    if (len > 0) { c /= len; sn /= len; } else { c = 1.0; sn = 0.0; }
-    std::array<std::pair<double, Vec3>, 3> e{{{m + r, Vec3(c, sn, 0.0)}, {m - r, Vec3(-sn, c, 0.0)},
-                                              {s(2, 2), Vec3(0.0, 0.0, 1.0)}}};
+    if (len > 0) {
+      c /= len;
+      sn /= len;
+    } else {
+      c = 1.0;
+      sn = 0.0;
+    }
+    std::array<std::pair<double, Vec3>, 3> e{
+        {{m + r, Vec3(c, sn, 0.0)}, {m - r, Vec3(-sn, c, 0.0)}, {s(2, 2), Vec3(0.0, 0.0, 1.0)}}};
     if (e[2].first > e[1].first) std::swap(e[2], e[1]);
     if (e[1].first > e[0].first) std::swap(e[1], e[0]);
     for (int k = 0; k < 3; ++k) {

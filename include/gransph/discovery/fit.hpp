@@ -27,7 +27,7 @@ struct Fitted {
   Eigen::MatrixXd J;           ///< d w / d theta (natural units), points x parameters
   std::vector<bool> at_bound;  ///< within 1e-3 of the range's ends (unit scale)
   long evaluations = 0;
-  Values all;                  ///< every value the model ran with (fixed ones included)
+  Values all;  ///< every value the model ran with (fixed ones included)
 };
 
 /// Fit `free` (starting at `start`, values in natural units) with `fixed` held; `starts` starts:
@@ -38,7 +38,7 @@ Fitted fit(const Problem& p, const std::vector<FitParameter>& free, const std::v
 /// A profile-likelihood interval of one fitted parameter: where chi2, minimised over the other
 /// free parameters, has risen by `delta` above the fit's minimum.
 struct ProfileInterval {
-  double lower = 0.0, upper = 0.0;   ///< natural units
+  double lower = 0.0, upper = 0.0;              ///< natural units
   bool lower_open = false, upper_open = false;  ///< the rise is not reached within the range: that end is the range's
   long evaluations = 0;
   bool contains(double x) const { return x >= lower && x <= upper; }

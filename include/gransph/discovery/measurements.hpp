@@ -44,7 +44,7 @@ struct FitParameter {
 };
 
 struct ChannelSpec {
-  std::string name;      ///< the CSV's channel
+  std::string name;  ///< the CSV's channel
   /// The model column it compares with: point tier, a column of the point driver ("sxy",
   /// "pressure", ...); SPH tier, an impedance face's reading ("rear_anvil.shear_velocity").
   std::string quantity;
@@ -58,8 +58,8 @@ struct Loading {
 };
 
 struct Window {
-  std::string name, phase;  ///< e.g. "shear", phase "shear"
-  std::string channel;      ///< "" : every channel
+  std::string name, phase;        ///< e.g. "shear", phase "shear"
+  std::string channel;            ///< "" : every channel
   double start = 0.0, end = 0.0;  ///< s, [start, end]
 };
 
@@ -74,7 +74,7 @@ struct Experiment {
   std::string case_path;  ///< the case it simulates (relative paths resolved against `path`)
   std::string data_path;  ///< the measurement CSV
   Tier tier = Tier::point;
-  std::string material;   ///< the material whose law carries the candidate effects (SPH: required)
+  std::string material;                ///< the material whose law carries the candidate effects (SPH: required)
   std::vector<std::string> overrides;  ///< `set`: applied to the case on every evaluation
   std::vector<Loading> loadings;       ///< default (point tier): hold, rate jump, reversal
   /// Finite-difference step of the sensitivities on the unit scale of a parameter's range
@@ -82,12 +82,12 @@ struct Experiment {
   double derivative_step = 1e-6;
   std::vector<ChannelSpec> channels;
   std::vector<Window> windows;
-  std::vector<FitParameter> baseline;    ///< always fitted
-  std::vector<std::string> candidates;   ///< effect names (default: every effect of the law)
-  int starts = 3;                 ///< fit starts (the current values, then a Halton sequence)
-  int max_iterations = 4;         ///< effects added at most
-  long budget = 20000;            ///< model evaluations at most
-  double significance = 0.01;     ///< of every test (windows after Holm's correction)
+  std::vector<FitParameter> baseline;   ///< always fitted
+  std::vector<std::string> candidates;  ///< effect names (default: every effect of the law)
+  int starts = 3;                       ///< fit starts (the current values, then a Halton sequence)
+  int max_iterations = 4;               ///< effects added at most
+  long budget = 20000;                  ///< model evaluations at most
+  double significance = 0.01;           ///< of every test (windows after Holm's correction)
 };
 
 /// Read and validate an experiment TOML (not its data: read_measurements does that).

@@ -35,32 +35,32 @@ Detection detect(const Problem& p, const Fitted& f, double significance);
 /// The score (Lagrange-multiplier) test of an inactive candidate at the current fit.
 struct Score {
   std::string effect;
-  double lm = 0.0;          ///< (d' P w)^2 / (d' P d), one-sided (0 if the effect moves away from the data)
-  double p_value = 1.0;     ///< chi^2_1 tail, Bonferroni over the probes
-  double probe = 0.0;       ///< the (first) parameter's value whose sensitivity gave lm
-  Values refit_start;       ///< the probe with the lowest chi2 (every parameter of the effect): where the refit starts
-  double explained = 0.0;   ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
+  double lm = 0.0;         ///< (d' P w)^2 / (d' P d), one-sided (0 if the effect moves away from the data)
+  double p_value = 1.0;    ///< chi^2_1 tail, Bonferroni over the probes
+  double probe = 0.0;      ///< the (first) parameter's value whose sensitivity gave lm
+  Values refit_start;      ///< the probe with the lowest chi2 (every parameter of the effect): where the refit starts
+  double explained = 0.0;  ///< lm / (chi^2 - dof): share of the excess misfit it explains (<= 1)
   Eigen::VectorXd direction;  ///< P d normalised (for collinearity)
 };
 
 struct Decision {
-  std::string effect;               ///< tried
-  Fitted fit;                       ///< with the effect
-  double lrt = 0.0, lrt_p = 1.0;    ///< chi^2 before - after; p with the null on a bound
-  double delta_bic = 0.0;           ///< lrt - k ln n (> 0 favours the effect)
-  double explained = 0.0;           ///< lrt / (chi2_before - dof): the share of the excess removed
+  std::string effect;             ///< tried
+  Fitted fit;                     ///< with the effect
+  double lrt = 0.0, lrt_p = 1.0;  ///< chi^2 before - after; p with the null on a bound
+  double delta_bic = 0.0;         ///< lrt - k ln n (> 0 favours the effect)
+  double explained = 0.0;         ///< lrt / (chi2_before - dof): the share of the excess removed
   bool accepted = false;
-  std::vector<std::string> flags;   ///< compensation
+  std::vector<std::string> flags;  ///< compensation
 };
 
 struct Iteration {
   Fitted before;
   Detection detection;
-  std::vector<Score> scores;               ///< sorted, best first
+  std::vector<Score> scores;                      ///< sorted, best first
   std::vector<std::vector<double>> collinearity;  ///< |cos| between the scores' directions
-  std::vector<Decision> tried;             ///< the best (and its rivals when close)
-  std::string added;                       ///< "" when none
-  std::string outcome;                     ///< why the loop went on or stopped
+  std::vector<Decision> tried;                    ///< the best (and its rivals when close)
+  std::string added;                              ///< "" when none
+  std::string outcome;                            ///< why the loop went on or stopped
 };
 
 struct Report {
@@ -72,11 +72,11 @@ struct Report {
   /// "ambiguous": two candidates explain it equally; "budget": evaluations spent;
   /// "iterations": max_iterations effects added.
   std::string outcome;
-  std::vector<std::string> ambiguous;     ///< the pair
-  std::string separating_loading;         ///< the loading that would separate them
-  double separation = 0.0;                ///< their largest difference on it, in units of the data's sigma
+  std::vector<std::string> ambiguous;  ///< the pair
+  std::string separating_loading;      ///< the loading that would separate them
+  double separation = 0.0;             ///< their largest difference on it, in units of the data's sigma
   long evaluations = 0;
-  double wall_time = 0.0;                 ///< s
+  double wall_time = 0.0;  ///< s
 };
 
 /// The candidates of an analysis: `candidates`, else the experiment's, else every effect of the

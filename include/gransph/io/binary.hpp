@@ -26,7 +26,9 @@ concept Raw = std::is_arithmetic_v<T> || std::is_same_v<T, Vec> || std::is_same_
 class BinaryWriter {
  public:
   template <Raw T>
-  void put(const T& v) { append(&v, sizeof(T)); }
+  void put(const T& v) {
+    append(&v, sizeof(T));
+  }
   template <Raw T>
   void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
@@ -87,7 +89,8 @@ class BinaryReader {
  private:
   std::size_t count(const char* field, std::size_t size) {
     const auto n = get<std::uint64_t>(field);
-    if (n > (buf_.size() - pos_) / size) fail(field, "claims " + std::to_string(n) + " entries: more than the file holds");
+    if (n > (buf_.size() - pos_) / size)
+      fail(field, "claims " + std::to_string(n) + " entries: more than the file holds");
     return static_cast<std::size_t>(n);
   }
   void take(void* p, std::size_t n, const char* field) {

@@ -17,40 +17,40 @@
 namespace gransph::io {
 
 struct SimulationSettings {
-  double end_time = 0.0;   ///< s
-  double dt = 0.0;         ///< fixed time step, s (0: use cfl)
-  double cfl = 0.0;        ///< safety factor of the adaptive step (0: use dt)
-  double dt_min = 0.0;     ///< the run stops if the adaptive step falls below this, s (0: 1e-3 x the first step)
-  long max_steps = -1;     ///< stop after this many steps (-1: no limit)
+  double end_time = 0.0;  ///< s
+  double dt = 0.0;        ///< fixed time step, s (0: use cfl)
+  double cfl = 0.0;       ///< safety factor of the adaptive step (0: use dt)
+  double dt_min = 0.0;    ///< the run stops if the adaptive step falls below this, s (0: 1e-3 x the first step)
+  long max_steps = -1;    ///< stop after this many steps (-1: no limit)
 };
 
 enum class Motion { free, rigid };
 
 struct BodySpec {
   std::string name;
-  std::string material;          ///< name of an entry of [[materials]]
+  std::string material;  ///< name of an entry of [[materials]]
   int material_index = -1;
-  std::string group;             ///< SPH interaction group (default: the body's own name)
+  std::string group;  ///< SPH interaction group (default: the body's own name)
   particles::Shape shape;
   particles::Lattice lattice = particles::Lattice::square;
   particles::RowPhase row_phase = particles::RowPhase::aligned;  ///< polar lattices only
-  int lattice_symmetry = 1;      ///< polar: rows hold multiples of this many points per full turn
-  double dx = 0.0;               ///< particle spacing, m
-  double density = 0.0;          ///< initial density, kg/m^3 (default: the material's)
-  Vec velocity = Vec::Zero();    ///< initial translation velocity, m/s
-  double angular_velocity = 0.0; ///< initial rigid spin about rotation_center, rad/s
+  int lattice_symmetry = 1;       ///< polar: rows hold multiples of this many points per full turn
+  double dx = 0.0;                ///< particle spacing, m
+  double density = 0.0;           ///< initial density, kg/m^3 (default: the material's)
+  Vec velocity = Vec::Zero();     ///< initial translation velocity, m/s
+  double angular_velocity = 0.0;  ///< initial rigid spin about rotation_center, rad/s
   Vec rotation_center = Vec::Zero();
-  bool has_rotation_center = false;  ///< else the centroid of the body's particles
+  bool has_rotation_center = false;    ///< else the centroid of the body's particles
   Mat3 initial_stress = Mat3::Zero();  ///< Pa, tension positive
-  Motion motion = Motion::free;  ///< rigid: the initial rigid motion is imposed for all time
+  Motion motion = Motion::free;        ///< rigid: the initial rigid motion is imposed for all time
 };
 
 struct OutputSettings {
-  double vtk_interval = 0.0;      ///< s between VTK frames (0: first and last only)
-  double history_interval = 0.0;  ///< s between histories.csv rows (0: every step)
-  double progress_interval = 5.0; ///< wall-clock s between progress lines when not on a terminal
-  double checkpoint_interval = 0.0;        ///< simulated s between checkpoints (0: none on that clock)
-  double checkpoint_wall_interval = 600.0; ///< wall-clock s between checkpoints (0: none on that clock)
+  double vtk_interval = 0.0;                ///< s between VTK frames (0: first and last only)
+  double history_interval = 0.0;            ///< s between histories.csv rows (0: every step)
+  double progress_interval = 5.0;           ///< wall-clock s between progress lines when not on a terminal
+  double checkpoint_interval = 0.0;         ///< simulated s between checkpoints (0: none on that clock)
+  double checkpoint_wall_interval = 600.0;  ///< wall-clock s between checkpoints (0: none on that clock)
 };
 
 /// [guards]: physical plausibility checks that stop a run (exit 3, like a non-finite value)
@@ -68,21 +68,21 @@ struct GuardSettings {
 };
 
 struct Case {
-  std::string path;   ///< the case file
-  std::string name;   ///< file stem
+  std::string path;  ///< the case file
+  std::string name;  ///< file stem
   /// Every file the case was read from, as absolute paths: the case file, then its materials'
   /// `file`s (a restart checks that none of them changed).
   std::vector<std::string> inputs;
   SimulationSettings simulation;
   sph::Settings sph;
-  double skin_over_h = 0.2;       ///< neighbour skin in units of the largest h
+  double skin_over_h = 0.2;  ///< neighbour skin in units of the largest h
   std::vector<materials::Material> materials;
   std::vector<BodySpec> bodies;
   std::vector<boundary::Periodic> periodic;
-  boundary::Sector sector;        ///< [periodic_sector]; copies = 1: none
+  boundary::Sector sector;  ///< [periodic_sector]; copies = 1: none
   std::vector<boundary::ImpedanceFace> impedance_faces;
   std::vector<boundary::PressureLoad> pressure_loads;
-  contact::Settings contact;      ///< [contact]: between bodies of different SPH groups
+  contact::Settings contact;  ///< [contact]: between bodies of different SPH groups
   OutputSettings outputs;
   GuardSettings guards;
 };

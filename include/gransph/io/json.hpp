@@ -54,7 +54,7 @@ class JsonWriter {
   std::string out_;
   std::vector<int> counts_;  ///< elements written in each open container, innermost last
   int precision_;
-  int indent_ = -1;          ///< the pending new line's indent (-1: none)
+  int indent_ = -1;  ///< the pending new line's indent (-1: none)
   bool after_key_ = false;
 };
 

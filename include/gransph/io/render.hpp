@@ -20,8 +20,8 @@ struct RenderPoints {
 };
 
 struct RenderOptions {
-  int width = 1000;                                  ///< image width in pixels (height follows the data)
-  std::optional<std::pair<double, double>> range;    ///< colour range; default: the data's min and max
+  int width = 1000;                                ///< image width in pixels (height follows the data)
+  std::optional<std::pair<double, double>> range;  ///< colour range; default: the data's min and max
 };
 
 /// viridis colour of t in [0, 1] (clamped), as RGB bytes.

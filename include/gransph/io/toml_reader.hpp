@@ -42,8 +42,7 @@ class TableReader {
   std::string identifier(const std::string& key);
   /// One of `choices` (methods by name).
   std::string choice(const std::string& key, const std::vector<std::string>& choices);
-  std::string choice(const std::string& key, const std::vector<std::string>& choices,
-                     const std::string& fallback);
+  std::string choice(const std::string& key, const std::vector<std::string>& choices, const std::string& fallback);
   Vec vec(const std::string& key);
   Vec vec(const std::string& key, const Vec& fallback);
   std::vector<double> numbers(const std::string& key);

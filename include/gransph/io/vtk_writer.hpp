@@ -27,6 +27,7 @@ class PvdSeries {
   const std::vector<std::pair<double, std::string>>& frames() const { return frames_; }
   /// Replace the recorded frames (a restart) and rewrite the .pvd.
   void reset(std::vector<std::pair<double, std::string>> frames);
+
  private:
   void write() const;
   std::string path_;

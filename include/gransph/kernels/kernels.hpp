@@ -68,8 +68,14 @@ using Kernel = std::variant<CubicSpline, WendlandC2>;
 
 /// Kernel by its case-file name; returns false for an unknown name.
 inline bool kernel_from_name(std::string_view n, Kernel& out) {
-  if (n == CubicSpline::name) { out = CubicSpline{}; return true; }
-  if (n == WendlandC2::name) { out = WendlandC2{}; return true; }
+  if (n == CubicSpline::name) {
+    out = CubicSpline{};
+    return true;
+  }
+  if (n == WendlandC2::name) {
+    out = WendlandC2{};
+    return true;
+  }
   return false;
 }
 

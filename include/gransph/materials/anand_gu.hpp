@@ -31,18 +31,26 @@ struct AnandGu {
 
   /// Active set of the last step (written as a number to outputs).
   enum Active : int {
-    elastic = 0, main_plane = 1, upper_edge = 2, lower_edge = 3, apex = 4, cap = 5,
-    main_plane_cap = 6, upper_edge_cap = 7, lower_edge_cap = 8, cap_cone_split = 9
+    elastic = 0,
+    main_plane = 1,
+    upper_edge = 2,
+    lower_edge = 3,
+    apex = 4,
+    cap = 5,
+    main_plane_cap = 6,
+    upper_edge_cap = 7,
+    lower_edge_cap = 8,
+    cap_cone_split = 9
   };
 
   struct State {
-    Mat3 stress = Mat3::Zero();  ///< Pa, tension positive
-    double eta = 0.378;          ///< relative density rho/rho_s (eq. 25)
-    double mu = 0.05;            ///< friction coefficient (eq. 9)
-    double gamma1 = 0.0;         ///< accumulated plastic shear strain of the distortion mechanism
-    double gamma2 = 0.0;         ///< accumulated multiplier of the consolidation mechanism
-    double plastic_volume = 0.0; ///< accumulated plastic volumetric strain, ln(eta0/eta)
-    Active active = elastic;     ///< the active set of the last step
+    Mat3 stress = Mat3::Zero();   ///< Pa, tension positive
+    double eta = 0.378;           ///< relative density rho/rho_s (eq. 25)
+    double mu = 0.05;             ///< friction coefficient (eq. 9)
+    double gamma1 = 0.0;          ///< accumulated plastic shear strain of the distortion mechanism
+    double gamma2 = 0.0;          ///< accumulated multiplier of the consolidation mechanism
+    double plastic_volume = 0.0;  ///< accumulated plastic volumetric strain, ln(eta0/eta)
+    Active active = elastic;      ///< the active set of the last step
     /// Output only (no update reads them): the yield functions at the stress, Pa (phi2 = -inf:
     /// cap inactive), filled by derive() where outputs are written, not by update().
     double phi1 = 0.0, phi2 = 0.0;
@@ -52,9 +60,11 @@ struct AnandGu {
   static constexpr StateLayout state_layout{
       StateField<State, double>{"eta", &State::eta, "1", "relative density rho/rho_s (eq. 25)"},
       StateField<State, double>{"mu", &State::mu, "1", "friction coefficient (eq. 9)"},
-      StateField<State, double>{"gamma1", &State::gamma1, "1", "accumulated plastic shear strain of the distortion mechanism"},
+      StateField<State, double>{"gamma1", &State::gamma1, "1",
+                                "accumulated plastic shear strain of the distortion mechanism"},
       StateField<State, double>{"gamma2", &State::gamma2, "1", "accumulated multiplier of the consolidation mechanism"},
-      StateField<State, double>{"plastic_volume", &State::plastic_volume, "1", "plastic volumetric strain ln(eta0/eta)"},
+      StateField<State, double>{"plastic_volume", &State::plastic_volume, "1",
+                                "plastic volumetric strain ln(eta0/eta)"},
       StateField<State, Active>{"active_set", &State::active, "-", "active set of the last step (Active)"},
       StateField<State, double>{"phi1", &State::phi1, "Pa", "distortion yield function (eqs. 4-7), output only"},
       StateField<State, double>{"phi2", &State::phi2, "Pa", "cap yield function (eq. 22), output only"}};
@@ -64,8 +74,8 @@ struct AnandGu {
   /// The state variables a material-point CSV carries in its shared columns, whatever the law
   /// (solver::point_table: before density and energy, nan for a law without them): the granular
   /// path's, in the order the CSVs have always had them.
-  static constexpr std::array<std::string_view, 7> point_columns{"eta", "mu", "gamma1", "gamma2", "phi1", "phi2",
-                                                                 "active_set"};
+  static constexpr std::array<std::string_view, 7> point_columns{"eta",  "mu",   "gamma1",    "gamma2",
+                                                                 "phi1", "phi2", "active_set"};
   static auto pack(const State& s) { return state_layout.pack(s); }
   static void unpack(State& s, const decltype(state_layout)::Values& v) { state_layout.unpack(s, v); }
 

@@ -15,27 +15,27 @@
 namespace gransph::materials::anand_gu {
 
 struct Params {
-  double solid_density = 3970.0;       ///< rho_s, kg/m^3 (Table 3 "initial density")
-  double dense_youngs_modulus = 374e9; ///< E at eta = 1, Pa (Table 3, fully dense reading)
-  double dense_poisson_ratio = 0.22;   ///< nu at eta = 1 (Table 3)
-  double e2 = 3.6619;                  ///< E = E1 exp(E2 eta), eq. 3
-  double nu2 = 0.18149;                ///< nu = nu1 exp(-nu2 eta), eq. 3
-  double cap_b = 500e6;                ///< B, Pa, eq. 23
-  double cap_n = 5.0;                  ///< n, eq. 23
-  double eta_m = 0.3;                  ///< eta_m, eqs. 8 and 23
-  double cap_shape = 0.6;              ///< M, eq. 22
-  double cohesion_a = 10e6;            ///< A, Pa, eq. 8 (not in Table 3: c(1) = 10 MPa, Section 3.1.2)
-  double cohesion_m = 3.0;             ///< m, eq. 8
-  double s_star = 500e6;               ///< s*, Pa, eq. 4 (Section 3.1.2)
-  double h_mu = 300.0;                 ///< h_mu, eq. 10
-  double p_exp = 1.88;                 ///< p, eq. 10
-  double mu_cv = 0.05;                 ///< mu_cv, eq. 11 (Table 3; disputed: cases/materials/README.md)
-  double b = 0.071;                    ///< b, eq. 11
-  double q = 1.0;                      ///< q, eq. 11
-  double eta_cr = 0.3;                 ///< eta_cr, eq. 11
-  double h_beta = 2.5;                 ///< h_beta, eq. 14
-  double mu0 = 0.05;                   ///< mu(0), eq. 9 (not in the paper; cases state it)
-  double relaxation_time = 1e-13;      ///< T_R, s, eqs. 27-29
+  double solid_density = 3970.0;            ///< rho_s, kg/m^3 (Table 3 "initial density")
+  double dense_youngs_modulus = 374e9;      ///< E at eta = 1, Pa (Table 3, fully dense reading)
+  double dense_poisson_ratio = 0.22;        ///< nu at eta = 1 (Table 3)
+  double e2 = 3.6619;                       ///< E = E1 exp(E2 eta), eq. 3
+  double nu2 = 0.18149;                     ///< nu = nu1 exp(-nu2 eta), eq. 3
+  double cap_b = 500e6;                     ///< B, Pa, eq. 23
+  double cap_n = 5.0;                       ///< n, eq. 23
+  double eta_m = 0.3;                       ///< eta_m, eqs. 8 and 23
+  double cap_shape = 0.6;                   ///< M, eq. 22
+  double cohesion_a = 10e6;                 ///< A, Pa, eq. 8 (not in Table 3: c(1) = 10 MPa, Section 3.1.2)
+  double cohesion_m = 3.0;                  ///< m, eq. 8
+  double s_star = 500e6;                    ///< s*, Pa, eq. 4 (Section 3.1.2)
+  double h_mu = 300.0;                      ///< h_mu, eq. 10
+  double p_exp = 1.88;                      ///< p, eq. 10
+  double mu_cv = 0.05;                      ///< mu_cv, eq. 11 (Table 3; disputed: cases/materials/README.md)
+  double b = 0.071;                         ///< b, eq. 11
+  double q = 1.0;                           ///< q, eq. 11
+  double eta_cr = 0.3;                      ///< eta_cr, eq. 11
+  double h_beta = 2.5;                      ///< h_beta, eq. 14
+  double mu0 = 0.05;                        ///< mu(0), eq. 9 (not in the paper; cases state it)
+  double relaxation_time = 1e-13;           ///< T_R, s, eqs. 27-29
   double initial_relative_density = 0.378;  ///< eta0, eq. 25 (the bodies start at rho_s eta0)
 };
 
@@ -43,7 +43,8 @@ struct Params {
 /// checked.
 inline constexpr std::array<materials::Parameter<Params>, 22> kParameters{{
     {"solid_density", &Params::solid_density, "kg/m^3", above(0), "rho_s, the density of the solid grains (Table 3)"},
-    {"dense_youngs_modulus", &Params::dense_youngs_modulus, "Pa", above(0), "E(1), Young's modulus at full density (eq. 3)"},
+    {"dense_youngs_modulus", &Params::dense_youngs_modulus, "Pa", above(0),
+     "E(1), Young's modulus at full density (eq. 3)"},
     {"dense_poisson_ratio", &Params::dense_poisson_ratio, "1", between(-1, Bound::open, 0.5, Bound::open),
      "nu(1), Poisson's ratio at full density (eq. 3)"},
     {"e2", &Params::e2, "1", at_least(0), "E2 of E = E1 exp(E2 eta) (eq. 3)"},
@@ -65,7 +66,8 @@ inline constexpr std::array<materials::Parameter<Params>, 22> kParameters{{
      "eta_cr, the density above which mu_s rises (eq. 11)"},
     {"h_beta", &Params::h_beta, "1", at_least(0), "h_beta, the dilatancy beta = h_beta (mu - mu_cv) (eq. 14)"},
     {"mu0", &Params::mu0, "1", above(0), "mu(0), the initial friction (eq. 9)"},
-    {"relaxation_time", &Params::relaxation_time, "s", at_least(0), "T_R, the Duvaut-Lions relaxation time (eqs. 27-29)"},
+    {"relaxation_time", &Params::relaxation_time, "s", at_least(0),
+     "T_R, the Duvaut-Lions relaxation time (eqs. 27-29)"},
     {"initial_relative_density", &Params::initial_relative_density, "1", between(0, Bound::open, 1, Bound::open),
      "eta0, the relative density the bodies start at (eq. 25)"},
 }};
@@ -90,14 +92,14 @@ struct Moduli {
 /// dense values.
 Moduli elastic_moduli(const Params& p, double eta);
 
-double cohesion(const Params& p, double eta);                  ///< c(eta), eq. 8, Pa
-double cap_pressure(const Params& p, double eta);              ///< p_c(eta), eq. 23, Pa
-double cap_pressure_slope(const Params& p, double eta);        ///< d p_c / d eta, eq. 23, Pa
-double cap_pressure_log_slope(const Params& p, double eta);    ///< d ln p_c / d eta, eq. 23 (0 for eta <= eta_m)
-double saturation_friction(const Params& p, double eta);       ///< mu_s(eta), eq. 11
+double cohesion(const Params& p, double eta);                       ///< c(eta), eq. 8, Pa
+double cap_pressure(const Params& p, double eta);                   ///< p_c(eta), eq. 23, Pa
+double cap_pressure_slope(const Params& p, double eta);             ///< d p_c / d eta, eq. 23, Pa
+double cap_pressure_log_slope(const Params& p, double eta);         ///< d ln p_c / d eta, eq. 23 (0 for eta <= eta_m)
+double saturation_friction(const Params& p, double eta);            ///< mu_s(eta), eq. 11
 double friction_hardening(const Params& p, double mu, double eta);  ///< h(mu), eq. 10
-double dilatancy(const Params& p, double mu);                  ///< beta = h_beta (mu - mu_cv), eq. 14
-double cohesion_slope(const Params& p, double eta);            ///< dc/deta, eq. 8, Pa
+double dilatancy(const Params& p, double mu);                       ///< beta = h_beta (mu - mu_cv), eq. 14
+double cohesion_slope(const Params& p, double eta);                 ///< dc/deta, eq. 8, Pa
 /// dh/dmu and dh/deta of eq. 10 (with mu_s(eta) of eq. 11).
 std::array<double, 2> friction_hardening_slopes(const Params& p, double mu, double eta);
 /// tanh(x) and sech^2(x) = 1 - tanh^2(x) from one exp (glibc's tanh costs about three):
@@ -127,7 +129,7 @@ enum class Corner { none, lower_edge, upper_edge };  ///< (i) s1>s2>s3; (ii) s2 
 struct Distortion {
   double phi1, tau, sigma, mu_tilde;  ///< sigma: the critical plane's normal stress, compression positive
   double tanh_x, sech2_x;             ///< tanh and sech^2 of mu sigma / s* at the solution
-  std::array<double, 3> P, N;  ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
+  std::array<double, 3> P, N;         ///< flow tensors in the principal frame, eqs. 16-21 (trace-1 corners)
 };
 /// `start`: where Newton for sigma starts (the solution at a nearby stress); NaN: -(s1 + s3)/2.
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
@@ -150,7 +152,7 @@ double distortion_bound(const Params& p, const std::array<double, 3>& s, double 
 struct PlaneFlow {
   double phi1;
   double sigma = std::numeric_limits<double>::quiet_NaN();  ///< the critical plane's normal stress
-  double M_a, M_b;            ///< flow components on a and b
+  double M_a, M_b;                                          ///< flow components on a and b
   double dphi_da, dphi_db, dphi_dmu;
   double dMa_da, dMa_db, dMa_dmu, dMb_da, dMb_db, dMb_dmu;
 };
@@ -173,7 +175,7 @@ struct Cap {
   // Filled only when cap() is asked for them (`derivatives`):
   std::array<std::array<double, 3>, 3> dM2_ds{};  ///< d M2_i / d s_j, 1/Pa
   std::array<double, 3> dM2_deta{};
-  double dphi2_deta = 0.0;                         ///< Pa
+  double dphi2_deta = 0.0;  ///< Pa
 };
 Cap cap(const Params& p, const std::array<double, 3>& s, double eta, bool extended = false, bool derivatives = false);
 

@@ -14,9 +14,9 @@ struct Elastic {
   static constexpr std::string_view model = "elastic";
 
   struct Params {
-    double density = 0.0;        ///< reference density rho0, kg/m^3
-    double youngs_modulus = 0.0; ///< E, Pa
-    double poisson_ratio = 0.0;  ///< nu, -
+    double density = 0.0;         ///< reference density rho0, kg/m^3
+    double youngs_modulus = 0.0;  ///< E, Pa
+    double poisson_ratio = 0.0;   ///< nu, -
   };
   static constexpr std::array<Parameter<Params>, 3> parameters{{
       {"density", &Params::density, "kg/m^3", above(0), "rho0, the reference density"},

@@ -24,26 +24,27 @@ namespace gransph::materials {
 /// State of a J2 law without temperature (von_mises). Density and energy are inputs from the
 /// particle (SPH continuity and energy equation); the law returns stress and plastic strain.
 struct J2State {
-  Mat3 stress = Mat3::Zero();  ///< Pa, tension positive
-  double plastic_strain = 0.0; ///< equivalent plastic strain, -
-  double density = 0.0;        ///< kg/m^3 (input)
-  double energy = 0.0;         ///< specific internal energy, J/kg (input)
+  Mat3 stress = Mat3::Zero();   ///< Pa, tension positive
+  double plastic_strain = 0.0;  ///< equivalent plastic strain, -
+  double density = 0.0;         ///< kg/m^3 (input)
+  double energy = 0.0;          ///< specific internal energy, J/kg (input)
 };
 
 /// State of a J2 law heated by its plastic work (zerilli_armstrong, johnson_cook).
 struct J2HeatedState {
-  Mat3 stress = Mat3::Zero();  ///< Pa, tension positive
-  double plastic_strain = 0.0; ///< equivalent plastic strain, -
-  double temperature = 0.0;    ///< K
-  double density = 0.0;        ///< kg/m^3 (input)
-  double energy = 0.0;         ///< specific internal energy, J/kg (input)
+  Mat3 stress = Mat3::Zero();   ///< Pa, tension positive
+  double plastic_strain = 0.0;  ///< equivalent plastic strain, -
+  double temperature = 0.0;     ///< K
+  double density = 0.0;         ///< kg/m^3 (input)
+  double energy = 0.0;          ///< specific internal energy, J/kg (input)
 };
 
 /// The internal variables of the material-point contract, for the laws to inherit.
 inline constexpr StateLayout kJ2Layout{
     StateField<J2State, double>{"plastic_strain", &J2State::plastic_strain, "1", "equivalent plastic strain"}};
 inline constexpr StateLayout kJ2HeatedLayout{
-    StateField<J2HeatedState, double>{"plastic_strain", &J2HeatedState::plastic_strain, "1", "equivalent plastic strain"},
+    StateField<J2HeatedState, double>{"plastic_strain", &J2HeatedState::plastic_strain, "1",
+                                      "equivalent plastic strain"},
     StateField<J2HeatedState, double>{"temperature", &J2HeatedState::temperature, "K", "temperature"}};
 struct J2Variables : StateVariables<J2State, kJ2Layout> {
   using State = J2State;
@@ -67,9 +68,9 @@ class J2Plasticity {
   /// Heating by plastic work: a share taylor_quinney of sigma_y d eps_p raises the temperature
   /// (from initial_temperature) at specific heat specific_heat.
   struct Heat {
-    double taylor_quinney = 0.9;        ///< -
-    double specific_heat = 0.0;         ///< J/(kg K)
-    double initial_temperature = 298.0; ///< K
+    double taylor_quinney = 0.9;         ///< -
+    double specific_heat = 0.0;          ///< J/(kg K)
+    double initial_temperature = 298.0;  ///< K
   };
 
   /// The arguments come checked from the law's parameter table (check_parameters); only the

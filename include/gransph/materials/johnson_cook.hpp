@@ -20,20 +20,20 @@ struct JohnsonCook : J2Law<JohnsonCook, J2HeatedVariables> {
   /// Defaults: OFHC copper, Johnson & Cook (1985): A, B, n, C, m, T_melt, density and specific
   /// heat from the paper; E, nu, the room temperature and taylor_quinney the usual choices.
   struct Params {
-    double density = 8960.0;            ///< rho0, kg/m^3
-    double youngs_modulus = 124e9;      ///< Pa
-    double poisson_ratio = 0.34;        ///< -
-    double a = 90e6;                    ///< A, the yield stress at eps_p = 0, Pa
-    double b = 292e6;                   ///< B, Pa
-    double n = 0.31;                    ///< hardening exponent, -
-    double c = 0.025;                   ///< strain-rate coefficient, -
-    double reference_strain_rate = 1.0; ///< epsdot0, 1/s
-    double m = 1.09;                    ///< thermal-softening exponent, -
-    double room_temperature = 294.0;    ///< T_room, K
+    double density = 8960.0;              ///< rho0, kg/m^3
+    double youngs_modulus = 124e9;        ///< Pa
+    double poisson_ratio = 0.34;          ///< -
+    double a = 90e6;                      ///< A, the yield stress at eps_p = 0, Pa
+    double b = 292e6;                     ///< B, Pa
+    double n = 0.31;                      ///< hardening exponent, -
+    double c = 0.025;                     ///< strain-rate coefficient, -
+    double reference_strain_rate = 1.0;   ///< epsdot0, 1/s
+    double m = 1.09;                      ///< thermal-softening exponent, -
+    double room_temperature = 294.0;      ///< T_room, K
     double melting_temperature = 1356.0;  ///< T_melt, K
-    double taylor_quinney = 0.9;        ///< share of plastic work turned into heat, -
-    double specific_heat = 383.0;       ///< J/(kg K)
-    double initial_temperature = 294.0; ///< K
+    double taylor_quinney = 0.9;          ///< share of plastic work turned into heat, -
+    double specific_heat = 383.0;         ///< J/(kg K)
+    double initial_temperature = 294.0;   ///< K
     /// Absent: the linear bulk response p = K ln(rho/rho0), K = E/(3(1 - 2 nu)).
     std::optional<MieGruneisen> eos;
   };

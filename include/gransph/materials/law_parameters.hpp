@@ -15,8 +15,10 @@ namespace gransph::materials {
 template <class P>
 const MieGruneisen* eos_of(const P& p) {
   if constexpr (requires { p.eos; }) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(p.eos)>, MieGruneisen>) return &p.eos;
-    else return p.eos ? &*p.eos : nullptr;
+    if constexpr (std::is_same_v<std::decay_t<decltype(p.eos)>, MieGruneisen>)
+      return &p.eos;
+    else
+      return p.eos ? &*p.eos : nullptr;
   } else {
     return nullptr;
   }

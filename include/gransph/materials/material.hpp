@@ -31,7 +31,7 @@ concept MaterialLaw = requires(const L& law, const typename L::Params& p, const 
                                double x) {
   { L::model } -> std::convertible_to<std::string_view>;
   { L::parameters[0] } -> std::convertible_to<const Parameter<typename L::Params>&>;
-  { L(p) };
+  {L(p)};
   { law.params() } -> std::convertible_to<const typename L::Params&>;
   { s.stress } -> std::convertible_to<Mat3>;
   { law.initial_state() } -> std::same_as<typename L::State>;
@@ -66,10 +66,14 @@ struct Material {
   Law law;
   /// The density a body of this material starts at by default, kg/m^3.
   double density() const {
-    return std::visit([](const auto& l) {
-      if constexpr (requires { l.density(); }) return l.density();
-      else return l.params().density;
-    }, law);
+    return std::visit(
+        [](const auto& l) {
+          if constexpr (requires { l.density(); })
+            return l.density();
+          else
+            return l.params().density;
+        },
+        law);
   }
   /// The case-file name of the law ("elastic", "zerilli_armstrong", "anand_gu", "von_mises", "johnson_cook").
   const char* model_name() const { return kModelNames[law.index()].data(); }

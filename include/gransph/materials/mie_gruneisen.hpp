@@ -8,11 +8,11 @@
 namespace gransph::materials {
 
 struct MieGruneisen {
-  double rho0 = 0.0;    ///< reference density, kg/m^3
-  double c = 0.0;       ///< bulk sound speed C, m/s
+  double rho0 = 0.0;                    ///< reference density, kg/m^3
+  double c = 0.0;                       ///< bulk sound speed C, m/s
   double s1 = 0.0, s2 = 0.0, s3 = 0.0;  ///< Hugoniot slope coefficients, -
-  double gamma0 = 0.0;  ///< Grueneisen coefficient, -
-  double a = 0.0;       ///< first-order volume correction to gamma0, -
+  double gamma0 = 0.0;                  ///< Grueneisen coefficient, -
+  double a = 0.0;                       ///< first-order volume correction to gamma0, -
 
   /// Pressure (Pa, compression positive) at density rho and internal energy per unit reference
   /// volume E (J/m^3). mu = rho/rho0 - 1. Compressed (mu > 0):
@@ -37,7 +37,8 @@ struct MieGruneisen {
 /// The keys of an [eos] table (model = "mie_gruneisen"), all required; rho0 is the material's
 /// density.
 inline constexpr std::array<Parameter<MieGruneisen>, 6> kMieGruneisenParameters{{
-    {"sound_speed", &MieGruneisen::c, "m/s", above(0), "C, the bulk sound speed of the Hugoniot u_s = C + S1 u_p + ..."},
+    {"sound_speed", &MieGruneisen::c, "m/s", above(0),
+     "C, the bulk sound speed of the Hugoniot u_s = C + S1 u_p + ..."},
     {"s1", &MieGruneisen::s1, "1", any(), "S1, the Hugoniot's linear slope"},
     {"s2", &MieGruneisen::s2, "1", any(), "S2, the Hugoniot's quadratic coefficient"},
     {"s3", &MieGruneisen::s3, "1", any(), "S3, the Hugoniot's cubic coefficient"},

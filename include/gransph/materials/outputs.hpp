@@ -15,8 +15,10 @@ void derive_outputs(const Law& law, typename Law::State& s) {
 /// spacing is sqrt(m / (rho_0 x this)). 1 for laws whose plastic flow keeps the volume.
 template <class Law>
 double permanent_compaction(const Law& law, const typename Law::State& s) {
-  if constexpr (requires { law.permanent_compaction(s); }) return law.permanent_compaction(s);
-  else return 1.0;
+  if constexpr (requires { law.permanent_compaction(s); })
+    return law.permanent_compaction(s);
+  else
+    return 1.0;
 }
 
 }  // namespace gransph::materials

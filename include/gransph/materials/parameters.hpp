@@ -31,7 +31,7 @@ struct Range {
 };
 
 constexpr Range any() { return {}; }
-constexpr Range above(double lo) { return {lo, 0.0, Bound::open, Bound::none}; }     ///< (lo, inf)
+constexpr Range above(double lo) { return {lo, 0.0, Bound::open, Bound::none}; }       ///< (lo, inf)
 constexpr Range at_least(double lo) { return {lo, 0.0, Bound::closed, Bound::none}; }  ///< [lo, inf)
 constexpr Range between(double lo, Bound lk, double hi, Bound hk) { return {lo, hi, lk, hk}; }
 
@@ -40,12 +40,12 @@ enum class Need : unsigned char { required, optional };
 
 /// The type-erased part of a row: what the reader, the README and discovery need to know.
 struct ParameterInfo {
-  std::string_view name;         ///< case-file key
-  std::string_view unit;         ///< SI; "1" for a pure number
+  std::string_view name;  ///< case-file key
+  std::string_view unit;  ///< SI; "1" for a pure number
   Range range;
   std::string_view description;  ///< one line
   Need need = Need::required;
-  std::string_view table = {};   ///< the sub-table the key is in ("eos"), empty at the material's level
+  std::string_view table = {};  ///< the sub-table the key is in ("eos"), empty at the material's level
   /// "name = value must be <range> (unit)", the validation message.
   std::string violation(double value) const;
 };

@@ -25,16 +25,16 @@ enum class PathKind {
   simple_shear,                         ///< L_xy = rate (gamma dot), normal strains fixed
   simple_shear_constant_normal_stress,  ///< L_xy = rate, D_yy solved so that sigma_yy = normal_stress
   plane_strain_compression,             ///< D_yy = rate, D_zz = 0, D_xx solved so that sigma_xx = 0
-  triaxial,                             ///< D_xx = rate, D_yy and D_zz solved so that sigma_yy = sigma_zz = confining_stress
+  triaxial,  ///< D_xx = rate, D_yy and D_zz solved so that sigma_yy = sigma_zz = confining_stress
 };
 
 struct PathSegment {
   PathKind kind = PathKind::uniaxial_strain;
-  double duration = 0.0;         ///< s
-  double rate = 0.0;             ///< 1/s
-  double normal_stress = 0.0;    ///< Pa (simple_shear_constant_normal_stress), tension positive
-  double confining_stress = 0.0; ///< Pa (triaxial), tension positive
-  Mat3 L = Mat3::Zero();         ///< 1/s (velocity_gradient)
+  double duration = 0.0;          ///< s
+  double rate = 0.0;              ///< 1/s
+  double normal_stress = 0.0;     ///< Pa (simple_shear_constant_normal_stress), tension positive
+  double confining_stress = 0.0;  ///< Pa (triaxial), tension positive
+  Mat3 L = Mat3::Zero();          ///< 1/s (velocity_gradient)
 };
 
 /// One output row of the driver.
@@ -42,13 +42,13 @@ struct PointRow {
   double time = 0.0;
   Mat3 stress = Mat3::Zero();
   double density = 0.0, energy = 0.0;
-  std::vector<double> state;     ///< the law's internal variables (Law::state_names)
+  std::vector<double> state;  ///< the law's internal variables (Law::state_names)
 };
 
 struct PointSettings {
-  double dt = 0.0;                ///< s
-  long output_every = 1;          ///< steps between rows
-  double mixed_tolerance = 1e-10; ///< relative tolerance of the mixed-control residual
+  double dt = 0.0;                 ///< s
+  long output_every = 1;           ///< steps between rows
+  double mixed_tolerance = 1e-10;  ///< relative tolerance of the mixed-control residual
 };
 
 /// "%.6g" of a time (messages: std::to_string would print 3e-7 s as 0.000000).
@@ -118,7 +118,10 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
           const auto r = residual(next);
           double rn = 0;
           for (const double v : r) rn = std::max(rn, std::isfinite(v) ? std::abs(v) : 1e300);
-          if (rn <= o.mixed_tolerance * scale) { ok = true; break; }
+          if (rn <= o.mixed_tolerance * scale) {
+            ok = true;
+            break;
+          }
           const std::size_t m = comps.size();
           Eigen::MatrixXd J(m, m);
           for (std::size_t c = 0; c < m; ++c) {
@@ -126,7 +129,8 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
             const double h = 1e-7 * (std::abs(u[c]) + std::abs(seg.rate) + 1.0);
             up[c] += h;
             const auto rp = residual(trial(up));
-            for (std::size_t q = 0; q < m; ++q) J(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(c)) = (rp[q] - r[q]) / h;
+            for (std::size_t q = 0; q < m; ++q)
+              J(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(c)) = (rp[q] - r[q]) / h;
           }
           Eigen::VectorXd rv(m);
           for (std::size_t q = 0; q < m; ++q) rv[static_cast<Eigen::Index>(q)] = r[q];
@@ -151,8 +155,8 @@ std::vector<PointRow> drive(const Law& law, typename Law::State s, double rho, d
                                ", t = " + format_time(t) + " s");
       }
       if (!next.stress.allFinite())
-        throw NumericalError("point driver: non-finite stress at step " + std::to_string(step) + ", t = " +
-                             format_time(t) + " s");
+        throw NumericalError("point driver: non-finite stress at step " + std::to_string(step) +
+                             ", t = " + format_time(t) + " s");
       const Mat3 L = path_velocity_gradient(seg, u);
       const Mat3 D = 0.5 * (L + L.transpose());
       const double rho_next = rho * std::exp(-D.trace() * dt);

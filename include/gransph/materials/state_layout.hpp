@@ -17,7 +17,7 @@ template <class S, class T>
 struct StateField {
   std::string_view name;
   T S::*member;
-  std::string_view unit;         ///< SI; "1" for a pure number, "-" for a label (an enum)
+  std::string_view unit;  ///< SI; "1" for a pure number, "-" for a label (an enum)
   std::string_view description;
 };
 
@@ -42,21 +42,24 @@ struct StateLayout {
     return std::apply([&](const auto&... f) { return Values{to_double(s.*f.member)...}; }, fields);
   }
   constexpr void unpack(S& s, const Values& v) const {
-    [&]<std::size_t... K>(std::index_sequence<K...>) {
-      ((from_double(s.*std::get<K>(fields).member, v[K])), ...);
-    }(std::make_index_sequence<size>{});
+    [&]<std::size_t... K>(std::index_sequence<K...>) { ((from_double(s.*std::get<K>(fields).member, v[K])), ...); }
+    (std::make_index_sequence<size>{});
   }
 
  private:
   template <class T1>
   static constexpr double to_double(T1 x) {
-    if constexpr (std::is_enum_v<T1>) return static_cast<double>(static_cast<std::underlying_type_t<T1>>(x));
-    else return x;
+    if constexpr (std::is_enum_v<T1>)
+      return static_cast<double>(static_cast<std::underlying_type_t<T1>>(x));
+    else
+      return x;
   }
   template <class T1>
   static constexpr void from_double(T1& x, double v) {
-    if constexpr (std::is_enum_v<T1>) x = static_cast<T1>(static_cast<std::underlying_type_t<T1>>(v));
-    else x = v;
+    if constexpr (std::is_enum_v<T1>)
+      x = static_cast<T1>(static_cast<std::underlying_type_t<T1>>(v));
+    else
+      x = v;
   }
 };
 

@@ -25,8 +25,10 @@ struct Update {
 /// once, after the loop that met the failure).
 template <class L>
 std::string failure_message(const L& law, const typename L::State& s0, const Mat3& D, const Mat3& W, double dt) {
-  if constexpr (requires { law.failure_message(s0, D, W, dt); }) return law.failure_message(s0, D, W, dt);
-  else return std::string(L::model) + ": the update failed";
+  if constexpr (requires { law.failure_message(s0, D, W, dt); })
+    return law.failure_message(s0, D, W, dt);
+  else
+    return std::string(L::model) + ": the update failed";
 }
 
 }  // namespace gransph::materials

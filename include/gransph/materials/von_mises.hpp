@@ -18,13 +18,13 @@ struct VonMises : J2Law<VonMises, J2Variables> {
   static constexpr std::string_view model = "von_mises";
 
   struct Params {
-    double density = 7850.0;           ///< rho0, kg/m^3
-    double youngs_modulus = 200e9;     ///< Pa
-    double poisson_ratio = 0.29;       ///< -
-    double yield_stress = 600e6;       ///< Y, the flow stress at eps_p = 0, Pa
-    double hardening_modulus = 0.0;    ///< H, the linear term's slope d sigma_y/d eps_p, Pa
+    double density = 7850.0;             ///< rho0, kg/m^3
+    double youngs_modulus = 200e9;       ///< Pa
+    double poisson_ratio = 0.29;         ///< -
+    double yield_stress = 600e6;         ///< Y, the flow stress at eps_p = 0, Pa
+    double hardening_modulus = 0.0;      ///< H, the linear term's slope d sigma_y/d eps_p, Pa
     double hardening_coefficient = 0.0;  ///< k of the power term k eps_p^n, Pa
-    double hardening_exponent = 1.0;   ///< n of the power term, > 0
+    double hardening_exponent = 1.0;     ///< n of the power term, > 0
     /// Absent: the linear bulk response p = K ln(rho/rho0), K = E/(3(1 - 2 nu)).
     std::optional<MieGruneisen> eos;
   };

@@ -17,17 +17,17 @@ struct ZerilliArmstrong : J2Law<ZerilliArmstrong, J2HeatedVariables> {
   static constexpr std::string_view model = "zerilli_armstrong";
 
   struct Params {
-    double density = 8600.0;          ///< rho0, kg/m^3
-    double youngs_modulus = 125e9;    ///< Pa (with poisson_ratio: the shear modulus)
-    double poisson_ratio = 0.359;     ///< -
-    double c1 = 46.5e6;               ///< Pa
-    double c2 = 890e6;                ///< Pa
-    double c3 = 0.0028;               ///< 1/K
-    double c4 = 1.15e-4;              ///< 1/K
-    double c5 = 0.0;                  ///< Pa
+    double density = 8600.0;             ///< rho0, kg/m^3
+    double youngs_modulus = 125e9;       ///< Pa (with poisson_ratio: the shear modulus)
+    double poisson_ratio = 0.359;        ///< -
+    double c1 = 46.5e6;                  ///< Pa
+    double c2 = 890e6;                   ///< Pa
+    double c3 = 0.0028;                  ///< 1/K
+    double c4 = 1.15e-4;                 ///< 1/K
+    double c5 = 0.0;                     ///< Pa
     double reference_strain_rate = 1.0;  ///< epsdot0, 1/s
-    double taylor_quinney = 0.9;      ///< share of plastic work turned into heat, -
-    double specific_heat = 385.0;     ///< J/(kg K)
+    double taylor_quinney = 0.9;         ///< share of plastic work turned into heat, -
+    double specific_heat = 385.0;        ///< J/(kg K)
     double initial_temperature = 298.0;  ///< K
     MieGruneisen eos{8600.0, 3958.0, 1.497, 0.0, 0.0, 2.0, 0.0};
   };

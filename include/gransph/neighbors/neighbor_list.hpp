@@ -11,20 +11,22 @@
 
 #include "gransph/core/types.hpp"
 
-namespace gransph::particles { struct ParticleSet; }
+namespace gransph::particles {
+struct ParticleSet;
+}
 
 namespace gransph::neighbors {
 
 struct NeighborList {
-  std::vector<Index> offsets;          ///< size n_query + 1
-  std::vector<std::int32_t> index;     ///< neighbour indices (may point at ghosts)
+  std::vector<Index> offsets;       ///< size n_query + 1
+  std::vector<std::int32_t> index;  ///< neighbour indices (may point at ghosts)
   // Unordered pairs, for terms symmetric in i and j that are computed once per pair: the pair
   // {i, j} is owned by row min(i, j) (a ghost always has the larger index). Row i owns its
   // entries [upper[i], offsets[i+1]), whose pair ids are first_pair[i], first_pair[i] + 1, ...
   std::vector<Index> upper;            ///< first entry of row i with index > i
   std::vector<Index> first_pair;       ///< pair id of entry upper[i]; size n_query + 1
   std::vector<std::int32_t> pair;      ///< pair id of every entry
-  std::vector<Index> contact_offsets;     ///< size n_query + 1 (empty without contact)
+  std::vector<Index> contact_offsets;  ///< size n_query + 1 (empty without contact)
   std::vector<std::int32_t> contact_index;
   /// Per-thread scratch of the builder, kept so that a rebuild reuses its memory.
   std::vector<std::vector<std::int32_t>> build_buffers, contact_buffers;

@@ -9,11 +9,22 @@
 
 namespace gransph::particles {
 
-struct Rectangle { Vec lower, upper; };
-struct Disc { Vec center; double radius; };
-struct Annulus { Vec center; double inner_radius, outer_radius; };
+struct Rectangle {
+  Vec lower, upper;
+};
+struct Disc {
+  Vec center;
+  double radius;
+};
+struct Annulus {
+  Vec center;
+  double inner_radius, outer_radius;
+};
 /// Annular sector between polar angles start_angle < end_angle (rad, from +x, counter-clockwise).
-struct AnnularSector { Vec center; double inner_radius, outer_radius, start_angle, end_angle; };
+struct AnnularSector {
+  Vec center;
+  double inner_radius, outer_radius, start_angle, end_angle;
+};
 
 using Shape = std::variant<Rectangle, Disc, Annulus, AnnularSector>;
 

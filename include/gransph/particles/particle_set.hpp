@@ -46,32 +46,31 @@ struct StateBlock {
 };
 
 struct ParticleSet {
-  std::vector<Vec> x;        ///< position, m
-  std::vector<Vec> v;        ///< velocity, m/s
-  std::vector<Vec> a;        ///< acceleration, m/s^2
-  std::vector<double> m;     ///< mass, kg (per unit thickness in plane strain: kg/m)
-  std::vector<double> rho;   ///< density, kg/m^3
-  std::vector<double> h;     ///< smoothing length, m
-  std::vector<double> e;     ///< specific internal energy, J/kg
-  std::vector<Mat3> stress;  ///< Cauchy stress, Pa, symmetric, tension positive
-  std::vector<int> body;     ///< body index
-  std::vector<int> material; ///< material index
-  std::vector<int> group;    ///< SPH interaction group (copied from the body)
+  std::vector<Vec> x;         ///< position, m
+  std::vector<Vec> v;         ///< velocity, m/s
+  std::vector<Vec> a;         ///< acceleration, m/s^2
+  std::vector<double> m;      ///< mass, kg (per unit thickness in plane strain: kg/m)
+  std::vector<double> rho;    ///< density, kg/m^3
+  std::vector<double> h;      ///< smoothing length, m
+  std::vector<double> e;      ///< specific internal energy, J/kg
+  std::vector<Mat3> stress;   ///< Cauchy stress, Pa, symmetric, tension positive
+  std::vector<int> body;      ///< body index
+  std::vector<int> material;  ///< material index
+  std::vector<int> group;     ///< SPH interaction group (copied from the body)
   std::vector<std::uint8_t> flags;
 
-  Index n_real = 0;                ///< real particles are [0, n_real)
-  std::vector<Index> ghost_source; ///< for ghost k (index n_real + k): its real source particle
+  Index n_real = 0;                             ///< real particles are [0, n_real)
+  std::vector<Index> ghost_source;              ///< for ghost k (index n_real + k): its real source particle
   std::vector<GhostTransform> ghost_transform;  ///< for ghost k: the map from its source
 
   std::vector<Body> bodies;
-  std::vector<StateBlock> state;   ///< one block per body
+  std::vector<StateBlock> state;  ///< one block per body
 
   Index size() const { return static_cast<Index>(x.size()); }
   Index n_ghost() const { return size() - n_real; }
 
   /// Append one real particle (only before ghosts exist). Returns its index.
-  Index add(const Vec& pos, double mass, double density, double smoothing, int body_id, int mat_id,
-            int group_id);
+  Index add(const Vec& pos, double mass, double density, double smoothing, int body_id, int mat_id, int group_id);
   /// Resize every per-particle array to n (used for ghosts: arrays grow past n_real).
   void resize(Index n);
   /// Drop all ghosts.

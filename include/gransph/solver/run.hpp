@@ -19,7 +19,7 @@ struct RunOptions {
   /// Stop after this step as SIGINT/SIGTERM would (checkpoint written, Interrupted thrown);
   /// -1: never. For tests of the restart.
   long stop_at_step = -1;
-  bool restart = false;                ///< set by restart_run
+  bool restart = false;  ///< set by restart_run
 };
 
 /// A run stopped by SIGINT/SIGTERM (or stop_at_step) after writing its checkpoint.
@@ -33,8 +33,8 @@ struct RunSummary {
   long particles = 0;
   long rebuilds = 0;
   double simulated_time = 0.0;
-  double wall_time = 0.0;       ///< whole run, s (set-up, steps, outputs)
-  double step_wall_time = 0.0;  ///< the stepping loop, s (steps and the outputs inside it)
+  double wall_time = 0.0;                  ///< whole run, s (set-up, steps, outputs)
+  double step_wall_time = 0.0;             ///< the stepping loop, s (steps and the outputs inside it)
   double particle_steps_per_second = 0.0;  ///< particles * steps / step_wall_time
   int threads = 1;
   int frames = 0;

@@ -164,15 +164,15 @@ class Simulation {
   sph::Prepared pre_;
   sph::KinematicRates kin_;
   sph::ForceRates force_;
-  std::vector<Vec> x_ref_;   ///< positions at the last neighbour build
-  std::vector<Vec> x_old_;   ///< start-of-step positions
-  std::vector<Vec> x0_;      ///< initial positions (rigid bodies)
+  std::vector<Vec> x_ref_;  ///< positions at the last neighbour build
+  std::vector<Vec> x_old_;  ///< start-of-step positions
+  std::vector<Vec> x0_;     ///< initial positions (rigid bodies)
   std::vector<sph::SymD> A_old_;
   double t_ = 0.0;
   long step_ = 0;
   long rebuilds_ = 0;
   double skin_ = 0.0;
-  double dt_floor_ = 0.0;          ///< the run stops if the step falls to this, s
+  double dt_floor_ = 0.0;  ///< the run stops if the step falls to this, s
   double material_seconds_ = 0.0;
   boundary::ImpedanceFaces faces_;
   double boundary_work_ = 0.0;
@@ -185,7 +185,7 @@ class Simulation {
   /// for laws whose wave speed does not depend on the specific energy (next_dt computes the
   /// others': the energy changes after the material update).
   std::vector<double> wave_speed_;
-  std::vector<Vec> v_half_;         ///< scratch: v^{n+1/2} of the reals
+  std::vector<Vec> v_half_;  ///< scratch: v^{n+1/2} of the reals
   double contact_work_ = 0.0;
   long face_crossings_ = 0;
   double c_ref_ = 0.0, v_ref_ = 0.0;  ///< largest initial wave speed and particle speed, m/s

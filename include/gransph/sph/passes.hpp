@@ -24,7 +24,7 @@ struct Settings {
   ArtificialViscosity viscosity;
   double art_stress_epsilon = 0.0;  ///< 0 switches artificial stress off
   int art_stress_exponent = 4;
-  double xsph_epsilon = 0.0;        ///< 0 switches XSPH off
+  double xsph_epsilon = 0.0;  ///< 0 switches XSPH off
   bool correct_gradient = true;
   /// Also compute the colour-gradient surface normals (set by the solver when contact or a
   /// pressure load needs them; not a case-file key).
@@ -33,21 +33,21 @@ struct Settings {
 
 /// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
 struct Prepared {
-  std::vector<SymD> A;       ///< sigma / rho^2 (in-plane)
-  std::vector<SymD> R;       ///< artificial stress (zero when off)
-  std::vector<double> c;     ///< bulk sound speed for viscosity, m/s
+  std::vector<SymD> A;    ///< sigma / rho^2 (in-plane)
+  std::vector<SymD> R;    ///< artificial stress (zero when off)
+  std::vector<double> c;  ///< bulk sound speed for viscosity, m/s
 };
 
 struct KinematicRates {
-  std::vector<double> drho;   ///< density rate, kg/m^3/s
-  std::vector<MatD> L;        ///< velocity gradient dv_a/dx_b, 1/s (corrected)
-  std::vector<MatD> G;        ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
+  std::vector<double> drho;  ///< density rate, kg/m^3/s
+  std::vector<MatD> L;       ///< velocity gradient dv_a/dx_b, 1/s (corrected)
+  std::vector<MatD> G;       ///< sum_j m_j (v_j - v_i) (x) grad_i W, kg/m^3/s (stress power with A_i)
   /// -sum_j (m_j/rho_j) grad_i W over the particle's own group, 1/m: the outward normal of a
   /// free surface or contact face (its length is about 1/(2h) there and near 0 inside).
   /// Filled only with Settings::surface_normals, for all particles (a ghost's is its source's,
   /// rotated with it).
   std::vector<Vec> normal;
-  std::vector<double> pair_f; ///< scratch: grad_i W = f (x_i - x_j) per unordered pair
+  std::vector<double> pair_f;  ///< scratch: grad_i W = f (x_i - x_j) per unordered pair
   void resize(Index n);
 };
 
@@ -64,19 +64,19 @@ struct PairTerm {
 /// What the force pass gives besides the acceleration (which it writes into the particles' own
 /// array).
 struct ForceRates {
-  std::vector<Vec> xsph;      ///< XSPH velocity correction, m/s
-  std::vector<double> heat;   ///< specific heating by viscosity and artificial stress, W/kg
-  std::vector<double> mu_max; ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
+  std::vector<Vec> xsph;        ///< XSPH velocity correction, m/s
+  std::vector<double> heat;     ///< specific heating by viscosity and artificial stress, W/kg
+  std::vector<double> mu_max;   ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
   std::vector<PairTerm> pairs;  ///< scratch of the pass
   void resize(Index n);
 };
 
-void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                     const Settings& s, KinematicRates& out);
+void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                     KinematicRates& out);
 
 /// The rates at the current configuration: `a` (sized to at least the real particles) gets each
 /// real particle's acceleration, m/s^2; `out` the rest.
-void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl,
-                const Settings& s, const Prepared& pre, ForceRates& out, std::vector<Vec>& a);
+void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                const Prepared& pre, ForceRates& out, std::vector<Vec>& a);
 
 }  // namespace gransph::sph

@@ -32,7 +32,8 @@ particles::ParticleSet annulus(double ri, double ro, double dx, const particles:
   particles::ParticleSet p;
   for (const auto& q : particles::fill(shape, dx, particles::Lattice::polar))
     p.add(q.x, 1000.0 * q.area, 1000.0, 1.5 * dx, 0, 0, group);
-  (void)ri; (void)ro;
+  (void)ri;
+  (void)ro;
   return p;
 }
 
@@ -48,7 +49,7 @@ TEST_CASE("sector geometry: turns, distance to the wedge, rotations") {
   };
   CHECK(s.turns(at(20.0, 1.0)) == 0);
   CHECK(s.turns(at(45.0, 1.0)) == 1);
-  CHECK(s.turns(at(5.0, 1.0)) == 11);   // just clockwise of the first face: the last copy
+  CHECK(s.turns(at(5.0, 1.0)) == 11);  // just clockwise of the first face: the last copy
   CHECK(s.turns(at(-170.0, 1.0)) == 6);
   CHECK(s.distance(at(20.0, 1.0)) == 0.0);
   // 5 deg past the upper face (40 deg) at radius 1: distance sin(5 deg) to that face.
@@ -68,7 +69,10 @@ TEST_CASE("sector wrap rotates a particle back with its velocity and stress (R v
   p.v[0] = Vec(3.0, -1.0);
   p.a[0] = Vec(0.5, 2.0);
   Mat3 sig = Mat3::Zero();
-  sig(0, 0) = -2e8; sig(1, 1) = 5e7; sig(0, 1) = sig(1, 0) = 3e7; sig(2, 2) = -1e8;
+  sig(0, 0) = -2e8;
+  sig(1, 1) = 5e7;
+  sig(0, 1) = sig(1, 0) = 3e7;
+  sig(2, 2) = -1e8;
   p.stress[0] = sig;
   std::vector<Vec> xsph = {Vec(1.0, 0.0)};
   boundary::wrap_sector(p, s, {&xsph});
@@ -134,7 +138,7 @@ TEST_CASE("contact pair force: exactly opposite, a flat face carries k (l - g) w
   CHECK((fab + fba).norm() == 0.0);
   // The stiffness is the series value 2 M_a M_b / (M_a + M_b).
   const double k = 2 * 2e11 * 1e11 / 3e11, l = 1e-4;
-  const double w = 1 - 3 * 0.09 + 2 * 0.027;  // the smoothstep at u = 0.3
+  const double w = 1 - 3 * 0.09 + 2 * 0.027;                 // the smoothstep at u = 0.3
   CHECK(-fab[1] == doctest::Approx(k * w * (l - 0.97e-4)));  // the normal part
   // Two flat rows of spacing l at gap g, offset u: the total on one particle of the lower row.
   for (const double u : {0.0, 0.13, 0.5, 0.77}) {
@@ -181,7 +185,8 @@ TEST_CASE("contact pair force: minus the gradient of U = (k/2) w (l - g)^2, so f
       const contact::Side a{xa, Vec(0, 0), na, l, Ma, false}, b{xb, Vec(0, 0), nb, l, Mb, rigid_b};
       const Vec f = contact::pair_force(a, b, 0.0);
       const double h = 1e-10;
-      const Vec grad((U(xa + Vec(h, 0)) - U(xa - Vec(h, 0))) / (2 * h), (U(xa + Vec(0, h)) - U(xa - Vec(0, h))) / (2 * h));
+      const Vec grad((U(xa + Vec(h, 0)) - U(xa - Vec(h, 0))) / (2 * h),
+                     (U(xa + Vec(0, h)) - U(xa - Vec(0, h))) / (2 * h));
       REQUIRE(grad.norm() > 0);
       CHECK((f + grad).norm() < 1e-6 * grad.norm());
       CHECK((f + contact::pair_force(b, a, 0.0)).norm() == 0.0);  // action and reaction
@@ -189,7 +194,8 @@ TEST_CASE("contact pair force: minus the gradient of U = (k/2) w (l - g)^2, so f
   }
   // Facing particles (offset of round-off): no lateral force, whatever the offset's direction.
   for (const double e : {1e-20, -1e-20, 0.0}) {
-    const contact::Side a{Vec(0, 0), Vec(0, 0), Vec(0, 1), l, Ma, false}, b{Vec(e, 0.97e-4), Vec(0, 0), Vec(0, -1), l, Mb, false};
+    const contact::Side a{Vec(0, 0), Vec(0, 0), Vec(0, 1), l, Ma, false},
+        b{Vec(e, 0.97e-4), Vec(0, 0), Vec(0, -1), l, Mb, false};
     const Vec f = contact::pair_force(a, b, 0.0);
     CHECK(std::abs(f[0]) < 1e-12 * std::abs(f[1]));
   }

@@ -89,7 +89,8 @@ TEST_CASE("measurement files: bad data is refused with file, line and column") {
   };
   const Bad bad[] = {
       {"header.csv", "chan,t,y,sigma\na,0,1,1\n", ":1: expected the header channel,t,y,sigma"},
-      {"unsorted.csv", "channel,t,y,sigma\na,1e-6,1,1\na,0.5e-6,1,1\nb,0,1,1\n", ":3: column 't': times of channel 'a' must increase"},
+      {"unsorted.csv", "channel,t,y,sigma\na,1e-6,1,1\na,0.5e-6,1,1\nb,0,1,1\n",
+       ":3: column 't': times of channel 'a' must increase"},
       {"missing_sigma.csv", "channel,t,y,sigma\na,0,1,\nb,0,1,1\n", ":2: column 'sigma': missing value"},
       {"zero_sigma.csv", "channel,t,y,sigma\na,0,1,0\nb,0,1,1\n", ":2: column 'sigma': must be > 0"},
       {"tiny_sigma.csv", "channel,t,y,sigma\na,0,1,1\nb,0,1,1e-300\n", ":3: column 'sigma': must be at least 1.5e-154"},
@@ -98,8 +99,10 @@ TEST_CASE("measurement files: bad data is refused with file, line and column") {
       {"unknown.csv", "channel,t,y,sigma\nc,0,1,1\n", ":2: column 'channel': unknown channel 'c'"},
       {"columns.csv", "channel,t,y,sigma\na,0,1\n", ":2: expected 4 columns, got 3"},
       {"absent.csv", "channel,t,y,sigma\na,0,1,1\n", "no rows for the experiment's channel 'b'"},
-      {"fraction.csv", "channel,t,y,sigma,correlated\na,0,1,1,1.5\nb,0,1,1,0\n", ":2: column 'correlated': must be in [0, 1)"},
-      {"fraction2.csv", "channel,t,y,sigma,correlated\na,0,1,1,0.5\na,1,1,1,0.2\nb,0,1,1,0\n", ":3: column 'correlated': differs"},
+      {"fraction.csv", "channel,t,y,sigma,correlated\na,0,1,1,1.5\nb,0,1,1,0\n",
+       ":2: column 'correlated': must be in [0, 1)"},
+      {"fraction2.csv", "channel,t,y,sigma,correlated\na,0,1,1,0.5\na,1,1,1,0.2\nb,0,1,1,0\n",
+       ":3: column 'correlated': differs"},
   };
   for (const auto& b : bad) {
     CAPTURE(b.name);
@@ -111,7 +114,8 @@ TEST_CASE("measurement files: bad data is refused with file, line and column") {
       CHECK(std::string(e.what()).rfind(path, 0) == 0);  // the message starts with the file
     }
   }
-  const auto ok = read_measurements(write_file("ok.csv", "channel,t,y,sigma\n# a comment\na,0,1,2\na,1,3,2\nb,0,1,1\n"), ch);
+  const auto ok =
+      read_measurements(write_file("ok.csv", "channel,t,y,sigma\n# a comment\na,0,1,2\na,1,3,2\nb,0,1,1\n"), ch);
   CHECK(ok.points() == 3);
   CHECK(ok.channels[0].sigma[1] == 2.0);
 }
@@ -124,11 +128,12 @@ TEST_CASE("experiment files: unknown keys, channels and windows are refused") {
   CHECK_THROWS_WITH_AS(read_experiment(exp("colour = 1\n[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n")),
                        doctest::Contains("experiment.colour"), InputError);
   CHECK_THROWS_WITH_AS(read_experiment(exp("")), doctest::Contains("channels"), InputError);
+  CHECK_THROWS_WITH_AS(read_experiment(exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = "
+                                           "\"w\"\nchannel = \"z\"\nstart = 0\nend = 1\n")),
+                       doctest::Contains("unknown channel 'z'"), InputError);
   CHECK_THROWS_WITH_AS(
-      read_experiment(exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = \"w\"\nchannel = \"z\"\nstart = 0\nend = 1\n")),
-      doctest::Contains("unknown channel 'z'"), InputError);
-  CHECK_THROWS_WITH_AS(
-      read_experiment(exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = \"w\"\nstart = 1\nend = 0\n")),
+      read_experiment(
+          exp("[[channels]]\nname = \"a\"\nquantity = \"sxy\"\n[[windows]]\nname = \"w\"\nstart = 1\nend = 0\n")),
       doctest::Contains("windows"), InputError);
 }
 
@@ -148,8 +153,8 @@ TEST_CASE("experiment files: a base experiment is varied key by key; paths are r
   CHECK(varied.loadings.size() == base.loadings.size());
   CHECK(varied.derivative_step == base.derivative_step);
   // A base in another directory: its relative case path still resolves against its own.
-  const std::string moved = write_file("varied.toml", "[experiment]\nbase = \"" + dir +
-                                                          "ss9402_experiment.toml\"\ndata = \"here.csv\"\n");
+  const std::string moved =
+      write_file("varied.toml", "[experiment]\nbase = \"" + dir + "ss9402_experiment.toml\"\ndata = \"here.csv\"\n");
   const Experiment m = read_experiment(moved);
   CHECK(m.case_path == base.case_path);
   CHECK(m.data_path == (fs::path(moved).parent_path() / "here.csv").string());
@@ -161,8 +166,8 @@ TEST_CASE("experiment files: a base experiment is varied key by key; paths are r
                        doctest::Contains("v2.toml:2: key 'experiment.base': must be a string"), InputError);
   CHECK_THROWS_WITH_AS(read_experiment(write_file("cycle.toml", "[experiment]\nbase = \"cycle.toml\"\n")),
                        doctest::Contains("deeper than 8"), InputError);
-  CHECK_THROWS_WITH_AS(read_experiment(write_file("v3.toml", "[experiment]\nbase = \"" + dir +
-                                                                 "ss9402_experiment.toml\"\ncolour = 1\n")),
+  CHECK_THROWS_WITH_AS(read_experiment(write_file(
+                           "v3.toml", "[experiment]\nbase = \"" + dir + "ss9402_experiment.toml\"\ncolour = 1\n")),
                        doctest::Contains("v3.toml:3: key 'experiment.colour'"), InputError);
 }
 
@@ -186,20 +191,20 @@ TEST_CASE("effects are bitwise neutral when off") {
   off.h_mu = 0;
   for (int k = 0; k < 200; ++k) {
     const double eta = 0.31 + 0.68 * u(rng), mu = 0.1 + 0.8 * u(rng);
-    CHECK(dilatancy(off, mu) == 0.0);                                    // eq. 14: beta = 0, M1 = P
-    CHECK(cohesion(off, eta) == 0.0);                                    // eq. 8
-    CHECK(elastic_moduli(off, eta).E == off.dense_youngs_modulus);       // eq. 3: E(eta) = E(1)
-    CHECK(elastic_moduli(off, eta).nu == off.dense_poisson_ratio);       // eq. 3: nu(eta) = nu(1)
-    CHECK(friction_hardening(off, mu, eta) == 0.0);                      // eq. 10: mu stays mu(0)
-    Params no_factor = off;                                              // eq. 23 without eta^n
+    CHECK(dilatancy(off, mu) == 0.0);                               // eq. 14: beta = 0, M1 = P
+    CHECK(cohesion(off, eta) == 0.0);                               // eq. 8
+    CHECK(elastic_moduli(off, eta).E == off.dense_youngs_modulus);  // eq. 3: E(eta) = E(1)
+    CHECK(elastic_moduli(off, eta).nu == off.dense_poisson_ratio);  // eq. 3: nu(eta) = nu(1)
+    CHECK(friction_hardening(off, mu, eta) == 0.0);                 // eq. 10: mu stays mu(0)
+    Params no_factor = off;                                         // eq. 23 without eta^n
     CHECK(cap_pressure(off, eta) == no_factor.cap_b * (eta - no_factor.eta_m) / (1.0 - eta));
   }
   // Whole paths: with h_mu = 0 the friction law's other parameters (p, b, q, eta_cr) and, with
   // h_beta = 0 as well, mu_cv have no effect at all; with A = 0 neither has m; with e2 = 0 the
   // path does not depend on how E was split. Bit for bit.
-  const auto pc = io::read_point_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/al2o3_point.toml",
-                                      {"material.h_mu=0.0", "material.h_beta=0.0", "material.cohesion_a=0.0",
-                                       "material.relaxation_time=0.0"});
+  const auto pc = io::read_point_case(
+      std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/al2o3_point.toml",
+      {"material.h_mu=0.0", "material.h_beta=0.0", "material.cohesion_a=0.0", "material.relaxation_time=0.0"});
   const auto base = solver::point_table(pc).rows;
   for (const auto& o : std::vector<std::vector<std::string>>{
            {"material.p_exp=3.0", "material.b=0.3", "material.q=2.0", "material.eta_cr=0.4", "material.mu_cv=0.6"},
@@ -405,9 +410,8 @@ TEST_CASE("a confounded pair: rate dependence and cohesion under monotonic shear
   // al2o3_monotonic_experiment.toml measures only the shear stress of a shear at one rate: a
   // Duvaut-Lions overstress and a cohesion both raise it by a near-constant amount. Their
   // scores' directions (projected whitened model changes) are collinear to |cos| > 0.99 there.
-  for (const auto& [effect_name, truth] :
-       std::vector<std::pair<std::string, Values>>{{"rate_dependence", {{"relaxation_time", 1.5e-11}}},
-                                                   {"cohesion", {{"cohesion_a", 20e6}}}}) {
+  for (const auto& [effect_name, truth] : std::vector<std::pair<std::string, Values>>{
+           {"rate_dependence", {{"relaxation_time", 1.5e-11}}}, {"cohesion", {{"cohesion_a", 20e6}}}}) {
     CAPTURE(effect_name);
     const Report mono = hidden_in("al2o3_monotonic_experiment.toml", truth, 21);
     const auto& scores = mono.iterations.front().scores;
@@ -502,7 +506,8 @@ TEST_CASE("PointModel puts the values on the typed material: the table of the ca
   // reference the model must equal bit for bit.
   const Values v{{"relaxation_time", 1.2345678901234567e-10}, {"cohesion_a", 2e7}, {"h_mu", 300.0}};
   auto o = e.overrides;
-  o.insert(o.end(), {"material.relaxation_time=1.2345678901234567e-10", "material.cohesion_a=2e7", "material.h_mu=300"});
+  o.insert(o.end(),
+           {"material.relaxation_time=1.2345678901234567e-10", "material.cohesion_a=2e7", "material.h_mu=300"});
   const auto c = io::read_point_case(e.case_path, o);
   CHECK(same_table(m.evaluate(v, -1), solver::point_table(c)));
   // The default loadings are the same case with its last segment held, sped up or reversed; the
@@ -523,6 +528,6 @@ TEST_CASE("PointModel refuses a parameter the law does not have and one that mov
   const PointModel m(read_experiment(kExperiment));
   CHECK_THROWS_AS(m.evaluate({{"no_such_parameter", 1.0}}, -1), InputError);
   // The point case's density (and an SPH case's bodies) took the material's when it was read.
-  CHECK_THROWS_WITH_AS(m.evaluate({{"solid_density", 3000.0}}, -1),
-                       doctest::Contains("changes the material's density"), InputError);
+  CHECK_THROWS_WITH_AS(m.evaluate({{"solid_density", 3000.0}}, -1), doctest::Contains("changes the material's density"),
+                       InputError);
 }

@@ -93,8 +93,8 @@ TEST_CASE("a valid case reads into the expected settings") {
 
 TEST_CASE("--set overrides values, by body name or index, and parses TOML values") {
   const auto p = write_case("over.toml", kValid);
-  const auto c = io::read_case(p, {"bodies.block.dx=5e-4", "sph.kernel=cubic_spline", "bodies.0.velocity=[1.0, 2]",
-                                   "sph.viscosity.alpha=1.5"});
+  const auto c = io::read_case(
+      p, {"bodies.block.dx=5e-4", "sph.kernel=cubic_spline", "bodies.0.velocity=[1.0, 2]", "sph.viscosity.alpha=1.5"});
   CHECK(c.bodies[0].dx == 5e-4);
   CHECK(std::holds_alternative<kernels::CubicSpline>(c.sph.kernel));
   CHECK(c.bodies[0].velocity[1] == 2.0);
@@ -108,9 +108,10 @@ TEST_CASE("--set overrides values, by body name or index, and parses TOML values
             .find("--set bodies.99999999999999999999999.dx=1: no element '99999999999999999999999' in 'bodies'") !=
         std::string::npos);
   // A value is one TOML value on one line: a newline's tail ("[evil]") was parsed and dropped.
-  CHECK(error_of(p, {"simulation.end_time=1e-6\n[evil]"})
-            .find("--set simulation.end_time: the value holds a control character (code 10, a newline?) at position 4") !=
-        std::string::npos);
+  CHECK(
+      error_of(p, {"simulation.end_time=1e-6\n[evil]"})
+          .find("--set simulation.end_time: the value holds a control character (code 10, a newline?) at position 4") !=
+      std::string::npos);
   // Inline tables 5,000 deep overflowed the stack in toml11's recursive parser.
   std::string deep;
   for (int k = 0; k < 5000; ++k) deep += "{a = ";
@@ -149,7 +150,9 @@ TEST_CASE("a nested key override changes that key alone") {
   // The point case's copper comes from a material file: --set material.eos.sound_speed replaced
   // the file's whole [eos] table ("unknown file:1: key 'eos.model': missing").
   const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/point/copper_uniaxial_strain.toml";
-  const auto eos_of = [](const io::PointCase& c) { return std::get<materials::ZerilliArmstrong>(c.material.law).params().eos; };
+  const auto eos_of = [](const io::PointCase& c) {
+    return std::get<materials::ZerilliArmstrong>(c.material.law).params().eos;
+  };
   const auto base = eos_of(io::read_point_case(path));
   const auto over = eos_of(io::read_point_case(path, {"material.eos.sound_speed=3900"}));
   CHECK(over.c == 3900.0);
@@ -160,11 +163,13 @@ TEST_CASE("a nested key override changes that key alone") {
   // A bad coefficient is named where the override put it.
   CHECK_THROWS_WITH_AS(
       io::read_point_case(path, {"material.eos.sound_speed=0"}),
-      doctest::Contains("--set material.eos.sound_speed:1: key 'eos.sound_speed': sound_speed = 0 must be > 0"), InputError);
+      doctest::Contains("--set material.eos.sound_speed:1: key 'eos.sound_speed': sound_speed = 0 must be > 0"),
+      InputError);
   // A nested key the file does not have is named with its whole path.
   CHECK_THROWS_WITH_AS(
       io::read_point_case(path, {"material.eos.colour=1"}),
-      doctest::Contains("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file"), InputError);
+      doctest::Contains("--set material.eos.colour:1: key 'material.eos.colour': not a key of the material file"),
+      InputError);
 }
 
 TEST_CASE("bad case files are rejected with file, line and key") {
@@ -177,7 +182,8 @@ TEST_CASE("bad case files are rejected with file, line and key") {
       {"wrong_type.toml", replace(kValid, "h_over_dx = 1.3", "h_over_dx = \"big\""),
        "wrong_type.toml:7: key 'sph.h_over_dx': expected a number, got string"},
       {"missing.toml", replace(kValid, "end_time = 1e-6\n", ""), "key 'simulation.end_time': missing"},
-      {"negative_dx.toml", replace(kValid, "dx = 1e-3", "dx = -1e-3"), "negative_dx.toml:19: key 'bodies[0].dx': must be > 0"},
+      {"negative_dx.toml", replace(kValid, "dx = 1e-3", "dx = -1e-3"),
+       "negative_dx.toml:19: key 'bodies[0].dx': must be > 0"},
       {"unknown_kernel.toml", replace(kValid, "wendland_c2", "gauss"),
        "unknown_kernel.toml:6: key 'sph.kernel': unknown value \"gauss\""},
       {"no_material.toml", replace(kValid, "material = \"steel\"", "material = \"iron\""),
@@ -186,7 +192,8 @@ TEST_CASE("bad case files are rejected with file, line and key") {
        "bad_nu.toml:14: key 'materials[0].poisson_ratio': poisson_ratio = 0.7 must be in (-1, 0.5)"},
       {"both_dt.toml", replace(kValid, "cfl = 0.3", "cfl = 0.3\ndt = 1e-9"), "give exactly one of 'dt'"},
       {"syntax.toml", replace(kValid, "[sph]", "[sph"), "syntax.toml:5: syntax error"},
-      {"bad_shape.toml", replace(kValid, "\"rectangle\"", "\"hexagon\""), "key 'bodies[0].geometry.shape': unknown value"},
+      {"bad_shape.toml", replace(kValid, "\"rectangle\"", "\"hexagon\""),
+       "key 'bodies[0].geometry.shape': unknown value"},
       {"inverted.toml", replace(kValid, "upper = [0.01, 0.005]", "upper = [0.01, -0.005]"),
        "key 'bodies[0].geometry.upper': must exceed 'lower'"},
       {"nan.toml", replace(kValid, "end_time = 1e-6", "end_time = nan"), "key 'simulation.end_time': must be finite"},
@@ -194,14 +201,17 @@ TEST_CASE("bad case files are rejected with file, line and key") {
        "sector_angle.toml:23: key 'periodic_sector.angle_deg': must divide 360 deg a whole number of times"},
       {"sector_key.toml", kValid + "\n[periodic_sector]\nangle_deg = 15.0\naxis = [0.0, 0.0]\n",
        "key 'periodic_sector.axis': unknown key"},
-      {"load_times.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
-                                   "time = [0.0, 2e-6, 1e-6]\npressure = [0.0, 1e9, 0.0]\n",
+      {"load_times.toml",
+       kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
+                "time = [0.0, 2e-6, 1e-6]\npressure = [0.0, 1e9, 0.0]\n",
        "key 'pressure_loads[0].time': must increase strictly (entry 2)"},
-      {"load_lengths.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
-                                     "time = [0.0, 2e-6]\npressure = [0.0, 1e9, 0.0]\n",
+      {"load_lengths.toml",
+       kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"block\"\nnormal_away_from = [0.0, 0.0]\n"
+                "time = [0.0, 2e-6]\npressure = [0.0, 1e9, 0.0]\n",
        "key 'pressure_loads[0].pressure': needs as many values as 'time' (2)"},
-      {"load_body.toml", kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"slab\"\nnormal_away_from = [0.0, 0.0]\n"
-                                  "time = [0.0]\npressure = [1e9]\n",
+      {"load_body.toml",
+       kValid + "\n[[pressure_loads]]\nname = \"p\"\nbody = \"slab\"\nnormal_away_from = [0.0, 0.0]\n"
+                "time = [0.0]\npressure = [1e9]\n",
        "key 'pressure_loads[0].body': no body named \"slab\""},
       {"contact_key.toml", kValid + "\n[contact]\nstiffness = 1e12\n", "key 'contact.stiffness': unknown key"},
       {"contact_friction.toml", kValid + "\n[contact]\nfriction = -0.1\n", "key 'contact.friction': must be >= 0"},

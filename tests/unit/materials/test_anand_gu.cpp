@@ -2,10 +2,10 @@
 // hydrostatic and uniaxial-strain compaction on the cap, Duvaut-Lions limits.
 #include <doctest/doctest.h>
 
-#include <algorithm>
-#include <functional>
-#include <cmath>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <random>
@@ -72,8 +72,8 @@ TEST_CASE("Anand-Gu return mapping: admissible over thousands of random trials, 
   }
   MESSAGE("plastic trials ", plastic, "; main ", seen[AnandGu::main_plane], ", upper edge ", seen[AnandGu::upper_edge],
           ", lower edge ", seen[AnandGu::lower_edge], ", apex ", seen[AnandGu::apex], ", cap ", seen[AnandGu::cap],
-          ", main+cap ", seen[AnandGu::main_plane_cap], ", edges+cap ", seen[AnandGu::upper_edge_cap] + seen[AnandGu::lower_edge_cap], ", split ",
-          seen[AnandGu::cap_cone_split]);
+          ", main+cap ", seen[AnandGu::main_plane_cap], ", edges+cap ",
+          seen[AnandGu::upper_edge_cap] + seen[AnandGu::lower_edge_cap], ", split ", seen[AnandGu::cap_cone_split]);
   for (const auto a : {AnandGu::main_plane, AnandGu::upper_edge, AnandGu::lower_edge, AnandGu::apex, AnandGu::cap,
                        AnandGu::main_plane_cap})
     CHECK(seen[a] > 0);
@@ -113,13 +113,16 @@ TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu 
   const double mean = (trial[0] + trial[1] + trial[2]) / 3.0;
   // With beta = 0 every plane's flow is (e_a - e_b)/sqrt(2): the least slip removing the deviator
   // (d1, d2, d3) is sqrt(2) max(d1, -d3) / (2G).
-  CHECK(r.dgamma1 == doctest::Approx(std::sqrt(2.0) * std::max(trial[0] - mean, mean - trial[2]) / (2.0 * m.G)).epsilon(1e-12));
+  CHECK(r.dgamma1 ==
+        doctest::Approx(std::sqrt(2.0) * std::max(trial[0] - mean, mean - trial[2]) / (2.0 * m.G)).epsilon(1e-12));
   // eqs. 9-10, implicit: mu = mu_n + dgamma1 h(mu, eta), and it hardened.
   CHECK(r.mu > mu_n);
   CHECK(r.mu == doctest::Approx(mu_n + r.dgamma1 * friction_hardening(p, r.mu, r.eta)).epsilon(1e-13));
 }
 
-TEST_CASE("Anand-Gu tension apex: a trial beyond the limit with dilatant flow returns to the apex, the cut-off capping the volume") {
+TEST_CASE(
+    "Anand-Gu tension apex: a trial beyond the limit with dilatant flow returns to the apex, the cut-off capping the "
+    "volume") {
   // SiC (text reading, cases/materials/sic_text_mu_cv.toml) at eta = 0.816, mu = 0.535 > mu_cv: a
   // trial of the 25 um cylinder (step 16551, particle 14471) with all three stresses tensile. The
   // dilatant planes' flow that removes its deviator would dilate more than (mean - apex)/K; the
@@ -142,7 +145,7 @@ TEST_CASE("Anand-Gu hydrostatic compaction: the pressure follows the cap apex p_
   const AnandGu law(p, 0.378);
   PathSegment seg;
   seg.kind = PathKind::hydrostatic;
-  seg.rate = -1e3;  // 1/s per axis
+  seg.rate = -1e3;      // 1/s per axis
   seg.duration = 2e-4;  // ln(V) = -0.6: eta to about 0.69
   const auto rows = drive(law, law.initial_state(), 3970 * 0.378, 0.0, {seg}, {1e-7, 50, 1e-10});
   double eta_prev = 0.0;
@@ -174,7 +177,8 @@ TEST_CASE("Anand-Gu uniaxial-strain compaction from eta0 = 0.378: eta rises mono
     CHECK(r.state[0] >= eta_prev - 1e-15);
     eta_prev = r.state[0];
     const int a = static_cast<int>(r.state[5]);
-    if (a == AnandGu::cap || a == AnandGu::main_plane_cap || a == AnandGu::upper_edge_cap || a == AnandGu::lower_edge_cap) {
+    if (a == AnandGu::cap || a == AnandGu::main_plane_cap || a == AnandGu::upper_edge_cap ||
+        a == AnandGu::lower_edge_cap) {
       CHECK(std::abs(r.state[7]) <= 1e-7 * cap_pressure(p, r.state[0]));  // phi2 = 0
       ++on_cap;
     }

@@ -1,10 +1,10 @@
 // The Anand-Gu model's pieces against the check values of cases/materials/README.md and closed forms.
 #include <doctest/doctest.h>
 
-#include <cmath>
-#include <numbers>
 #include <algorithm>
+#include <cmath>
 #include <functional>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -14,11 +14,14 @@ using namespace gransph::materials::anand_gu;
 
 TEST_CASE("Anand-Gu moduli, fully dense reading (check values of cases/materials/README.md)") {
   const Params p;
-  struct Row { double eta, E, nu; };
-  for (const Row r : {Row{0.378, 38.3e9, 0.246}, Row{0.84, 208e9, 0.2265}, Row{0.85, 216e9, 0.2261}, Row{1.0, 374e9, 0.22}}) {
+  struct Row {
+    double eta, E, nu;
+  };
+  for (const Row r :
+       {Row{0.378, 38.3e9, 0.246}, Row{0.84, 208e9, 0.2265}, Row{0.85, 216e9, 0.2261}, Row{1.0, 374e9, 0.22}}) {
     CAPTURE(r.eta);
     const auto m = elastic_moduli(p, r.eta);
-    CHECK(m.E == doctest::Approx(r.E).epsilon(0.005));   // the table rounds to 3 figures
+    CHECK(m.E == doctest::Approx(r.E).epsilon(0.005));  // the table rounds to 3 figures
     CHECK(m.nu == doctest::Approx(r.nu).epsilon(0.002));
     CHECK(m.K == doctest::Approx(m.E / (3 * (1 - 2 * m.nu))));
   }
@@ -26,7 +29,9 @@ TEST_CASE("Anand-Gu moduli, fully dense reading (check values of cases/materials
 
 TEST_CASE("cap pressure eq. 23 (check values of cases/materials/README.md) and the other density functions") {
   const Params p;
-  struct Row { double eta, pc; };
+  struct Row {
+    double eta, pc;
+  };
   for (const Row r : {Row{0.378, 0.48e6}, Row{0.5, 6.25e6}, Row{0.7, 112e6}, Row{0.84, 706e6}, Row{0.85, 813e6},
                       Row{0.9, 1771e6}, Row{0.95, 5030e6}}) {
     CAPTURE(r.eta);
@@ -39,7 +44,7 @@ TEST_CASE("cap pressure eq. 23 (check values of cases/materials/README.md) and t
           doctest::Approx((cap_pressure(p, eta + h) - cap_pressure(p, eta - h)) / (2 * h)).epsilon(1e-6));
   }
   CHECK(std::isinf(cap_pressure(p, 1.0)));
-  CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));       // c(1) = A = 10 MPa, the text's c (Section 3.1.2)
+  CHECK(cohesion(p, 1.0) == doctest::Approx(10e6));  // c(1) = A = 10 MPa, the text's c (Section 3.1.2)
   CHECK(cohesion(p, 0.3) == 0.0);
   CHECK(saturation_friction(p, 1.0) == doctest::Approx(0.05 + 0.071 * 0.7));
   CHECK(friction_hardening(p, saturation_friction(p, 0.8), 0.8) == doctest::Approx(0.0));
@@ -119,7 +124,8 @@ TEST_CASE("distortion bound: never below phi1; tight (1e-3 of the radius) where 
   // Small stresses (mu sigma / s* <= 0.02): the chord is within a part in 1e3 of s(sigma).
   const std::array<double, 3> s{-2e6, -5e6, -1e7};
   const double R = 0.5 * (s[0] - s[2]);
-  CHECK(distortion_bound(p, s, 0.5, 1e6) == doctest::Approx(distortion(p, s, 0.5, 1e6, Corner::none).phi1).scale(R).epsilon(1e-3));
+  CHECK(distortion_bound(p, s, 0.5, 1e6) ==
+        doctest::Approx(distortion(p, s, 0.5, 1e6, Corner::none).phi1).scale(R).epsilon(1e-3));
   CHECK(std::isinf(distortion_bound(p, {1e6, -1e6, -2e7}, 0.5, 1e6)));  // a tensile principal stress
 }
 
@@ -133,7 +139,9 @@ TEST_CASE("distortion gradient is P + mu~ N (envelope theorem), against finite d
     sp[static_cast<std::size_t>(i)] += 1e3;
     sm[static_cast<std::size_t>(i)] -= 1e3;
     const double fd = (distortion(p, sp, mu, c, Corner::none).phi1 - distortion(p, sm, mu, c, Corner::none).phi1) / 2e3;
-    CHECK(fd == doctest::Approx(d.P[static_cast<std::size_t>(i)] + d.mu_tilde * d.N[static_cast<std::size_t>(i)]).epsilon(1e-6).scale(1e-3));
+    CHECK(fd == doctest::Approx(d.P[static_cast<std::size_t>(i)] + d.mu_tilde * d.N[static_cast<std::size_t>(i)])
+                    .epsilon(1e-6)
+                    .scale(1e-3));
   }
 }
 
@@ -203,7 +211,9 @@ TEST_CASE("plane flow derivatives (the return map's analytic Jacobian) against c
   for (int trial = 0; trial < 300; ++trial) {
     const double sb = -3e9 * (0.5 + 0.5 * u(rng)), sa = sb + 1.5e9 * (0.5 + 0.5 * u(rng)) + 1e6;
     const double mu = 0.5 + 0.3 * u(rng);
-    CAPTURE(sa); CAPTURE(sb); CAPTURE(mu);
+    CAPTURE(sa);
+    CAPTURE(sb);
+    CAPTURE(mu);
     const auto f = plane_flow(p, sa, sb, mu, c);
     auto diff = [&](auto&& get, int which) {
       const double h = which == 2 ? 1e-6 : 1e-6 * std::max(std::abs(sa), std::abs(sb));
@@ -231,9 +241,14 @@ TEST_CASE("plane flow derivatives (the return map's analytic Jacobian) against c
     for (const double mu : {0.3, 0.52, 0.6}) {
       const double h = 1e-7;
       const auto sl = friction_hardening_slopes(p, mu, eta);
-      CHECK(sl[0] == doctest::Approx((friction_hardening(p, mu + h, eta) - friction_hardening(p, mu - h, eta)) / (2 * h)).epsilon(1e-5));
-      CHECK(sl[1] == doctest::Approx((friction_hardening(p, mu, eta + h) - friction_hardening(p, mu, eta - h)) / (2 * h)).epsilon(1e-5));
-      CHECK(cohesion_slope(p, eta) == doctest::Approx((cohesion(p, eta + h) - cohesion(p, eta - h)) / (2 * h)).epsilon(1e-6));
+      CHECK(sl[0] ==
+            doctest::Approx((friction_hardening(p, mu + h, eta) - friction_hardening(p, mu - h, eta)) / (2 * h))
+                .epsilon(1e-5));
+      CHECK(sl[1] ==
+            doctest::Approx((friction_hardening(p, mu, eta + h) - friction_hardening(p, mu, eta - h)) / (2 * h))
+                .epsilon(1e-5));
+      CHECK(cohesion_slope(p, eta) ==
+            doctest::Approx((cohesion(p, eta + h) - cohesion(p, eta - h)) / (2 * h)).epsilon(1e-6));
     }
 }
 
@@ -248,8 +263,11 @@ TEST_CASE("cap flow derivatives (the mixed sets' analytic Jacobian) against cent
     const double eta = 0.4 + 0.55 * u(rng);
     const double pc = cap_pressure(p, eta);
     const double pbar = pc * (0.2 + 1.0 * u(rng)), tau = pc * (0.05 + 0.5 * u(rng));
-    const std::array<double, 3> s{-pbar + tau * (0.2 + u(rng)), -pbar - tau * 0.3 * u(rng), -pbar - tau * (0.5 + u(rng))};
-    CAPTURE(eta); CAPTURE(pbar / pc); CAPTURE(tau / pc);
+    const std::array<double, 3> s{-pbar + tau * (0.2 + u(rng)), -pbar - tau * 0.3 * u(rng),
+                                  -pbar - tau * (0.5 + u(rng))};
+    CAPTURE(eta);
+    CAPTURE(pbar / pc);
+    CAPTURE(tau / pc);
     if (std::abs(pbar - 0.5 * pc) < 1e-3 * pc) continue;  // the kink of the extension
     const auto c = cap(p, s, eta, true, true);
     const double hs = 1e-6 * pc, he = 1e-7;
@@ -263,7 +281,9 @@ TEST_CASE("cap flow derivatives (the mixed sets' analytic Jacobian) against cent
       CHECK(std::abs(c.M2[static_cast<std::size_t>(j)] - (up.phi2 - dn.phi2) / (2 * hs)) < 1e-6);
       for (int i = 0; i < 3; ++i)
         CHECK(std::abs(c.dM2_ds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] -
-                       (up.M2[static_cast<std::size_t>(i)] - dn.M2[static_cast<std::size_t>(i)]) / (2 * hs)) * pc < 1e-5);
+                       (up.M2[static_cast<std::size_t>(i)] - dn.M2[static_cast<std::size_t>(i)]) / (2 * hs)) *
+                  pc <
+              1e-5);
     }
     const auto up = cap(p, s, eta + he, true, true), dn = cap(p, s, eta - he, true, true);
     CHECK(c.dphi2_deta == doctest::Approx((up.phi2 - dn.phi2) / (2 * he)).epsilon(1e-5));

@@ -16,10 +16,13 @@ namespace {
 ZerilliArmstrong copper() {
   // The shipped parameter file, read through the case reader.
   const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/materials/copper.toml";
-  const std::string case_text = "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\n"
-                                "h_over_dx = 1.5\n[[materials]]\nname = \"cu\"\nfile = \"" + path + "\"\n"
-                                "[[bodies]]\nname = \"b\"\nmaterial = \"cu\"\ndx = 1e-3\n"
-                                "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
+  const std::string case_text =
+      "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\n"
+      "h_over_dx = 1.5\n[[materials]]\nname = \"cu\"\nfile = \"" +
+      path +
+      "\"\n"
+      "[[bodies]]\nname = \"b\"\nmaterial = \"cu\"\ndx = 1e-3\n"
+      "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
   const auto tmp = std::string("/tmp/gransph_copper_case.toml");
   FILE* f = std::fopen(tmp.c_str(), "w");
   std::fputs(case_text.c_str(), f);

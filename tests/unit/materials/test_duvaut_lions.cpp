@@ -59,7 +59,8 @@ std::array<double, 4> differences(const AnandGu::State& a, const AnandGu::State&
 
 }  // namespace
 
-TEST_CASE("Duvaut-Lions uniaxial compaction: first-order convergence in dt at fixed T_R, eta within the strain's bound") {
+TEST_CASE(
+    "Duvaut-Lions uniaxial compaction: first-order convergence in dt at fixed T_R, eta within the strain's bound") {
   // The path on which the paper's exponential eq. 28 overshot eta: L_xx = -2e6 1/s, here for
   // 1e-7 s (ln V/V0 = -0.2), T_R = 1e-10 s; dt/T_R from 1e2 down to 1e-1 against a reference
   // at dt = T_R/100.
@@ -117,8 +118,8 @@ TEST_CASE("Duvaut-Lions shear at constant normal stress: first-order convergence
   };
   const AnandGu::State ref = end(p, TR / 100);
   const AnandGu::State ri = end(text_reading(0.0), TR / 100);
-  CHECK(ref.mu > p.mu0 * 1.01);  // the friction evolved
-  CHECK(ref.eta < eta);          // the layer dilated
+  CHECK(ref.mu > p.mu0 * 1.01);                                                            // the friction evolved
+  CHECK(ref.eta < eta);                                                                    // the layer dilated
   CHECK(std::abs(ref.stress(0, 1) - ri.stress(0, 1)) > 0.05 * std::abs(ri.stress(0, 1)));  // the rate effect
   std::vector<std::array<double, 4>> err;
   for (const double ratio : {100.0, 10.0, 1.0, 0.1}) {

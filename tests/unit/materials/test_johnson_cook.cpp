@@ -43,9 +43,11 @@ io::Case read_text(const std::string& text) {
   return io::read_case(tmp);
 }
 
-const std::string kCaseHead = "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n";
-const std::string kCaseBody = "[[bodies]]\nname = \"b\"\nmaterial = \"m\"\ndx = 1e-3\n"
-                              "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
+const std::string kCaseHead =
+    "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n";
+const std::string kCaseBody =
+    "[[bodies]]\nname = \"b\"\nmaterial = \"m\"\ndx = 1e-3\n"
+    "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
 
 double q_of(const Mat3& s) {
   const double a = s(0, 0) - s(1, 1), b = s(1, 1) - s(2, 2), c = s(2, 2) - s(0, 0);
@@ -189,7 +191,8 @@ TEST_CASE("Johnson-Cook through the case reader: the shipped 4340 steel, the EOS
       "initial_temperature = 294.0\n";
   const auto c2 = read_text(kCaseHead + inline_jc +
                             "eos = { model = \"mie_gruneisen\", sound_speed = 3940.0, s1 = 1.489, s2 = 0.0, s3 = 0.0, "
-                            "gamma0 = 2.02, a = 0.47 }\n" + kCaseBody);
+                            "gamma0 = 2.02, a = 0.47 }\n" +
+                            kCaseBody);
   const auto& cu = std::get<JohnsonCook>(c2.materials[0].law);
   REQUIRE(cu.params().eos.has_value());
   CHECK(cu.params().eos->c == 3940.0);

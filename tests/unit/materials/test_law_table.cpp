@@ -39,8 +39,10 @@ std::ptrdiff_t offset(double P::*m) {
 template <class L>
 std::size_t doubles_size() {
   using P = typename L::Params;
-  if constexpr (requires(P p) { p.eos; }) return offsetof(P, eos);
-  else return sizeof(P);
+  if constexpr (requires(P p) { p.eos; })
+    return offsetof(P, eos);
+  else
+    return sizeof(P);
 }
 
 /// A value just beyond a bound, on the wrong side.
@@ -144,7 +146,8 @@ TEST_CASE("set_parameter: by case-file name, checked, the law rebuilt") {
   CHECK_THROWS_WITH_AS(set_parameter(cu, "eos.sound_sped", 1.0), doctest::Contains("'eos.sound_speed'?"), InputError);
 
   Material jc{"steel", JohnsonCook(valid<JohnsonCook>())};
-  CHECK_THROWS_WITH_AS(set_parameter(jc, "eos.s1", 1.5), "the johnson_cook material \"steel\" has no [eos]", InputError);
+  CHECK_THROWS_WITH_AS(set_parameter(jc, "eos.s1", 1.5), "the johnson_cook material \"steel\" has no [eos]",
+                       InputError);
 }
 
 TEST_CASE("find_parameter: the bounds by name") {
@@ -199,7 +202,8 @@ TEST_CASE("README: the law tables are the laws' own") {
 
 TEST_CASE("case reader: a value out of its row's range is named at its key, an [eos] key in its table") {
   const std::string src = GRANSPH_SOURCE_DIR;
-  const std::string ag = src + "/cases/point/al2o3_compaction.toml", cu = src + "/cases/point/copper_uniaxial_strain.toml";
+  const std::string ag = src + "/cases/point/al2o3_compaction.toml",
+                    cu = src + "/cases/point/copper_uniaxial_strain.toml";
   CHECK_THROWS_WITH_AS(io::read_point_case(ag, {"material.h_mu=-1.0"}),
                        doctest::Contains("--set material.h_mu:1: key 'h_mu': h_mu = -1 must be >= 0"), InputError);
   CHECK_THROWS_WITH_AS(io::read_point_case(ag, {"material.s_star=1e6"}),

@@ -92,15 +92,15 @@ TEST_CASE("point driver: a superposed rigid spin gives the rotated stress") {
 TEST_CASE("point driver: copper in uniaxial strain saturates at the flow stress") {
   ZerilliArmstrong::Params p;
   const ZerilliArmstrong cu(p);
-  const auto rows = drive(cu, cu.initial_state(), 8600.0, 0.0, {seg(PathKind::uniaxial_strain, -1e5, 1e-6)},
-                          {1e-9, 100, 1e-12});
+  const auto rows =
+      drive(cu, cu.initial_state(), 8600.0, 0.0, {seg(PathKind::uniaxial_strain, -1e5, 1e-6)}, {1e-9, 100, 1e-12});
   const auto& last = rows.back();
   const double eps_p = last.state[0], T = last.state[1];
   // Plastic uniaxial strain: sigma_yy - sigma_xx = sigma_y (the deviator sits on the J2 surface);
   // equivalent strain rate sqrt(2/3 D':D') = (2/3) |D_xx|.
   // The return uses the start-of-step temperature: allow the last step's heating (< 0.1%).
-  CHECK(last.stress(1, 1) - last.stress(0, 0) == doctest::Approx(cu.flow_stress(eps_p, T, 2.0 / 3.0 * 1e5))
-                                                    .epsilon(1e-3));
+  CHECK(last.stress(1, 1) - last.stress(0, 0) ==
+        doctest::Approx(cu.flow_stress(eps_p, T, 2.0 / 3.0 * 1e5)).epsilon(1e-3));
   CHECK(T > 298.0);
   CHECK(last.density == doctest::Approx(8600.0 * std::exp(0.1)).epsilon(1e-12));
 }

@@ -157,7 +157,8 @@ TEST_CASE("von_mises uniaxial stress with linear hardening: slope E H/(E+H) afte
   const auto& a = rows[rows.size() - 501];
   const auto& b = rows.back();
   REQUIRE(a.state[0] > 0);
-  CHECK((b.stress(0, 0) - a.stress(0, 0)) / (1e3 * (b.time - a.time)) == doctest::Approx(E * H / (E + H)).epsilon(1e-6));
+  CHECK((b.stress(0, 0) - a.stress(0, 0)) / (1e3 * (b.time - a.time)) ==
+        doctest::Approx(E * H / (E + H)).epsilon(1e-6));
   CHECK(b.stress(0, 0) == doctest::Approx(Y + H * b.state[0]).epsilon(1e-9));
   CHECK(std::abs(b.stress(1, 1)) < 1e-9 * b.stress(0, 0));
 }
@@ -169,7 +170,8 @@ TEST_CASE("von_mises: the Taylor bar steel (sigma_y = 0.6 GPa, Mie-Grueneisen) r
       "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n"
       "[[materials]]\nname = \"steel\"\nmodel = \"von_mises\"\ndensity = 7850.0\nyoungs_modulus = 200e9\n"
       "poisson_ratio = 0.29\nyield_stress = 0.6e9\n"
-      "eos = { model = \"mie_gruneisen\", sound_speed = 3630.0, s1 = 1.8, s2 = 0.0, s3 = 0.0, gamma0 = 1.81, a = 0.0 }\n"
+      "eos = { model = \"mie_gruneisen\", sound_speed = 3630.0, s1 = 1.8, s2 = 0.0, s3 = 0.0, gamma0 = 1.81, a = 0.0 "
+      "}\n"
       "[[bodies]]\nname = \"b\"\nmaterial = \"steel\"\ndx = 1e-3\n"
       "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
   const std::string tmp = "/tmp/gransph_von_mises_case.toml";
@@ -184,8 +186,8 @@ TEST_CASE("von_mises: the Taylor bar steel (sigma_y = 0.6 GPa, Mie-Grueneisen) r
   // Uniaxial strain to 5% at 1e5/s: the deviator sits at 0.6 GPa, and the pressure is the
   // Mie-Grueneisen one at the row's density and the previous row's energy (the law takes the
   // start-of-step energy): rho0 C^2 mu (1 + (1 - gamma0/2) mu)/(1 - (S - 1) mu)^2 + gamma0 rho0 e.
-  const auto rows = drive(law, law.initial_state(), 7850.0, 0.0, {seg(PathKind::uniaxial_strain, -1e5, 5e-7)},
-                          {1e-10, 1, 1e-12});
+  const auto rows =
+      drive(law, law.initial_state(), 7850.0, 0.0, {seg(PathKind::uniaxial_strain, -1e5, 5e-7)}, {1e-10, 1, 1e-12});
   const auto& r = rows.back();
   const auto& prev = rows[rows.size() - 2];
   CHECK(r.stress(1, 1) - r.stress(0, 0) == doctest::Approx(0.6e9).epsilon(1e-9));

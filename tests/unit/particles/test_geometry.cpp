@@ -47,7 +47,9 @@ TEST_CASE("polar lattice: areas sum to the exact area of annuli, sectors and dis
   }
 }
 
-TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered offsets lean neither way, mirrored are 0 or 1/2") {
+TEST_CASE(
+    "polar row phases: in [0, 1); golden rows never line up, scattered offsets lean neither way, mirrored are 0 or "
+    "1/2") {
   for (const RowPhase ph : {RowPhase::aligned, RowPhase::golden, RowPhase::scattered, RowPhase::mirrored})
     for (Index k = 0; k < 200; ++k) {
       const double f = row_phase(ph, k);
@@ -71,7 +73,8 @@ TEST_CASE("polar row phases: in [0, 1); golden rows never line up, scattered off
   double lean = 0, mean = 0;
   const int N = 2000;
   for (Index k = 0; k < N; ++k) {
-    lean += std::sin(2 * std::numbers::pi * (row_phase(RowPhase::scattered, k + 1) - row_phase(RowPhase::scattered, k)));
+    lean +=
+        std::sin(2 * std::numbers::pi * (row_phase(RowPhase::scattered, k + 1) - row_phase(RowPhase::scattered, k)));
     mean += row_phase(RowPhase::scattered, k);
   }
   CHECK(std::abs(lean / N) < 0.07);
@@ -125,7 +128,7 @@ TEST_CASE("depth_inside: the distance to the nearest edge, positive inside, nega
   const Annulus a{Vec::Zero(), 1.0, 3.0};
   CHECK(depth_inside(a, Vec(0.0, 1.25)) == doctest::Approx(0.25));  // near the bore
   CHECK(depth_inside(a, Vec(2.5, 0.0)) == doctest::Approx(0.5));    // near the outer edge
-  CHECK(depth_inside(a, Vec(0.5, 0.0)) < 0.0);                     // in the bore
+  CHECK(depth_inside(a, Vec(0.5, 0.0)) < 0.0);                      // in the bore
   // A quarter of the annulus: a point at r = 2 and 10 deg lies 2 sin(10 deg) from the edge at 0.
   const AnnularSector q{Vec::Zero(), 1.0, 3.0, 0.0, 0.5 * std::numbers::pi};
   const double t = 10.0 * std::numbers::pi / 180.0;

@@ -28,9 +28,9 @@ Patch make_patch(const MatD& L, const Vec& v0, bool irregular = true) {
   const double dx = 1e-3;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
-  const auto pts = irregular
-      ? particles::fill(particles::Disc{Vec(0.01, -0.02), 0.012}, dx, particles::Lattice::polar)
-      : particles::fill(particles::Rectangle{Vec(-0.01, -0.03), Vec(0.03, -0.01)}, dx, particles::Lattice::square);
+  const auto pts = irregular ? particles::fill(particles::Disc{Vec(0.01, -0.02), 0.012}, dx, particles::Lattice::polar)
+                             : particles::fill(particles::Rectangle{Vec(-0.01, -0.03), Vec(0.03, -0.01)}, dx,
+                                               particles::Lattice::square);
   for (const auto& q : pts) {
     const Vec x = irregular ? Vec(q.x + dx * Vec(u(rng), u(rng))) : q.x;
     const Index i = t.p.add(x, 7800 * q.area, 7800, 1.5 * dx, 0, 0, 0);
