@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "gransph/core/error.hpp"
+#include "gransph/io/csv.hpp"
 #include "gransph/io/files.hpp"
 #include "gransph/io/json.hpp"
 #include "gransph/io/render.hpp"
@@ -513,11 +514,11 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   j.line(0).end_object();
   io::write_atomically((d / "bands.json").string(), j.str() + "\n");
 
-  std::ostringstream circles, angles, history;
-  circles << "time_s,radius_m,radial_fraction,bands_in_cell,band_count_full_circle,mean_spacing_m,mean_fwhm_m,"
-             "mean_width95_m,gamma1_min,gamma1_median,gamma1_max\n"
-          << std::setprecision(8);
-  history << "time_s,radial_fraction,radius_m,strongest_band_peak_gamma1,gamma1_median\n" << std::setprecision(8);
+  std::string circles =
+      io::csv_header({"time_s", "radius_m", "radial_fraction", "bands_in_cell", "band_count_full_circle",
+                      "mean_spacing_m", "mean_fwhm_m", "mean_width95_m", "gamma1_min", "gamma1_median", "gamma1_max"});
+  std::string history =
+      io::csv_header({"time_s", "radial_fraction", "radius_m", "strongest_band_peak_gamma1", "gamma1_median"});
   for (std::size_t fi = 0; fi < r.frames.size(); ++fi)
     for (const auto& c : r.frames[fi]) {
       std::vector<double> fw, w9;
@@ -528,32 +529,34 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
         strongest = std::max(strongest, b.peak);
       }
       const double n = static_cast<double>(c.bands.size()) * r.copies;
-      circles << r.times[fi] << ',' << c.radius << ',' << c.fraction << ',' << c.bands.size() << ',' << n << ','
-              << (n > 0 ? kTwoPi * c.radius / n : 0.0) << ',' << mean(fw) << ',' << mean(w9) << ',' << c.g_min << ','
-              << c.g_median << ',' << c.g_max << '\n';
-      history << r.times[fi] << ',' << c.fraction << ',' << c.radius << ',' << strongest << ',' << c.g_median << '\n';
+      circles += io::CsvRow(8)
+                     .cells(r.times[fi], c.radius, c.fraction, c.bands.size(), n, n > 0 ? kTwoPi * c.radius / n : 0.0,
+                            mean(fw), mean(w9), c.g_min, c.g_median, c.g_max)
+                     .str();
+      history += io::CsvRow(8).cells(r.times[fi], c.fraction, c.radius, strongest, c.g_median).str();
     }
-  // Fig. 8: band angle to the radial direction against radius, final frame; the two sets.
-  angles << "radius_m,radial_fraction,ccw_angle_deg,cw_angle_deg,angle_between_sets_deg,ccw_weight,cw_weight\n"
-         << std::setprecision(6);
+  // Fig. 8: band angle to the radial direction against radius, final frame; the two sets (an
+  // empty cell where a set has no band).
+  std::string angles = io::csv_header({"radius_m", "radial_fraction", "ccw_angle_deg", "cw_angle_deg",
+                                       "angle_between_sets_deg", "ccw_weight", "cw_weight"});
   for (const auto& c : r.frames.back()) {
     const double k = 180.0 / std::numbers::pi;
     const bool a = c.weight_ccw > 0, b = c.weight_cw > 0;
-    angles << c.radius << ',' << c.fraction << ',' << (a ? num(c.psi_ccw * k) : std::string("")) << ','
-           << (b ? num(-c.psi_cw * k) : std::string("")) << ','
-           << (a && b ? num((c.psi_ccw - c.psi_cw) * k) : std::string("")) << ',' << c.weight_ccw << ',' << c.weight_cw
-           << '\n';
+    using opt = std::optional<double>;
+    angles += io::CsvRow(6)
+                  .cells(c.radius, c.fraction, a ? opt(c.psi_ccw * k) : opt(), b ? opt(-c.psi_cw * k) : opt(),
+                         a && b ? opt((c.psi_ccw - c.psi_cw) * k) : opt(), c.weight_ccw, c.weight_cw)
+                  .str();
   }
-  io::write_atomically((d / "bands_circles.csv").string(), circles.str());
-  io::write_atomically((d / "band_history.csv").string(), history.str());
-  io::write_atomically((d / "band_angles.csv").string(), angles.str());
-  std::ostringstream collapse;
-  collapse << "time_s,bore_radius_m,layer_inner_radius_m,layer_outer_radius_m,global_tangential_strain\n"
-           << std::setprecision(8);
+  io::write_atomically((d / "bands_circles.csv").string(), circles);
+  io::write_atomically((d / "band_history.csv").string(), history);
+  io::write_atomically((d / "band_angles.csv").string(), angles);
+  std::string collapse = io::csv_header(
+      {"time_s", "bore_radius_m", "layer_inner_radius_m", "layer_outer_radius_m", "global_tangential_strain"});
   for (std::size_t fi = 0; fi < r.times.size(); ++fi)
-    collapse << r.times[fi] << ',' << r.bore[fi] << ',' << r.r_in[fi] << ',' << r.r_out[fi] << ','
-             << r.r_in[fi] / r.r_in.front() - 1.0 << '\n';
-  io::write_atomically((d / "collapse.csv").string(), collapse.str());
+    collapse +=
+        io::CsvRow(8).cells(r.times[fi], r.bore[fi], r.r_in[fi], r.r_out[fi], r.r_in[fi] / r.r_in.front() - 1.0).str();
+  io::write_atomically((d / "collapse.csv").string(), collapse);
 
   // Comparison with Tables 6-7: the reference rows of the layer's material beside this run.
   std::ifstream ref(reference_csv);

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "gransph/io/csv.hpp"
 #include "gransph/io/files.hpp"
 #include "gransph/io/json.hpp"
 
@@ -185,14 +186,13 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
 
   // Overlays: data, initial and final model.
   const auto a = p.predict(r.initial.all), b = p.predict(r.final.all);
-  std::ostringstream o;
-  o << "channel,t,y,sigma,model_initial,model_final\n" << std::setprecision(12);
+  std::string o = io::csv_header({"channel", "t", "y", "sigma", "model_initial", "model_final"});
   for (std::size_t c = 0; c < p.data().channels.size(); ++c) {
     const auto& s = p.data().channels[c];
     for (std::size_t i = 0; i < s.t.size(); ++i)
-      o << s.channel << ',' << s.t[i] << ',' << s.y[i] << ',' << s.sigma[i] << ',' << a[c][i] << ',' << b[c][i] << '\n';
+      o += io::CsvRow(12).cells(s.channel, s.t[i], s.y[i], s.sigma[i], a[c][i], b[c][i]).str();
   }
-  io::write_atomically(dir + "/overlay.csv", o.str());
+  io::write_atomically(dir + "/overlay.csv", o);
 }
 
 }  // namespace gransph::discovery

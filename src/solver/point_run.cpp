@@ -13,6 +13,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/tensor.hpp"
+#include "gransph/io/csv.hpp"
 #include "gransph/io/files.hpp"
 
 namespace gransph::solver {
@@ -95,20 +96,13 @@ Table point_table(const io::PointCase& c) {
 
 long run_point(const io::PointCase& c, const std::string& csv_path) {
   const Table t = point_table(c);
-  std::ostringstream out;
-  for (std::size_t k = 0; k < t.columns.size(); ++k) out << (k ? "," : "") << t.columns[k];
-  out << '\n' << std::setprecision(12);
+  std::string out = io::csv_header(t.columns);
   for (const auto& row : t.rows) {
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      out << (k ? "," : "");
-      if (std::isnan(row[k]))
-        out << "nan";
-      else
-        out << row[k];
-    }
-    out << '\n';
+    io::CsvRow r(12);
+    for (const double x : row) r.cell(x);
+    out += r.str();
   }
-  io::write_atomically(csv_path, out.str());
+  io::write_atomically(csv_path, out);
   return static_cast<long>(t.rows.size());
 }
 

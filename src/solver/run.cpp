@@ -19,6 +19,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/io/binary.hpp"
 #include "gransph/io/checkpoint_file.hpp"
+#include "gransph/io/csv.hpp"
 #include "gransph/io/json.hpp"
 #include "gransph/io/progress.hpp"
 #include "gransph/io/run_dir.hpp"
@@ -295,12 +296,12 @@ class Runner {
     if (sim_.steps() == history_step_) return;
     history_step_ = sim_.steps();
     const auto E = sim_.energies();
-    std::ostringstream row;
-    row << std::setprecision(12) << sim_.time() << ',' << sim_.steps() << ',' << dt << ',' << E.kinetic << ','
-        << E.strain << ',' << E.internal << ',' << E.total() << ',' << sim_.boundary_work() << ',' << E.momentum[0]
-        << ',' << E.momentum[1] << ',' << sim_.contact_work() << ',' << sim_.angular_momentum() << ','
-        << (std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0) << '\n';
-    hist_.append(row.str());
+    hist_.append(io::CsvRow(12)
+                     .cells(sim_.time(), sim_.steps(), dt, E.kinetic, E.strain, E.internal, E.total(),
+                            sim_.boundary_work(), E.momentum[0], E.momentum[1], sim_.contact_work(),
+                            sim_.angular_momentum(),
+                            std::isfinite(sim_.closest_contact()) ? sim_.closest_contact() : -1.0)
+                     .str());
   }
 
   // Probes: one CSV per impedance face, a row every probe_interval (0: every step).
@@ -309,10 +310,9 @@ class Runner {
     for (std::size_t k = 0; k < faces.size(); ++k) {
       if (sim_.time() < next_probe_[k] * (1.0 - 1e-12)) continue;
       const auto r = sim_.face_reading(k);
-      std::ostringstream row;
-      row << std::setprecision(10) << sim_.time() << ',' << r.normal_stress << ',' << r.shear_stress << ','
-          << r.normal_velocity << ',' << r.shear_velocity << '\n';
-      probes_[k].append(row.str());
+      probes_[k].append(io::CsvRow(10)
+                            .cells(sim_.time(), r.normal_stress, r.shear_stress, r.normal_velocity, r.shear_velocity)
+                            .str());
       next_probe_[k] += faces[k].probe_interval;
       if (faces[k].probe_interval > 0)
         next_probe_[k] = advance_schedule(next_probe_[k], faces[k].probe_interval, sim_.time(), 0.0);
