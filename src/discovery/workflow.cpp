@@ -278,7 +278,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     auto say = [&](const std::string& what) {
       if (!log) return;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(log, "discover: iteration %d: %s (%ld model evaluations, %.0f s)\n", it, what.c_str(),
+      std::fprintf(log, "discover: iteration %d: %s (%ld model evaluations, %.0f s)\n", it + 1, what.c_str(),
                    p.evaluations() - e0, s);
       std::fflush(log);
     };

@@ -68,6 +68,16 @@ sph::Settings read_sph(TableReader t, double& skin_over_h) {
 /// the Params default.
 template <class P, std::size_t N>
 void read_rows(TableReader& t, P& p, const std::array<materials::Parameter<P>, N>& rows) {
+  // Every missing required key at once (an inline law has about twenty).
+  std::vector<std::string> missing;
+  for (const auto& r : rows)
+    if (r.need == materials::Need::required && !t.has(std::string(r.name))) missing.emplace_back(r.name);
+  if (missing.size() > 1) {
+    std::string rest;
+    for (std::size_t k = 1; k < missing.size(); ++k) rest += (k > 1 ? ", " : "") + missing[k];
+    t.fail(missing.front(), "missing, and so are " + std::to_string(missing.size() - 1) + " more required keys: " +
+                                rest + " (gransph laws lists every law's keys with their units and ranges)");
+  }
   for (const auto& r : rows) {
     const std::string key(r.name);
     p.*r.member = r.need == materials::Need::required ? t.number(key) : t.number(key, p.*r.member);
@@ -173,7 +183,8 @@ std::string material_file_path(const std::string& case_path, const std::string& 
 
 toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   const auto path = material_file_path(case_path, t.string("file"));
-  if (!std::filesystem::exists(path)) t.fail("file", "no material file " + path);
+  if (!std::filesystem::exists(path))
+    t.fail("file", "no material file " + path + " (a relative path is taken from the case file's directory)");
   if (!std::filesystem::is_regular_file(path)) t.fail("file", path + " is not a material file (a directory?)");
   toml::value root = parse_file(path);
   for (const auto& [key, value] : t.value().as_table()) {

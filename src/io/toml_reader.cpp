@@ -35,7 +35,10 @@ void TableReader::fail(const std::string& key, const std::string& what) const {
   throw InputError(where(at) + ": " + (k.empty() ? std::string("top level") : "key '" + k + "'") + ": " + what);
 }
 
-bool TableReader::has(const std::string& key) const { return v_.as_table().count(key) != 0; }
+bool TableReader::has(const std::string& key) const {
+  asked_.insert(key);
+  return v_.as_table().count(key) != 0;
+}
 
 const toml::value& TableReader::raw(const std::string& key) {
   if (!has(key)) {
@@ -188,8 +191,17 @@ std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
 void TableReader::finish() const {
   for (const auto& [k, val] : v_.as_table()) {
     if (used_.count(k)) continue;
+    // The key the reader asked for that is nearest to it (one or two letters off) is most likely
+    // the one meant, in a file or a --set alike.
+    std::string hint;
+    std::size_t best = 3;
+    for (const auto& a : asked_)
+      if (edit_distance(k, a) < best) {
+        best = edit_distance(k, a);
+        hint = ": a misspelling of '" + a + "'?";
+      }
     throw InputError(where(val) + ": key '" + key_path(k) + "': unknown key" +
-                     (path_.empty() ? std::string() : " in table [" + path_ + "]"));
+                     (path_.empty() ? std::string() : " in table [" + path_ + "]") + hint);
   }
 }
 

@@ -437,7 +437,7 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
   io::JsonWriter j(12);
   j.begin_object();
   j.line(2).key("case").string(c.name);
-  j.line(2).key("case_file").string(c.path);
+  j.line(2).key("case_file").string(fs::absolute(c.path).string());
   j.line(2).key("overrides").begin_array();
   for (const auto& x : o.overrides) j.string(x);
   j.end_array();
@@ -454,7 +454,7 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
   j.line(2).key("neighbor_rebuilds").integer(s.rebuilds);
   j.line(2).key("peak_memory_bytes").integer(peak_memory_bytes());
   j.line(2).key("frames").integer(s.frames);
-  j.line(2).key("final_energy_J").begin_object();
+  j.line(2).key("final_energy_J_per_m").begin_object();
   j.key("kinetic").number(E.kinetic).key("strain").number(E.strain).key("internal").number(E.internal);
   j.key("total").number(E.total()).key("boundary_work").number(sim.boundary_work());
   j.key("contact_work").number(sim.contact_work());

@@ -49,8 +49,8 @@ class RunDirectories(unittest.TestCase):
         self.assertIs(h["time_s"], h["time"])
         self.assertIn("kinetic_J_per_m", h)
         self.assertAlmostEqual(h["time_s"][-1], s["simulated_time_s"], delta=1e-12)
-        self.assertAlmostEqual(h["kinetic_J_per_m"][-1], s["final_energy_J"]["kinetic"],
-                               delta=1e-9 * max(1.0, abs(s["final_energy_J"]["kinetic"])))
+        self.assertAlmostEqual(h["kinetic_J_per_m"][-1], s["final_energy_J_per_m"]["kinetic"],
+                               delta=1e-9 * max(1.0, abs(s["final_energy_J_per_m"]["kinetic"])))
         # the cylinder writes a row per history interval: the last row is the last step
         self.assertEqual(int(self.cyl.histories["step"][-1]), self.cyl.summary["steps"])
 

@@ -21,8 +21,10 @@ class CsvRow {
 
   CsvRow& cell(double x) {
     sep();
-    if (std::isnan(x)) os_ << "nan";
-    else os_ << x;
+    if (std::isnan(x))
+      os_ << "nan";
+    else
+      os_ << x;
     return *this;
   }
   CsvRow& cell(std::int64_t n) {
@@ -48,9 +50,12 @@ class CsvRow {
  private:
   template <class T>
   void add(const T& v) {
-    if constexpr (std::is_integral_v<T>) cell(static_cast<std::int64_t>(v));
-    else if constexpr (std::is_convertible_v<T, std::string_view>) cell(std::string_view(v));
-    else cell(v);
+    if constexpr (std::is_integral_v<T>)
+      cell(static_cast<std::int64_t>(v));
+    else if constexpr (std::is_convertible_v<T, std::string_view>)
+      cell(std::string_view(v));
+    else
+      cell(v);
   }
   void sep() {
     if (!first_) os_ << ',';

@@ -66,6 +66,7 @@ class TableReader {
   const toml::value& v_;
   std::string path_;
   mutable std::set<std::string> used_;
+  mutable std::set<std::string> asked_;  ///< every key looked for, present or not (for hints)
 };
 
 /// Arrays and inline tables may nest this deep: toml11 parses them recursively, and 10,000
