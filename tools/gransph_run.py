@@ -13,7 +13,7 @@ As a module (tools/ on sys.path):
     run.bodies                           # setup.toml's bodies: name, material, model, particle range
     run.bands                            # gransph bands' report (None if it has not run)
 
-What a run holds is README.md's "Outputs of a run" and "Band analysis". Tables keep the files'
+What a run holds is cases/README.md's "Outputs of a run" and "Band analysis". Tables keep the files'
 column names and add each with its SI unit appended ("time" -> "time_s"); either name reads the
 same array. Columns already named with their unit (the band report's "time_s") are kept.
 
@@ -35,20 +35,20 @@ import zlib
 
 import numpy as np
 
-# Units of the run's CSV columns (README "Outputs of a run"): per unit thickness in plane strain.
+# Units of the run's CSV columns (cases/README.md "Outputs of a run"): per unit thickness in plane strain.
 COLUMN_UNITS = {
     "time": "s", "dt": "s", "step": "",
     "kinetic": "J_per_m", "strain": "J_per_m", "internal": "J_per_m", "total": "J_per_m",
     "boundary_work": "J_per_m", "contact_work": "J_per_m",
     "momentum_x": "kg_m_per_s_per_m", "momentum_y": "kg_m_per_s_per_m",
     "angular_momentum": "kg_m2_per_s_per_m", "closest_contact": "spacings",
-    # probes (README "Pressure-shear plate impact"): stresses compression and anvil drag positive
+    # probes (cases/README.md "Pressure-shear plate impact"): stresses compression and anvil drag positive
     "normal_stress": "Pa", "shear_stress": "Pa", "normal_velocity": "m_per_s", "shear_velocity": "m_per_s",
     # gransph profile
     "position": "m",
 }
 
-# Units of the frames' point arrays (src/io/vtk_writer.cpp and README "Opening the output in
+# Units of the frames' point arrays (src/io/vtk_writer.cpp and cases/README.md "Opening the output in
 # ParaView"; the state variables of the laws in cases/materials/README.md). Label form.
 FIELD_UNITS = {
     "velocity": "m/s", "acceleration": "m/s^2", "stress": "Pa", "pressure": "Pa", "von_mises": "Pa",
@@ -365,7 +365,7 @@ def read_pvd(path):
 
 
 class Run:
-    """A run directory of `gransph run` (README "Outputs of a run"); every part is read when
+    """A run directory of `gransph run` (cases/README.md "Outputs of a run"); every part is read when
     first asked for, and is None when the run does not hold it."""
 
     def __init__(self, path):

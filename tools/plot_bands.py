@@ -172,7 +172,7 @@ def main(argv=None):
     ax.plot(k["time_s"] * 1e6, k["layer_inner_radius_m"] * 1e3, color="C1", label="layer inner radius")
     ax.plot(k["time_s"] * 1e6, k["layer_outer_radius_m"] * 1e3, color="C2", label="layer outer radius")
     r0 = rep["layer_inner_radius_initial_m"] * 1e3
-    # e_t = r_in(t)/r_in(0) - 1 (README "Band analysis"): the Tables' e_t as the radius it implies
+    # e_t = r_in(t)/r_in(0) - 1 (cases/README.md "Band analysis"): the Tables' e_t as the radius it implies
     reference_lines(ax, rows, "global_tangential_strain", transform=lambda e: r0 * (1 + e))
     ax.set_xlabel("time (μs)")
     ax.set_ylabel("radius (mm)")

@@ -9,7 +9,7 @@ Usage:
       one probe column of several runs on one plot
 
 OUT defaults to RUN_DIR. A probe file is probes/<face>.csv, named by the case's impedance face
-(README "Case-file reference"), with time, normal_stress, shear_stress (compression and the drag
+(cases/README.md "Case-file reference"), with time, normal_stress, shear_stress (compression and the drag
 on the anvil positive, Pa), normal_velocity, shear_velocity (m/s). The measuring face is --probe,
 else the run's only probe, else the one face of the case file with no incoming wave (no `flyer`
 and no incoming velocities: the face the transmitted wave reaches, as the experiment's rear-anvil

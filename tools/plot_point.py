@@ -25,7 +25,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gransph_run  # noqa: E402
 
-# The point CSV's columns and units (README "Material-point cases"; energy is specific).
+# The point CSV's columns and units (cases/README.md "Material-point cases"; energy is specific).
 POINT_UNITS = {"time": "s", "sxx": "Pa", "syy": "Pa", "szz": "Pa", "sxy": "Pa", "pressure": "Pa",
                "tau_bar": "Pa", "density": "kg_per_m3", "energy": "J_per_kg", "phi1": "Pa", "phi2": "Pa"}
 # State panels: label, unit, scale to the unit.

@@ -428,7 +428,7 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
       if (den > 0) rep.band_speed_m_per_s = (n * std_ - st * sd) / den;
     }
   }
-  // Strains (README "Band analysis"): e_t at the layer's inner boundary; e_s from the bands on the
+  // Strains (cases/README.md "Band analysis"): e_t at the layer's inner boundary; e_s from the bands on the
   // innermost circle.
   rep.global_tangential_strain = rep.r_in.back() / rep.r_in.front() - 1.0;
   if (!last.empty()) {

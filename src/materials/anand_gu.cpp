@@ -569,7 +569,7 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
   const Mat3 Tbar =
       elastic_trial ? trial_sym : Mat3(V * Eigen::Vector3d(ret.s[0], ret.s[1], ret.s[2]).asDiagonal() * V.transpose());
   // Duvaut-Lions (eqs. 27-29) by backward Euler (Simo & Hughes 1998, Sect. 2.7; the paper's
-  // exponential eq. 28 is inconsistent between its limits, see README "Rate dependence"):
+  // exponential eq. 28 is inconsistent between its limits, see cases/materials/README.md "Rate dependence"):
   //   T = (T_trial + (dt/T_R) Tbar) / (1 + dt/T_R),   q = (q_n + (dt/T_R) qbar) / (1 + dt/T_R),
   // i.e. T = T_trial + w (Tbar - T_trial) and q = q_n + w (qbar - q_n) with w = dt/(dt + T_R):
   // the stress takes the share w of the return's plastic correction and the internal variables

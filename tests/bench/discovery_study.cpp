@@ -1,4 +1,4 @@
-// The discrepancy workflow's statistics (its recovery criteria, README "Discrepancy workflow")
+// The discrepancy workflow's statistics (its recovery criteria, cases/README.md "Discrepancy workflow")
 // on one experiment: for each of its candidate effects hidden alone in synthetic data, over
 // seeds, how often the right name and nothing else is added, the parameter recovered within
 // max(3 sigma, 10%), the final chi2/dof within 1 +- 3 sqrt(2/nu) and at least 80% of the excess

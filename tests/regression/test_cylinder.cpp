@@ -93,7 +93,7 @@ TEST_CASE("sector_spinning_ring") {
   // suddenly applied, so the ring breathes about its static state.
   // 1. The sector's faces add nothing: a 30 deg sector is the full ring whose lattice is twelve
   //    copies of the sector's (lattice_symmetry = 12). On the golden-phase lattice (chiral in a
-  //    wedge, README "Particle lattices") the two runs' angular momenta agree within 1e-9 of
+  //    wedge, cases/README.md "Particle lattices") the two runs' angular momenta agree within 1e-9 of
   //    its size (round-off in a different summation order) and the mid-wall hoop stress's
   //    mean and spread within 1e-6, while the lattice's own torque moves both by ~1e-4.
   // 2. On the mirror-symmetric aligned and mirrored lattices there is no torque: the sector

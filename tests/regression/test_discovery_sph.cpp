@@ -69,7 +69,7 @@ TEST_CASE("discover_sph_hidden_effect") {
   // hidden in the plate impact's rear-anvil velocities (seed 11); the analysis starts with every
   // candidate off and never reads the truth. The recovery criteria: the right name alone, T_R
   // within max(3 sigma, 10%), chi2/dof within 1 +- 3 sqrt(2/nu), >= 80% of the excess misfit
-  // removed. (tools/discovery_study sph runs every candidate over 3 seeds: README.)
+  // removed. (tools/discovery_study sph runs every candidate over 3 seeds: cases/README.md.)
   // One thread: the 70-particle cell gains nothing from two, and a barrier every pass costs.
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);

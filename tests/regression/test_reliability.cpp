@@ -1,4 +1,4 @@
-// Reliability (README "Checkpoint and restart"): a run stopped and restarted ends bit for bit
+// Reliability (cases/README.md "Reliability", "Checkpoint and restart"): a run stopped and restarted ends bit for bit
 // where the uninterrupted run ends, whatever the thread counts; SIGTERM checkpoints and exits
 // 143; a run that blows up stops naming step, time, particle, body and field and leaves its last
 // good state; malformed inputs (tests/data/bad/manifest.tsv) fail with their message and write

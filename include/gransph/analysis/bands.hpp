@@ -1,5 +1,5 @@
 #pragma once
-// Shear-band statistics of a cylinder-collapse run (README "Band analysis"), from the field
+// Shear-band statistics of a cylinder-collapse run (cases/README.md "Band analysis"), from the field
 // gamma1 (the distortion mechanism's accumulated plastic shear strain) of the granular layer.
 //
 // In every frame, gamma1 is sampled on circles about the axis through the layer (radial

@@ -11,7 +11,7 @@
 //  rotated by every multiple of the sector angle that brings them within `band` of the wedge:
 //  near the axis, where the wedge is narrower than the kernel, that is many images, up to all
 //  copies - 1, so a particle there sees the full ring around it (the axis is not singular for
-//  the sums; see README "Sector periodicity and the axis").
+//  the sums; see cases/README.md "Sector periodicity and the axis").
 #include <vector>
 
 #include "gransph/particles/particle_set.hpp"

@@ -4,7 +4,7 @@
 // particle's own group (sph::KinematicRates::normal). Pressure loads on a free surface are in
 // boundary/pressure_load.hpp.
 //
-// Contact (README "Contact and surface loads"): a pair (a, b) of particles of different groups
+// Contact (cases/README.md "Contact and surface loads"): a pair (a, b) of particles of different groups
 // interacts when b lies within one spacing of a along the contact normal n and within one
 // spacing of it aside. n is a rigid side's own outward normal (a rigid body's surface is exact),
 // else (n_a - n_b)/|n_a - n_b| (a's outward normal against b's), else the line of centres. With

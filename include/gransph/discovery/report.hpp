@@ -1,5 +1,5 @@
 #pragma once
-// The written outputs of `gransph discover` (README "Discrepancy workflow", Outputs).
+// The written outputs of `gransph discover` (cases/README.md "Discrepancy workflow", Outputs).
 #include <string>
 
 #include "gransph/discovery/workflow.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // `gransph discover`: find where simulation and measurement disagree, name the missing effect,
-// add it, and show the gap shrink. README "Discrepancy workflow" states every test,
+// add it, and show the gap shrink. cases/README.md "Discrepancy workflow" states every test,
 // threshold and formula used here.
 #include <cstdio>
 #include <string>
@@ -86,7 +86,7 @@ std::vector<const Effect*> candidate_pool(const Problem& p, std::vector<std::str
 /// baseline before an effect is hidden in it).
 Values off_values(const std::vector<const Effect*>& pool);
 
-/// The loop (README): fit the baseline, detect, score the candidates, add the best if the
+/// The loop (cases/README.md): fit the baseline, detect, score the candidates, add the best if the
 /// likelihood-ratio test and BIC both favour it, until the misfit is noise, nothing passes, or
 /// the budget is spent. A line per step goes to `log` when one is given.
 Report discover(const Problem& p, std::vector<std::string> candidates = {}, std::FILE* log = nullptr);

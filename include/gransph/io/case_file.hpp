@@ -1,5 +1,5 @@
 #pragma once
-// A case file describes one run (README: "Case-file reference"). It is read and validated once,
+// A case file describes one run (cases/README.md: "Case-file reference"). It is read and validated once,
 // here; every later stage trusts the resulting `Case`.
 #include <map>
 #include <string>
@@ -97,7 +97,7 @@ std::map<std::string, double> material_numbers(const std::string& path, const st
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// A material-point case (`gransph point`): one material, the driver settings, the initial state
-/// and the path segments (README: "Material-point cases").
+/// and the path segments (cases/README.md: "Material-point cases").
 struct PointCase {
   std::string path, name;
   materials::Material material;

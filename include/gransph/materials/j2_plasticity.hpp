@@ -114,7 +114,7 @@ class J2Plasticity {
   }
   /// The contact stiffness: the P-wave modulus K0 + 4G/3 of the reference state, K0 = rho0 C^2
   /// (the EOS) or K, not the current one, whose elastic stiffening would make the contact energy
-  /// path-dependent (README "Contact and surface loads"), Pa.
+  /// path-dependent (cases/README.md "Contact and surface loads"), Pa.
   double contact_modulus() const { return (eos_ ? eos_->rho0 * eos_->c * eos_->c : K_) + 4.0 * G_ / 3.0; }
   /// Recoverable energy per unit volume S:S/(4G) + p^2/(2 K0), K0 = rho0 C^2 (the EOS
   /// linearised) or K, J/m^3.

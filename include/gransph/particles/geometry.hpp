@@ -35,7 +35,7 @@ using Shape = std::variant<Rectangle, Disc, Annulus, AnnularSector>;
 enum class Lattice { square, polar };
 
 /// Where each row of a polar lattice starts, in units of its angular step dtheta from the start
-/// angle (README "Particle lattices"):
+/// angle (cases/README.md "Particle lattices"):
 /// - aligned: 1/2 in every row. Mirror symmetric (no net torque from the SPH stress forces),
 ///   but every row starts at the same angle: a radial column of particles lined up there and
 ///   wherever the rows' steps come back into step (a moire that seeds shear bands).

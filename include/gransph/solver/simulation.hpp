@@ -104,7 +104,7 @@ class Simulation {
   /// The time step the next call to step() will use.
   double next_dt() const;
 
-  /// Everything the run needs to continue bit for bit (README "Checkpoint and restart"): the
+  /// Everything the run needs to continue bit for bit (cases/README.md "Reliability", "Checkpoint and restart"): the
   /// real particles, every body's material state, the neighbour list's reference positions,
   /// the rates carried from one step to the next (XSPH, viscous signal speed, load, contact and
   /// face forces), the surface sets, the energy accounts and counters. Not the wall times.

@@ -166,7 +166,7 @@ TEST_CASE("contact pair force: exactly opposite, a flat face carries k (l - g) w
 }
 
 TEST_CASE("contact pair force: minus the gradient of U = (k/2) w (l - g)^2, so frictionless contact is conservative") {
-  // A straightforward re-implementation of the potential (README "Contact and surface loads"),
+  // A straightforward re-implementation of the potential (cases/README.md "Contact and surface loads"),
   // differentiated by central differences in x_a, against pair_force. With one rigid side the
   // normal is that side's own; otherwise (n_a - n_b)/|n_a - n_b|.
   const double l = 1e-4, Ma = 2e11, Mb = 1e11, k = 2 * Ma * Mb / (Ma + Mb);

@@ -312,7 +312,7 @@ Report hidden(const Values& hidden_values, unsigned long seed) {
   return hidden_in("al2o3_point_experiment.toml", hidden_values, seed);
 }
 
-/// The recovery criteria (discovery::recovery, README "Discrepancy workflow"), each checked apart.
+/// The recovery criteria (discovery::recovery, cases/README.md "Discrepancy workflow"), each checked apart.
 void check_recovery(const Report& r, const Values& truth) {
   const Recovery ok = recovery(r, truth);
   for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
@@ -338,7 +338,7 @@ TEST_CASE("one hidden effect at the material point: named, fitted, the gap close
 TEST_CASE("dilatancy hidden where it shows (mu(0) below mu_cv, friction hardening): named, fitted, the gap closed") {
   // al2o3_point_dilatancy_experiment.toml: the point experiment with mu(0) = 0.3 and h_mu = 300;
   // h_beta = 1 hidden. In al2o3_point_experiment.toml the same h_beta changes the data by a chi2
-  // of 4 and is never named (README); here eq. 14's contraction, then dilation, shows.
+  // of 4 and is never named (cases/README.md); here eq. 14's contraction, then dilation, shows.
   const Values truth{{"h_beta", 1.0}};
   const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", truth, 1);
   CAPTURE(r.outcome);
