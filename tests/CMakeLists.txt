@@ -50,3 +50,9 @@ target_link_libraries(discovery_study PRIVATE gransph_core gransph_io gransph_di
 add_test(NAME python_tools COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/python)
 set_tests_properties(python_tools PROPERTIES ENVIRONMENT "GRANSPH=$<TARGET_FILE:gransph>;OMP_NUM_THREADS=1" TIMEOUT 600
                      LABELS regression)
+
+# The documents: every relative link and anchor resolves, nothing points outside the repository,
+# and the tutorial's commands run (tools/check_docs).
+add_test(NAME check_docs COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_docs)
+set_tests_properties(check_docs PROPERTIES ENVIRONMENT "GRANSPH=$<TARGET_FILE:gransph>;OMP_NUM_THREADS=1"
+                     LABELS regression TIMEOUT 900)
