@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "../unit/case_text.hpp"
 #include "gransph/io/case_file.hpp"
 
 using namespace gransph;
@@ -48,11 +49,7 @@ int main(int argc, char** argv) {
         "\"\n"
         "[[bodies]]\nname = \"b\"\nmaterial = \"m\"\ndx = 1e-3\n"
         "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
-    const std::string tmp = "/tmp/gransph_bench_laws.toml";
-    FILE* f = std::fopen(tmp.c_str(), "w");
-    std::fputs(text.c_str(), f);
-    std::fclose(f);
-    return io::read_case(tmp).materials[0].law;
+    return testing::read_case_text("bench_laws.toml", text).materials[0].law;
   };
   Mat3 Dc = Mat3::Zero(), De = Mat3::Zero();
   Dc(0, 0) = -1e5;  // uniaxial-strain compression, 1/s

@@ -4,11 +4,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../case_text.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/io/toml_reader.hpp"
 
 using namespace gransph;
+using gransph::testing::write_case;
 namespace fs = std::filesystem;
 
 namespace {
@@ -34,14 +36,6 @@ material = "steel"
 dx = 1e-3
 geometry = { shape = "rectangle", lower = [0.0, 0.0], upper = [0.01, 0.005] }
 )";
-
-std::string write_case(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "gransph_case_tests";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p.string();
-}
 
 std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
   try {

@@ -3,8 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdio>
 
+#include "../case_text.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/materials/johnson_cook.hpp"
 #include "gransph/materials/point_driver.hpp"
@@ -35,13 +35,7 @@ JohnsonCook::Params ofhc() {
   return p;
 }
 
-io::Case read_text(const std::string& text) {
-  const std::string tmp = "/tmp/gransph_johnson_cook_case.toml";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  return io::read_case(tmp);
-}
+io::Case read_text(const std::string& text) { return testing::read_case_text("johnson_cook.toml", text); }
 
 const std::string kCaseHead =
     "[simulation]\nend_time = 1e-6\ncfl = 0.3\n[sph]\nkernel = \"cubic_spline\"\nh_over_dx = 1.5\n";

@@ -5,8 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdio>
 
+#include "../case_text.hpp"
 #include "gransph/io/case_file.hpp"
 #include "gransph/materials/point_driver.hpp"
 #include "gransph/materials/von_mises.hpp"
@@ -174,11 +174,7 @@ TEST_CASE("von_mises: the Taylor bar steel (sigma_y = 0.6 GPa, Mie-Grueneisen) r
       "}\n"
       "[[bodies]]\nname = \"b\"\nmaterial = \"steel\"\ndx = 1e-3\n"
       "geometry = { shape = \"disc\", center = [0.0, 0.0], radius = 0.005 }\n";
-  const std::string tmp = "/tmp/gransph_von_mises_case.toml";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  const auto law = std::get<VonMises>(io::read_case(tmp).materials[0].law);
+  const auto law = std::get<VonMises>(testing::read_case_text("von_mises.toml", text).materials[0].law);
   CHECK(law.params().yield_stress == 0.6e9);
   CHECK(law.params().hardening_modulus == 0.0);
   REQUIRE(law.params().eos.has_value());
