@@ -1,7 +1,6 @@
 // Simulation diagnostics: the energy and momentum sums (serial, so the histories are the same at
 // any thread count), the plausibility guards of the case's [guards] table, and the place a
 // failure message names.
-#include <omp.h>
 
 #include <cmath>
 #include <sstream>
