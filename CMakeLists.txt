@@ -58,8 +58,8 @@ list(APPEND GRANSPH_CORE_SOURCES
      src/solver/setup.cpp src/solver/simulation.cpp src/solver/table.cpp)
 set(GRANSPH_IO_SOURCES
     src/analysis/bands.cpp src/io/case_file.cpp src/io/checkpoint_file.cpp src/io/json.cpp src/io/progress.cpp
-    src/io/render.cpp src/io/run_dir.cpp src/io/toml_reader.cpp src/io/toml_writer.cpp src/io/vtk_writer.cpp
-    src/solver/run.cpp)
+    src/io/render.cpp src/io/run_dir.cpp src/io/templates.cpp src/io/toml_reader.cpp src/io/toml_writer.cpp
+    src/io/vtk_writer.cpp src/solver/run.cpp)
 file(GLOB GRANSPH_DISCOVERY_SOURCES CONFIGURE_DEPENDS src/discovery/*.cpp)
 # Every source of src/ (but the program's) in exactly one library: a new file in a directory
 # the lists above name one by one stops the configuration instead of going unbuilt.
@@ -86,7 +86,25 @@ target_include_directories(gransph_core PUBLIC ${GRANSPH_INCLUDE})
 # neighbor_list.cpp.
 target_link_libraries(gransph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nanoflann::nanoflann)
 
-add_library(gransph_io ${GRANSPH_IO_SOURCES})
+# The shipped files `gransph init` prints templates from (src/io/templates.cpp), carried in the
+# library as text; the source is regenerated when one of them changes.
+set(GRANSPH_EMBEDDED
+    cases/materials/sic_text_mu_cv.toml cases/materials/al2o3_text_mu_cv.toml cases/materials/copper.toml
+    cases/materials/steel_4340_johnson_cook.toml cases/plate_impact/hampden_steel.toml
+    cases/plate_impact/ss9402.toml cases/cylinder_collapse/sic.toml cases/point/al2o3_compaction.toml
+    cases/verification/taylor_bar.toml)
+set(_embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_files.cpp)
+list(TRANSFORM GRANSPH_EMBEDDED PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE _embedded_paths)
+add_custom_command(
+  OUTPUT ${_embedded_cpp}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${_embedded_cpp} "-DFILES=${GRANSPH_EMBEDDED}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${_embedded_paths} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the template sources of gransph init"
+  VERBATIM)
+
+add_library(gransph_io ${GRANSPH_IO_SOURCES} ${_embedded_cpp})
+target_include_directories(gransph_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
 add_library(gransph::io ALIAS gransph_io)
 set_target_properties(gransph_io PROPERTIES EXPORT_NAME io)
 target_include_directories(gransph_io PUBLIC ${GRANSPH_INCLUDE})

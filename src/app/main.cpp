@@ -17,7 +17,9 @@
 #include "gransph/discovery/report.hpp"
 #include "gransph/discovery/workflow.hpp"
 #include "gransph/io/case_file.hpp"
+#include "gransph/io/files.hpp"
 #include "gransph/io/render.hpp"
+#include "gransph/io/templates.hpp"
 #include "gransph/io/vtk_writer.hpp"
 #include "gransph/materials/material.hpp"
 #include "gransph/particles/geometry.hpp"
@@ -235,6 +237,28 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
   return failed > 0 ? 3 : 0;
 }
 
+/// `gransph init [KIND] [--out FILE]`: the list of templates, or one of them.
+int init(const std::string& kind, const std::string& out, bool force) {
+  if (kind.empty()) {
+    std::printf("gransph init KIND [--out FILE]: a complete, commented file to start from. KIND is one of\n");
+    for (const auto& k : io::template_kinds())
+      std::printf("  %-18s %s (from %s)\n", std::string(k.name).c_str(), std::string(k.what).c_str(),
+                  std::string(k.source).c_str());
+    return 0;
+  }
+  const std::string text = io::template_text(kind);
+  if (out.empty()) {
+    std::fputs(text.c_str(), stdout);
+    return 0;
+  }
+  if (std::filesystem::exists(out) && !force)
+    throw InputError("gransph init: " + out + " exists (--force replaces it)");
+  make_parent(out);
+  io::write_atomically(out, text);
+  std::printf("%s: the %s template\n", out.c_str(), kind.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,6 +295,13 @@ int main(int argc, char** argv) {
   pnt->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
 
   auto* lws = app.add_subcommand("laws", "Print every law's parameter table and state variables (Markdown)");
+
+  std::string init_kind, init_out;
+  auto* ini = app.add_subcommand("init", "Print a complete, commented material or case file to start from");
+  ini->add_option("kind", init_kind,
+                  "A law (anand_gu, copper, ...) or a case (plate, cylinder, point); none: the list");
+  ini->add_option("--out", init_out, "Write it to this file instead (refused if it exists, unless --force)");
+  ini->add_flag("--force", force, "Replace an existing --out file");
 
   RenderArgs ra;
   auto* ren = app.add_subcommand("render", "Draw PNG pictures of a run's frames coloured by a field");
@@ -366,6 +397,7 @@ int main(int argc, char** argv) {
       std::fputs(materials::law_tables_markdown().c_str(), stdout);
       return 0;
     }
+    if (ini->parsed()) return init(init_kind, init_out, force);
     if (bnd->parsed()) return bands(ba);
     if (chk->parsed()) return check(case_path, sets);
     if (ren->parsed()) return render(ra);

@@ -200,16 +200,21 @@ toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   return root;
 }
 
+/// A material file's table (model and parameters) read as the material `name`.
+materials::Material material_from_table(const toml::value& root, const std::string& name) {
+  TableReader m(root, "");
+  const std::string model = m.choice("model", kModels);
+  materials::Material mat{name, read_law(m, model)};
+  m.finish();
+  return mat;
+}
+
 materials::Material read_material(TableReader t, const std::string& case_path) {
   const std::string name = t.identifier("name");
   if (t.has("file")) {
     const toml::value root = merged_material_file(t, case_path);
     t.finish();
-    TableReader m(root, "");
-    const std::string model = m.choice("model", kModels);
-    materials::Material mat{name, read_law(m, model)};
-    m.finish();
-    return mat;
+    return material_from_table(root, name);
   }
   const std::string model = t.choice("model", kModels);
   materials::Material m{name, read_law(t, model)};
@@ -473,6 +478,12 @@ materials::PathSegment read_segment(TableReader t, double dt) {
 }
 
 }  // namespace
+
+materials::Material read_material_text(const std::string& text, const std::string& origin, const std::string& name) {
+  toml::value root = parse_text(text, origin);
+  if (root.is_table()) root.as_table().erase("name");
+  return material_from_table(root, name);
+}
 
 std::map<std::string, double> material_numbers(const std::string& path, const std::string& name) {
   const toml::value root = parse_file(path);

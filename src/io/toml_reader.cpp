@@ -296,17 +296,21 @@ toml::value parse_file(const std::string& path) {
   if (!file) throw InputError(std::string("cannot read case file ") + path);
   std::ostringstream text;
   text << file.rdbuf();
-  check_utf8(text.str(), path);
-  check_nesting(text.str(), path);
+  return parse_text(text.str(), path);
+}
+
+toml::value parse_text(const std::string& text, const std::string& name) {
+  check_utf8(text, name);
+  check_nesting(text, name);
   try {
-    std::istringstream in(text.str());
-    return toml::parse(in, path);
+    std::istringstream in(text);
+    return toml::parse(in, name);
   } catch (const toml::syntax_error& e) {
     // file:line first, like every other input error; toml11's own report (with the line's
     // text and a caret) follows.
-    throw InputError(path + ":" + std::to_string(e.location().line()) + ": syntax error\n" + e.what());
+    throw InputError(name + ":" + std::to_string(e.location().line()) + ": syntax error\n" + e.what());
   } catch (const std::runtime_error& e) {
-    throw InputError(std::string("cannot read case file ") + path + ": " + e.what());
+    throw InputError(std::string("cannot read case file ") + name + ": " + e.what());
   }
 }
 

@@ -115,3 +115,60 @@ TEST_CASE("cli_bad_overrides") {
   CHECK(fs::exists(csv));
   fs::remove(csv);
 }
+
+TEST_CASE("cli_init") {
+  // Each case template is its shipped case with the material files inline: run side by side, the
+  // two give the same histories and probes, byte for byte (the inlined values are exact).
+  const fs::path dir = fs::temp_directory_path() / "gransph_cli_init";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto r = sh(bin() + " init");
+  CHECK(r.code == 0);
+  for (const char* k : {"anand_gu", "copper", "johnson_cook", "von_mises", "elastic", "plate", "cylinder", "point"})
+    CHECK(r.out.find(std::string("\n  ") + k + " ") != std::string::npos);
+
+  struct Pair {
+    std::string kind, shipped, settings;
+    std::vector<std::string> compared;
+  };
+  const std::vector<Pair> runs{
+      {"plate",
+       "cases/plate_impact/ss9402.toml",
+       " --set simulation.end_time=3e-8",
+       {"histories.csv", "probes/rear_anvil.csv", "probes/front_anvil.csv"}},
+      {"cylinder",
+       "cases/cylinder_collapse/sic.toml",
+       " --set spacing=200e-6 --set simulation.end_time=3e-7",
+       {"histories.csv"}},
+  };
+  for (const auto& p : runs) {
+    CAPTURE(p.kind);
+    const std::string file = (dir / (p.kind + ".toml")).string();
+    r = sh(bin() + " init " + p.kind + " --out " + file);
+    REQUIRE(r.code == 0);
+    CHECK(slurp(file).find("\nfile =") == std::string::npos);  // no material file left to find
+    REQUIRE(
+        sh(bin() + " run " + file + p.settings + " --no-frames --threads 1 --out " + (dir / "t").string() + " --force")
+            .code == 0);
+    REQUIRE(sh(bin() + " run " + src() + "/" + p.shipped + p.settings + " --no-frames --threads 1 --out " +
+               (dir / "s").string() + " --force")
+                .code == 0);
+    for (const auto& f : p.compared) {
+      CAPTURE(f);
+      CHECK(slurp(dir / "t" / f) == slurp(dir / "s" / f));
+    }
+  }
+  REQUIRE(sh(bin() + " init point --out " + (dir / "point.toml").string()).code == 0);
+  REQUIRE(sh(bin() + " point " + (dir / "point.toml").string() + " --out " + (dir / "t.csv").string()).code == 0);
+  REQUIRE(sh(bin() + " point " + src() + "/cases/point/al2o3_compaction.toml --out " + (dir / "s.csv").string()).code ==
+          0);
+  CHECK(slurp(dir / "t.csv") == slurp(dir / "s.csv"));
+
+  // An existing file is kept without --force; an unknown template names the nearest.
+  r = sh(bin() + " init plate --out " + (dir / "plate.toml").string());
+  CHECK(r.code == 2);
+  CHECK(r.out.find("exists (--force replaces it)") != std::string::npos);
+  r = sh(bin() + " init cylindre");
+  CHECK(r.code == 2);
+  CHECK(r.out.find("did you mean 'cylinder'") != std::string::npos);
+}

@@ -92,6 +92,11 @@ struct Case {
 /// its name), or the [[materials]] entry of that name of an SPH case.
 std::map<std::string, double> material_numbers(const std::string& path, const std::string& name);
 
+/// A material from TOML text: a material file's table (model and its parameters, no `file`),
+/// read and validated as the case reader does (a `name` key in it is dropped). `origin` stands
+/// for the file in messages; the material is called `name`.
+materials::Material read_material_text(const std::string& text, const std::string& origin, const std::string& name);
+
 /// Read and validate a case file, with command-line overrides ("dotted.key=value") applied first.
 /// Throws InputError naming file, line and key.
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});

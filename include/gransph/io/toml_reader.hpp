@@ -83,6 +83,8 @@ void check_utf8(const std::string& text, const std::string& name);
 
 /// Parse a TOML file; syntax errors become InputError with toml11's file:line message.
 toml::value parse_file(const std::string& path);
+/// The same for TOML text; `name` stands for the file in messages.
+toml::value parse_text(const std::string& text, const std::string& name);
 
 /// Apply a command-line override "dotted.key=value" (value in TOML syntax; a bare word is taken
 /// as a string). Array elements are addressed by index or, for arrays of tables with a `name`
