@@ -65,7 +65,8 @@ def parse_frames(spec, n):
             k += n
         if not 0 <= k < n:
             sys.exit(f"plot_frames: frame {tok} is not in the series (0..{n - 1})")
-        out.append(k)
+        if k not in out:  # "20,last" of a 21-frame series draws frame 20 once
+            out.append(k)
     return out
 
 

@@ -7,6 +7,10 @@ Usage:
       exists (gransph profile RUN_DIR), eta through the thickness against time (OUT/eta.png)
   tools/plot_plate.py --overlay OUT.png COLUMN TITLE LABEL=RUN_DIR ... [--probe FACE]
       one probe column of several runs on one plot
+  tools/plot_plate.py --plateau COLUMN T0 T1 LABEL=RUN_DIR ... [--probe FACE]
+      the mean of a probe column over [T0, T1] s, one line a run (tools/plate_study's tables)
+  tools/plot_plate.py --reach COLUMN LEVEL LABEL=RUN_DIR ... [--probe FACE]
+      the first time a probe column exceeds LEVEL (Pa), one line a run
 
 OUT defaults to RUN_DIR. A probe file is probes/<face>.csv, named by the case's impedance face
 (cases/README.md "Case-file reference"), with time, normal_stress, shear_stress (compression and the drag
@@ -161,6 +165,27 @@ def overlay(out, column, title, runs, face):
     print(out)
 
 
+def plateau(column, t0, t1, runs, face):
+    for spec in runs:
+        label, run = spec.split("=", 1)
+        _, d = load_probe(run, face)
+        t = d["time_s"]
+        sel = (t >= t0) & (t <= t1)
+        if not sel.any():
+            sys.exit(f"plot_plate.py: {run} has no probe rows in [{t0:g}, {t1:g}] s")
+        mean = d[column][sel].mean()
+        print(f"{label:<28} {column} mean over [{t0:.2g}, {t1:.2g}] s: {mean / 1e9:.4g} GPa ({int(sel.sum())} rows)")
+
+
+def reach(column, level, runs, face):
+    for spec in runs:
+        label, run = spec.split("=", 1)
+        _, d = load_probe(run, face)
+        above = np.nonzero(d[column] > level)[0]
+        when = f"at {d['time_s'][above[0]]:.3g} s" if len(above) else "never"
+        print(f"{label:<28} {column} exceeds {level / 1e9:.4g} GPa {when}")
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -172,6 +197,20 @@ def main(argv=None):
             ap.error("--overlay OUT.png COLUMN TITLE LABEL=RUN_DIR ...")
         overlay(a.overlay[0], a.overlay[1], a.overlay[2], a.overlay[3:], a.probe)
         return 0
+    for mode, nfixed, usage in (("--plateau", 3, "COLUMN T0 T1"), ("--reach", 2, "COLUMN LEVEL")):
+        if argv and argv[0] == mode:
+            ap.add_argument(mode, nargs="+", metavar="ARG", required=True)
+            a = ap.parse_args(argv)
+            args = getattr(a, mode[2:])
+            if len(args) < nfixed + 1:
+                ap.error(f"{mode} {usage} LABEL=RUN_DIR ...")
+            numbers = [float(x) for x in args[1:nfixed]]
+            runs = args[nfixed:]
+            if mode == "--plateau":
+                plateau(args[0], numbers[0], numbers[1], runs, a.probe)
+            else:
+                reach(args[0], numbers[0], runs, a.probe)
+            return 0
     ap.add_argument("run")
     ap.add_argument("--out")
     a = ap.parse_args(argv)

@@ -611,8 +611,13 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
     for (const auto& c : row) md << (c.empty() ? "-" : c) << " | ";
     md << '\n';
   }
-  md << "\nband_thickness_um of gransph_sph is the FWHM (the 95% width: " << num(r.band_width95_m * 1e6)
-     << " um); spacing and count are scaled to the full circumference; strains at the layer's inner boundary.\n";
+  md << "\nband_thickness_um of gransph_sph is the FWHM: the width of gamma1 at half the band's height above its "
+        "background (the higher of the two flanking minima). The paper's 95% width, between the points where gamma1 "
+        "falls to 0.95 of its peak, is "
+     << num(r.band_width95_m * 1e6)
+     << " um: it measures only the band's top, so it is the smaller of the two on a sharp band over a low background, "
+        "and the larger only on a low band over a high background (background above 0.9 of the peak). Spacing and "
+        "count are scaled to the full circumference; strains are at the layer's inner boundary.\n";
   io::write_atomically((d / "bands_comparison.csv").string(), csv.str());
   io::write_atomically((d / "bands_comparison.md").string(), md.str());
 }

@@ -26,9 +26,11 @@ const std::vector<Source>& sources() {
   static const std::vector<Source> s{
       {{"anand_gu", "the Anand-Gu granular law: SiC powder (Table 3, the text's mu_cv = 0.5)",
         "cases/materials/sic_text_mu_cv.toml", false}},
-      {{"copper", "OFHC copper: Zerilli-Armstrong with a Mie-Grueneisen EOS (Table 5)", "cases/materials/copper.toml", false}},
+      {{"copper", "OFHC copper: Zerilli-Armstrong with a Mie-Grueneisen EOS (Table 5)", "cases/materials/copper.toml",
+        false}},
       {{"zerilli_armstrong", "the Zerilli-Armstrong law (the copper above)", "cases/materials/copper.toml", false}},
-      {{"johnson_cook", "the Johnson-Cook law: AISI 4340 steel", "cases/materials/steel_4340_johnson_cook.toml", false}},
+      {{"johnson_cook", "the Johnson-Cook law: AISI 4340 steel", "cases/materials/steel_4340_johnson_cook.toml",
+        false}},
       {{"von_mises", "perfectly plastic von Mises steel with a Mie-Grueneisen EOS (the Taylor bar's)",
         "cases/verification/taylor_bar.toml", false},
        "steel"},
@@ -112,8 +114,10 @@ std::string inline_materials(const Source& s) {
   std::string out, table, name;
   for (const auto& line : lines_of(text)) {
     const std::string t = trim(line);
-    if (t.starts_with("[[")) table = t.substr(0, t.find("]]") + 2), name.clear();
-    else if (t.starts_with("[")) table = t.substr(0, t.find(']') + 1), name.clear();
+    if (t.starts_with("[["))
+      table = t.substr(0, t.find("]]") + 2), name.clear();
+    else if (t.starts_with("["))
+      table = t.substr(0, t.find(']') + 1), name.clear();
     if ((table == "[[materials]]" || table == "[material]") && t.starts_with("name")) {
       const auto q0 = t.find('"');
       name = q0 == std::string::npos ? "" : t.substr(q0 + 1, t.find('"', q0 + 1) - q0 - 1);
@@ -166,9 +170,9 @@ std::string material_keys_toml(const materials::Material& m) {
       eos_written = true;
     }
     const std::string unit = p.unit.empty() ? "1" : std::string(p.unit);
-    out += commented(key + " = " + toml_float(v), "[" + unit + "] " + p.range.text() + "; " +
-                                                      std::string(p.description) +
-                                                      (p.need == materials::Need::optional ? " (optional)" : ""));
+    out +=
+        commented(key + " = " + toml_float(v), "[" + unit + "] " + p.range.text() + "; " + std::string(p.description) +
+                                                   (p.need == materials::Need::optional ? " (optional)" : ""));
   }
   return out;
 }
@@ -196,8 +200,8 @@ std::string template_text(std::string_view name) {
                      (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") + "; the templates: " + names);
   }
   const Source& s = *it;
-  const std::string head = "# Written by `gransph init " + std::string(s.kind.name) + "` (gransph " GRANSPH_VERSION
-                           "):\n# " + std::string(s.kind.what) + ".\n";
+  const std::string head = "# Written by `gransph init " + std::string(s.kind.name) +
+                           "` (gransph " GRANSPH_VERSION "):\n# " + std::string(s.kind.what) + ".\n";
   if (s.kind.is_case)
     return head + "# The shipped case " + std::string(s.kind.source) +
            " with its material files written inline, each\n# material key with its SI unit, range and meaning, "
@@ -205,7 +209,8 @@ std::string template_text(std::string_view name) {
            "\"Case-file reference\".\n\n" +
            inline_materials(s);
   const std::string_view text = embedded(s.kind.source);
-  return head + "# A material file: every key of its law with its SI unit, range and meaning. The values are\n# those of " +
+  return head +
+         "# A material file: every key of its law with its SI unit, range and meaning. The values are\n# those of " +
          std::string(s.kind.source) + (s.entry.empty() ? "" : " (its material \"" + std::string(s.entry) + "\")") +
          (s.entry.empty() ? ", whose notes say:\n" + leading_comments(text) : std::string(".\n")) +
          "# A case uses it as  [[materials]] name = \"...\", file = \"THIS_FILE.toml\" (relative to the case).\n" +

@@ -72,8 +72,16 @@ TEST_CASE("init: toml_float reads back to the same double and is a TOML float") 
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> mant(-10.0, 10.0);
   std::uniform_int_distribution<int> exp10(-320, 306);
-  std::vector<double> xs{0.0, 1.0, 3210.0, 415e9, 1e-13, 0.18149, -1e8, 5e-324,
-                         std::numeric_limits<double>::max(), std::numeric_limits<double>::min()};
+  std::vector<double> xs{0.0,
+                         1.0,
+                         3210.0,
+                         415e9,
+                         1e-13,
+                         0.18149,
+                         -1e8,
+                         5e-324,
+                         std::numeric_limits<double>::max(),
+                         std::numeric_limits<double>::min()};
   for (int k = 0; k < 2000; ++k) xs.push_back(mant(rng) * std::pow(10.0, exp10(rng)));
   for (const double x : xs) {
     if (!std::isfinite(x)) continue;
