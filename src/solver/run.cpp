@@ -209,7 +209,7 @@ class Runner {
     const long steps0 = sim_.steps();
     bool last_frame_written = true;
     double dt = 0.0;
-    snapshot_ = checkpoint_bytes();
+    take_snapshot();
     // A run always has a checkpoint to continue from, however early its output fails.
     if (checkpoint_step_ < 0) write_checkpoint(snapshot_, sim_.steps());
     while (!sim_.finished()) {
@@ -241,7 +241,7 @@ class Runner {
       const bool stop = g_signal != 0 || stop_here;
       // One serialisation serves the snapshot, a due checkpoint and the one a stop writes.
       if (due || stop || sim_.steps() % kSnapshotEvery == 0) {
-        snapshot_ = checkpoint_bytes();
+        take_snapshot();
         if (due || stop) write_checkpoint(snapshot_, sim_.steps());
         if (due) last_checkpoint = now;
       }
@@ -256,7 +256,8 @@ class Runner {
     if (!last_frame_written) write_frame();
     write_history(dt);  // the final state (once)
     progress_.update(sim_.time(), sim_.steps(), true);
-    write_checkpoint(checkpoint_bytes(), sim_.steps());  // a finished run's state (its end can be extended)
+    take_snapshot();
+    write_checkpoint(snapshot_, sim_.steps());  // a finished run's state (its end can be extended)
     const double loop_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_loop).count();
     RunSummary s;
     s.steps = sim_.steps();
@@ -330,9 +331,11 @@ class Runner {
     ++frames_;
   }
 
-  /// The checkpoint file's bytes for the current state.
-  std::string checkpoint_bytes() {
-    io::BinaryWriter w;
+  /// The state as checkpoint payload into snapshot_, whose buffer is reused: no allocation and
+  /// no hash per snapshot (the hash is the file's, taken when one is written).
+  void take_snapshot() {
+    io::BinaryWriter& w = snapshot_;
+    w.clear();
     io::put_checkpoint_header(w, {inputs_, o_.overrides});
     // The run's own state: output schedule, written frames, file lengths.
     w.put<std::int32_t>(frames_);
@@ -350,7 +353,6 @@ class Runner {
     w.put<std::uint64_t>(probes_.size());
     for (auto& p : probes_) w.put<std::uint64_t>(p.size());
     sim_.save(w);
-    return io::seal_checkpoint(w);
   }
 
   void read_run_state(io::BinaryReader& r) {
@@ -375,8 +377,8 @@ class Runner {
   }
 
   /// The checkpoint file, with the state of `step` (for the message of a failed write later).
-  void write_checkpoint(const std::string& bytes, long step) {
-    io::write_durably((dir_ / "checkpoint.bin").string(), bytes);
+  void write_checkpoint(const io::BinaryWriter& payload, long step) {
+    io::write_durably((dir_ / "checkpoint.bin").string(), io::seal_checkpoint(payload));
     checkpoint_step_ = step;
   }
 
@@ -426,7 +428,7 @@ class Runner {
   int frames_ = 0;
   long history_step_ = -1;  ///< the step of the last history row
   double next_frame_ = 0, next_hist_ = 0, next_checkpoint_ = 0;
-  std::string snapshot_;       ///< checkpoint bytes of the last good state
+  io::BinaryWriter snapshot_;  ///< checkpoint payload of the last good state (unsealed)
   long checkpoint_step_ = -1;  ///< the step checkpoint.bin holds (-1: none written by this process)
 };
 

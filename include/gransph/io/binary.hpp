@@ -45,6 +45,8 @@ class BinaryWriter {
     append(s.data(), s.size());
   }
   const std::string& bytes() const { return buf_; }
+  /// Empty the buffer, keeping its capacity (a writer reused for every snapshot of a run).
+  void clear() { buf_.clear(); }
 
  private:
   void append(const void* p, std::size_t n) { buf_.append(static_cast<const char*>(p), n); }
