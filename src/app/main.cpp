@@ -3,16 +3,20 @@
 #include <omp.h>
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "gransph/analysis/bands.hpp"
+#include "gransph/core/cpus.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/discovery/report.hpp"
 #include "gransph/discovery/workflow.hpp"
@@ -237,6 +241,28 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
   return failed > 0 ? 3 : 0;
 }
 
+/// libgomp reads its wait policy when the program is loaded, before main: by default a thread
+/// that reaches a barrier first spins up to 300,000 times (milliseconds) before it sleeps, and on
+/// a machine with other work the spinning thread holds the core the late one needs (the rings, 200
+/// steps at 2 threads beside two busy processes: 20-22 s, against 3.7-4.3 s at 1 thread and
+/// 4.5-5.0 s with a spin of 10,000; 2026-12-17). Unless the user chose (OMP_WAIT_POLICY or
+/// GOMP_SPINCOUNT in the environment), the program runs itself again, once, with a bounded spin.
+constexpr const char* kSpinCount = "10000";
+void bound_openmp_spin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  if (::setenv("GOMP_SPINCOUNT", kSpinCount, 1) != 0) return;
+  ::execv("/proc/self/exe", argv);  // returns only if it failed: go on with OpenMP's default
+}
+
+/// The thread count: --threads if given, else OMP_NUM_THREADS if set, else OpenMP's default
+/// bounded by the CPUs the process may use (its affinity and cgroup quota, core/cpus.hpp).
+void set_threads(int threads) {
+  if (threads > 0)
+    omp_set_num_threads(threads);
+  else if (!std::getenv("OMP_NUM_THREADS"))
+    omp_set_num_threads(std::min(omp_get_max_threads(), available_cpus()));
+}
+
 /// `gransph init [KIND] [--out FILE]`: the list of templates, or one of them.
 int init(const std::string& kind, const std::string& out, bool force) {
   if (kind.empty()) {
@@ -262,6 +288,7 @@ int init(const std::string& kind, const std::string& out, bool force) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bound_openmp_spin(argv);
   CLI::App app{"gransph: meshless (SPH) solver for ceramic powders under impact and explosive loading"};
   app.set_version_flag("--version", std::string("gransph ") + GRANSPH_VERSION + " (commit " + GRANSPH_COMMIT + ")");
   app.require_subcommand(1);
@@ -403,7 +430,7 @@ int main(int argc, char** argv) {
     if (ren->parsed()) return render(ra);
     if (prof->parsed()) return profile(prof_dir, prof_field, prof_axis, prof_out);
     if (dis->parsed() || syn->parsed() || det->parsed()) {
-      if (model_threads > 0) omp_set_num_threads(model_threads);
+      set_threads(model_threads);
       const discovery::Problem prob = discovery::load_problem(exp_path);
       if (det->parsed()) return detectability(prob, split_list(candidates_list), parse_values(truth), draws);
       if (syn->parsed()) {
@@ -432,7 +459,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     // The program's thread count (the library leaves OpenMP's setting to its caller).
-    if (threads > 0) omp_set_num_threads(threads);
+    set_threads(threads);
     solver::RunOptions o;
     o.out_dir = out_dir;
     o.force = force;
