@@ -62,6 +62,23 @@ class RunDirectories(unittest.TestCase):
             self.assertIn(c, r)
         self.assertTrue(np.all(np.diff(r["time_s"]) > 0))
 
+    def test_plate_plateau_and_reach(self):
+        # tools/plot_plate.py --plateau / --reach (tools/plate_study's tables) against numpy on the
+        # measuring face's probe (the rear anvil: the face with no incoming wave).
+        r = self.plate.probes["rear_anvil"]
+        t, sn = r["time_s"], r["normal_stress_Pa"]
+        t0, t1 = 1e-7, 2e-7
+        sel = (t >= t0) & (t <= t1)
+        level = 0.5 * sn.max()
+        out = subprocess.run([sys.executable, os.path.join(REPO, "tools", "plot_plate.py"), "--plateau",
+                              "normal_stress", str(t0), str(t1), "p=" + self.plate.path], check=True,
+                             capture_output=True, text=True).stdout
+        self.assertIn(f"{sn[sel].mean() / 1e9:.4g} GPa ({int(sel.sum())} rows)", out)
+        out = subprocess.run([sys.executable, os.path.join(REPO, "tools", "plot_plate.py"), "--reach",
+                              "normal_stress", repr(level), "p=" + self.plate.path], check=True,
+                             capture_output=True, text=True).stdout
+        self.assertIn(f"at {t[np.nonzero(sn > level)[0][0]]:.3g} s", out)
+
     def test_frames_match_summary_and_setup(self):
         for run in (self.plate, self.cyl):
             s = run.summary
