@@ -20,6 +20,7 @@ namespace {
 struct Source {
   TemplateKind kind;
   std::string_view entry = {};
+  std::string_view use = "Check it with `gransph check FILE`, run it with `gransph run FILE`";  ///< a case's
 };
 
 const std::vector<Source>& sources() {
@@ -40,7 +41,9 @@ const std::vector<Source>& sources() {
       {{"cylinder", "a case: the thick-walled cylinder collapse of SiC powder, a 15 deg sector at 50 um",
         "cases/cylinder_collapse/sic.toml", true}},
       {{"point", "a material-point case: Al2O3 powder compacted in uniaxial strain, then sheared",
-        "cases/point/al2o3_compaction.toml", true}},
+        "cases/point/al2o3_compaction.toml", true},
+       {},
+       "Run it with `gransph point FILE`"},
   };
   return s;
 }
@@ -205,9 +208,8 @@ std::string template_text(std::string_view name) {
   if (s.kind.is_case)
     return head + "# The shipped case " + std::string(s.kind.source) +
            " with its material files written inline, each\n# material key with its SI unit, range and meaning, "
-           "so that this file stands alone. Check it with\n# `gransph check FILE`; every key: cases/README.md, "
-           "\"Case-file reference\".\n\n" +
-           inline_materials(s);
+           "so that this file stands alone.\n# " +
+           std::string(s.use) + "; every key: cases/README.md, \"Case-file reference\".\n\n" + inline_materials(s);
   const std::string_view text = embedded(s.kind.source);
   return head +
          "# A material file: every key of its law with its SI unit, range and meaning. The values are\n# those of " +
