@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -75,11 +77,28 @@ namespace {
 /// the distortion planes or only the cap.
 enum class Scope { all, cone, cap };
 
+/// The main plane's solution distortion(p, s, mu, c, Corner::none) from its cold start, with the
+/// numbers it was computed from: update()'s elastic test computes it at the trial, and the first
+/// residual of a return from that trial needs the same solution (solve_set reuses it when its
+/// inputs are the same numbers, bit for bit: then the result is too).
+struct KnownPlane {
+  bool valid = false;
+  double s1 = 0, s3 = 0, mu = 0, c = 0;
+  Distortion d{};
+  bool matches(double s1_, double s3_, double mu_, double c_) const {
+    auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+    return valid && same(s1, s1_) && same(s3, s3_) && same(mu, mu_) && same(c, c_);
+  }
+};
+
 /// phi1 for a test phi1 <= tol: the cheap bound where it already passes, the Newton solve
-/// otherwise (in compaction the bound settles most tests).
-double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol) {
+/// otherwise (in compaction the bound settles most tests); `known`, if given, receives the solve.
+double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol, KnownPlane* known = nullptr) {
   const double bound = distortion_bound(p, s, mu, c);
-  return bound <= tol ? bound : distortion(p, s, mu, c, Corner::none).phi1;
+  if (bound <= tol) return bound;
+  const Distortion d = distortion(p, s, mu, c, Corner::none);
+  if (known) *known = {true, s[0], s[2], mu, c, d};
+  return d.phi1;
 }
 
 /// phi1 on the main plane and phi2. The planes (1,2) and (2,3) need no check: their Mohr circles
@@ -103,12 +122,21 @@ double stress_scale(const Params& p, const Arr3& trial) {
 
 /// Koiter (multiplier >= 0), eta in (0, 1), an active cap on its defined branch p-bar > p_c/2
 /// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state.
-bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope) {
+/// `main_phi1`: the main plane's phi1 at the returned state where the return solved it to
+/// |phi1| < 1e-12 S (the plane in the active set). Where sigma's equation has a single root
+/// (single_critical_plane) a fresh solve finds the same root to round-off, |phi1| << tol, and
+/// the test passes either way: the value is used instead of the solve (a quarter of the
+/// distortion solves of the cylinder run).
+bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope,
+                std::optional<double> main_phi1 = std::nullopt) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
   ok = ok && r.s[0] >= r.s[1] - tol && r.s[1] >= r.s[2] - tol;
-  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta, tol), scope, tol);
+  if (!ok) return false;
+  if (main_phi1 && single_critical_plane(p, r.s[0] - r.s[2], r.mu))
+    return admissible_F({*main_phi1, cap(p, r.s, r.eta).phi2}, scope, tol);
+  return admissible_F(all_F(p, r.s, r.mu, r.eta, tol), scope, tol);
 }
 
 /// The cap alone (eqs. 22-25), reduced to two scalars. The associated flow keeps the trial
@@ -195,7 +223,7 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
 /// LU was a tenth of the cylinder run).
 template <int K>
 std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
-                                         double eta_n, const Candidate& cand, Scope scope) {
+                                         double eta_n, const Candidate& cand, Scope scope, const KnownPlane& known) {
   const double S = stress_scale(p_, trial);
   constexpr int k = K;
   constexpr int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
@@ -227,8 +255,12 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
       SurfaceEval e;
       if (!sf.is_cap) {
         // Newton for the critical plane from the last evaluation's (a nearby stress).
+        // The first evaluation (f.sigma NaN: the cold start) of the main plane at known's numbers: known's solution.
         PlaneFlow& f = planes[static_cast<std::size_t>(j)];
-        f = plane_flow(p_, s[sf.a], s[sf.b], mu, c, f.sigma);
+        if (sf.a == 0 && sf.b == 2 && std::isnan(f.sigma) && known.matches(s[0], s[2], mu, c))
+          f = plane_flow(p_, s[0], s[2], mu, known.d);
+        else
+          f = plane_flow(p_, s[sf.a], s[sf.b], mu, c, f.sigma);
         e.F = f.phi1;
         e.M = {0, 0, 0};
         e.M[sf.a] = f.M_a;
@@ -343,27 +375,30 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
   AnandGu::Return out{{x[0] * S, x[1] * S, x[2] * S}, x[3 + k], std::exp(x[4 + k]), 0.0, 0.0, cand.active};
   bool cap_active = false;
   double dgamma_min = 0.0;
+  std::optional<double> main_phi1;  // of the last residual, at x
   for (int j = 0; j < k; ++j) {
-    const bool is_cap = cand.surfaces[static_cast<std::size_t>(j)].is_cap;
-    cap_active = cap_active || is_cap;
+    const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
+    cap_active = cap_active || sf.is_cap;
+    if (!sf.is_cap && sf.a == 0 && sf.b == 2) main_phi1 = planes[static_cast<std::size_t>(j)].phi1;
     dgamma_min = std::min(dgamma_min, x[3 + j]);
-    (is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
+    (sf.is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
   }
-  if (!admissible(p_, out, dgamma_min, cap_active, S, scope)) return std::nullopt;
+  if (!admissible(p_, out, dgamma_min, cap_active, S, scope, main_phi1)) return std::nullopt;
   return out;
 }
 
 /// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
+/// `known`: the main plane's solution at the trial if update() has it.
 std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
-                                       const Candidate& cand, Scope scope) {
+                                       const Candidate& cand, Scope scope, const KnownPlane& known = {}) {
   if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
   switch (cand.surfaces.size()) {
     case 1:
-      return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope, known);
     case 2:
-      return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope, known);
     default:
-      return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope, known);
   }
 }
 
@@ -484,10 +519,10 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   return std::nullopt;
 }
 
-/// return_map with the moduli at eta_n given (update() has them from the trial); nullopt when
-/// no active set admits a return.
+/// return_map with the moduli at eta_n given (update() has them from the trial, and perhaps the
+/// main plane's solution there: `known`); nullopt when no active set admits a return.
 std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
-                                           double eta_n, int hint) {
+                                           double eta_n, int hint, const KnownPlane& known = {}) {
   using enum AnandGu::Active;
   // The last step's set first (loading paths keep their set for many steps): any admissible set
   // is a solution, so the order only saves work; then the fixed order. A point that needed the
@@ -501,10 +536,10 @@ std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, 
   }
   for (const auto& cand : candidates())
     if (cand.active == hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all, known)) return *r;
   for (const auto& cand : candidates())
     if (cand.active != hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all, known)) return *r;
   if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
   if (auto r = split_return(p_, mod, trial, mu_n, eta_n)) return *r;
   return std::nullopt;
@@ -556,14 +591,15 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
   // cheap tests first: the distortion needs an inner Newton solve).
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
+  KnownPlane known;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S) <= 1e-9 * S;
+                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S, &known) <= 1e-9 * S;
   const Mat3 trial_sym = 0.5 * (trial + trial.transpose());
   // The rate-independent return (Tbar, qbar) of the trial; an elastic trial is its own return.
-  const std::optional<Return> returned = elastic_trial
-                                             ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
-                                             : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  const std::optional<Return> returned =
+      elastic_trial ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
+                    : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active), known);
   if (!returned) return {s0, Status::failed};
   const Return& ret = *returned;
   const Mat3 Tbar =

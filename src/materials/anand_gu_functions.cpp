@@ -171,7 +171,10 @@ double distortion_bound(const Params& p, const std::array<double, 3>& s, double 
 }
 
 PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c, double start) {
-  const auto d = distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none, start);
+  return plane_flow(p, s_a, s_b, mu, distortion(p, {s_a, 0.5 * (s_a + s_b), s_b}, mu, c, Corner::none, start));
+}
+
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, const Distortion& d) {
   const double sigma = d.sigma, mt = d.mu_tilde, dd = s_a - s_b;
   const double t = d.tanh_x, sech2 = d.sech2_x, x = mu * sigma / p.s_star;
   const double cos_phi = 1.0 / std::sqrt(1.0 + mt * mt), sin_phi = mt * cos_phi, cos3 = cos_phi * cos_phi * cos_phi;

@@ -135,6 +135,13 @@ struct Distortion {
 Distortion distortion(const Params& p, const std::array<double, 3>& s, double mu, double c, Corner corner,
                       double start = std::numeric_limits<double>::quiet_NaN());
 
+/// Whether sigma's equation in distortion(), g(sigma) = sigma + (s1+s3)/2 + (d/2) sin(phi) = 0,
+/// d = s1 - s3, has a single root for every stress state with this d and mu: its slope
+/// g' = 1 - (d/2) cos^3(phi) (2 mu^2/s*) sech^2(x) tanh(x) is >= 1 - d mu^2 (2/(3 sqrt 3))/s*
+/// (sech^2 tanh <= 2/(3 sqrt 3), cos(phi) <= 1), > 0 when d mu^2 < 2.5 s* (2.5 < 3 sqrt(3)/2).
+/// Then every start (cold or warm) converges to the same sigma, and so to the same phi1.
+inline bool single_critical_plane(const Params& p, double d, double mu) { return d * mu * mu < 2.5 * p.s_star; }
+
 /// An upper bound of distortion()'s phi1 without its Newton solve, for a test phi1 <= tol that
 /// is usually far from tight. With every principal stress compressive (s1 <= 0) the planes of
 /// the (1,3) circle have sigma in [-s1, -s3] >= 0, where s(sigma) is concave (mu > 0) and so lies
@@ -159,6 +166,10 @@ struct PlaneFlow {
 /// `start` as for distortion().
 PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, double c,
                      double start = std::numeric_limits<double>::quiet_NaN());
+/// The same from distortion()'s solution `d` of the plane (s_a, s_b) at this mu (and its c):
+/// plane_flow(p, s_a, s_b, mu, c, start) is plane_flow(p, s_a, s_b, mu, distortion(p, {s_a, ., s_b},
+/// mu, c, Corner::none, start)); for a caller that already has the solution.
+PlaneFlow plane_flow(const Params& p, double s_a, double s_b, double mu, const Distortion& d);
 /// The consolidation cap (eq. 22) with p-bar = -tr/3, tau-bar = sqrt(S:S/2): phi2 and its gradient
 /// M2 = d phi2 / d sigma_i in the principal frame (associated flow, eq. 24). The mechanism exists
 /// only for p-bar > p_c/2 (eq. 22); below, phi2 = -infinity and M2 = 0, unless `extended`: then
