@@ -45,7 +45,8 @@ inline int available_cpus() {
     return s;
   };
   std::optional<int> q = quota_cpus(read("/sys/fs/cgroup/cpu.max"));
-  if (!q) q = quota_cpus(read("/sys/fs/cgroup/cpu/cpu.cfs_quota_us") + " " + read("/sys/fs/cgroup/cpu/cpu.cfs_period_us"));
+  if (!q)
+    q = quota_cpus(read("/sys/fs/cgroup/cpu/cpu.cfs_quota_us") + " " + read("/sys/fs/cgroup/cpu/cpu.cfs_period_us"));
   return q ? std::min(n, *q) : n;
 }
 
