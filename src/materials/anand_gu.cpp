@@ -628,18 +628,23 @@ void AnandGu::derive(State& s) const {
   s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
 }
 
+namespace {
+double p_wave_modulus(const Moduli& m) { return m.K + 4.0 * m.G / 3.0; }  // K + 4G/3, eq. 3's moduli
+}  // namespace
+
 double AnandGu::bulk_sound_speed(const State& s, double rho) const {
   return std::sqrt(elastic_moduli(p_, s.eta).K / rho);
 }
 
 double AnandGu::wave_speed(const State& s, double rho) const {
-  const auto m = elastic_moduli(p_, s.eta);
-  return std::sqrt((m.K + 4.0 * m.G / 3.0) / rho);
+  return std::sqrt(p_wave_modulus(elastic_moduli(p_, s.eta)) / rho);
 }
 
-double AnandGu::contact_modulus(const State& s) const {
+double AnandGu::contact_modulus(const State& s) const { return p_wave_modulus(elastic_moduli(p_, s.eta)); }
+
+AnandGu::ElasticTerms AnandGu::elastic_terms(const State& s, double rho) const {
   const auto m = elastic_moduli(p_, s.eta);
-  return m.K + 4.0 * m.G / 3.0;
+  return {std::sqrt(m.K / rho), std::sqrt(p_wave_modulus(m) / rho), p_wave_modulus(m)};
 }
 
 double AnandGu::stored_energy(const State& s) const {

@@ -124,11 +124,21 @@ void Simulation::build_neighbors() {
 
 template <class Law>
 void Simulation::law_terms(const Law& law, const typename Law::State& st, Index i, double rho) {
-  pre_.c[i] = law.bulk_sound_speed(st, rho);
+  // A law that evaluates its moduli for each of the three gives them together (elastic_terms).
+  struct {
+    double bulk, wave, modulus;
+  } t{};
+  if constexpr (requires { law.elastic_terms(st, rho); }) {
+    const auto e = law.elastic_terms(st, rho);
+    t = {e.bulk_sound_speed, e.wave_speed, e.contact_modulus};
+  }
+  constexpr bool together = requires { law.elastic_terms(st, rho); };
+  pre_.c[i] = together ? t.bulk : law.bulk_sound_speed(st, rho);
   if constexpr (!wave_speed_reads_energy<Law>)
-    if (case_.simulation.dt <= 0) wave_speed_[i] = law.wave_speed(st, rho);  // a fixed step needs none
+    if (case_.simulation.dt <= 0)
+      wave_speed_[i] = together ? t.wave : law.wave_speed(st, rho);  // a fixed step needs none
   if (case_.contact.enabled) {  // of the permanent state: the contact energy is then a function of the positions
-    modulus_[i] = law.contact_modulus(st);
+    modulus_[i] = together ? t.modulus : law.contact_modulus(st);
     const double rho0 = case_.bodies[static_cast<std::size_t>(p_.body[i])].density;
     spacing_[i] = std::sqrt(p_.m[i] / (rho0 * materials::permanent_compaction(law, st)));
   }

@@ -119,6 +119,12 @@ struct AnandGu {
   /// plastically, eq. 25): K + 4G/3 at eta (eq. 3), Pa, and eta / eta0, the permanent density ratio.
   double contact_modulus(const State& s) const;
   double permanent_compaction(const State& s) const { return s.eta / eta0_; }
+  /// bulk_sound_speed, wave_speed and contact_modulus from one evaluation of the moduli (eq. 3):
+  /// the solver's per-particle terms after each update (each alone evaluates them).
+  struct ElasticTerms {
+    double bulk_sound_speed, wave_speed, contact_modulus;
+  };
+  ElasticTerms elastic_terms(const State& s, double rho) const;
 
   const Params& params() const { return p_; }
   double density() const { return p_.solid_density * eta0_; }  ///< the bodies' initial density
