@@ -217,6 +217,38 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
   return out;
 }
 
+/// The solution of a x = b by Gaussian elimination with partial pivoting: Eigen 3.4's
+/// PartialPivLU (its unblocked factorisation: the first largest |pivot|, the rows swapped, the
+/// column divided by the pivot, the rank-1 update of the corner) written out for a fixed size,
+/// the same operations in the same order, then Eigen's own permutation and triangular solves,
+/// as PartialPivLU::solve does them: the same bits. Its loops over corner blocks of runtime size
+/// were a tenth of the laws' time in the cylinder run; these the compiler unrolls.
+template <int n>
+Eigen::Matrix<double, n, 1> lu_solve(Eigen::Matrix<double, n, n> a, Eigen::Matrix<double, n, 1> b) {
+  std::array<int, n> swap_with{};
+  for (int k = 0; k < n - 1; ++k) {
+    int pivot = k;
+    double biggest = std::abs(a(k, k));
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(a(i, k)) > biggest) {
+        biggest = std::abs(a(i, k));
+        pivot = i;
+      }
+    swap_with[static_cast<std::size_t>(k)] = pivot;
+    if (biggest != 0.0) {
+      if (pivot != k) a.row(k).swap(a.row(pivot));
+      const double akk = a(k, k);
+      for (int i = k + 1; i < n; ++i) a(i, k) /= akk;
+    }
+    for (int j = k + 1; j < n; ++j)
+      for (int i = k + 1; i < n; ++i) a(i, j) -= a(i, k) * a(k, j);
+  }
+  for (int k = 0; k < n - 1; ++k) std::swap(b[k], b[swap_with[static_cast<std::size_t>(k)]]);
+  a.template triangularView<Eigen::UnitLower>().solveInPlace(b);
+  a.template triangularView<Eigen::Upper>().solveInPlace(b);
+  return b;
+}
+
 /// Solve one active set of K surfaces by Newton's method from the trial (start values mu_n,
 /// eta_n; elastic moduli `mod`, fixed through the step); the result if it is admissible in
 /// `scope`. 3 + K + 2 unknowns: fixed-size matrices (Eigen unrolls their LU; the dynamic-size
@@ -357,7 +389,7 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
     // impact spent ~200 residual evaluations each).
     if (it == 12 && inf_norm(r) > 1e-6) break;
     jacobian(x, J);
-    const Vector dx = J.partialPivLu().solve(-r);
+    const Vector dx = lu_solve<n>(J, -r);
     double step = 1.0;
     Vector xn = x + dx, rn = residual(xn);
     for (int ls = 0; ls < 8 && inf_norm(rn) > inf_norm(r); ++ls) {
