@@ -265,20 +265,22 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
   Vector x;
   for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
   for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
+  const double ln_eta_n = std::log(eta_n);
   x[3 + k] = mu_n;
-  x[4 + k] = std::log(eta_n);
+  x[4 + k] = ln_eta_n;
   bool bad = false;
   // Newton with the analytic Jacobian, from the derivatives of the planes (plane_flow) and of the
   // cap (cap(), extended across p-bar = p_c/2); the residual is linear in the multipliers.
-  // Of the last residual evaluation: the flow tensors, h(mu), and the surfaces' derivatives.
+  // Of the last residual evaluation: the flow tensors, h(mu), the surfaces' derivatives, and eta.
   std::array<Arr3, 3> flows{};
   std::array<PlaneFlow, 3> planes{};
   Cap capv{};
-  double hardening = 0.0;
+  double hardening = 0.0, last_eta = eta_n;
   auto residual = [&](const Vector& y) {
     Vector r;
     const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
     const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    last_eta = eta;
     const double c = cohesion(p_, eta);
     Arr3 flow{0, 0, 0};
     double dg1 = 0, trflow = 0;
@@ -315,13 +317,13 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
               2.0 * mod.G * flow[static_cast<std::size_t>(i)]) /
              S;
     hardening = friction_hardening(p_, mu, eta);
-    r[3 + k] = mu - mu_n - dg1 * hardening;          // eqs. 9-10, implicit
-    r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;  // eq. 25, implicit
+    r[3 + k] = mu - mu_n - dg1 * hardening;   // eqs. 9-10, implicit
+    r[4 + k] = y[4 + k] - ln_eta_n + trflow;  // eq. 25, implicit
     return r;
   };
   // The analytic Jacobian of the residual at y (its last evaluation).
   auto jacobian = [&](const Vector& y, Matrix& Jm) {
-    const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    const double mu = y[3 + k], eta = last_eta;
     const double dc_dlneta = eta * cohesion_slope(p_, eta);
     const auto [dh_dmu, dh_deta] = friction_hardening_slopes(p_, mu, eta);
     Jm.setZero();
