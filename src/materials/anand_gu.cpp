@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -75,11 +77,28 @@ namespace {
 /// the distortion planes or only the cap.
 enum class Scope { all, cone, cap };
 
+/// The main plane's solution distortion(p, s, mu, c, Corner::none) from its cold start, with the
+/// numbers it was computed from: update()'s elastic test computes it at the trial, and the first
+/// residual of a return from that trial needs the same solution (solve_set reuses it when its
+/// inputs are the same numbers, bit for bit: then the result is too).
+struct KnownPlane {
+  bool valid = false;
+  double s1 = 0, s3 = 0, mu = 0, c = 0;
+  Distortion d{};
+  bool matches(double s1_, double s3_, double mu_, double c_) const {
+    auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+    return valid && same(s1, s1_) && same(s3, s3_) && same(mu, mu_) && same(c, c_);
+  }
+};
+
 /// phi1 for a test phi1 <= tol: the cheap bound where it already passes, the Newton solve
-/// otherwise (in compaction the bound settles most tests).
-double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol) {
+/// otherwise (in compaction the bound settles most tests); `known`, if given, receives the solve.
+double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol, KnownPlane* known = nullptr) {
   const double bound = distortion_bound(p, s, mu, c);
-  return bound <= tol ? bound : distortion(p, s, mu, c, Corner::none).phi1;
+  if (bound <= tol) return bound;
+  const Distortion d = distortion(p, s, mu, c, Corner::none);
+  if (known) *known = {true, s[0], s[2], mu, c, d};
+  return d.phi1;
 }
 
 /// phi1 on the main plane and phi2. The planes (1,2) and (2,3) need no check: their Mohr circles
@@ -103,12 +122,21 @@ double stress_scale(const Params& p, const Arr3& trial) {
 
 /// Koiter (multiplier >= 0), eta in (0, 1), an active cap on its defined branch p-bar > p_c/2
 /// (eq. 22), the ordering the set assumes, and every surface <= 0 at the returned state.
-bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope) {
+/// `main_phi1`: the main plane's phi1 at the returned state where the return solved it to
+/// |phi1| < 1e-12 S (the plane in the active set). Where sigma's equation has a single root
+/// (single_critical_plane) a fresh solve finds the same root to round-off, |phi1| << tol, and
+/// the test passes either way: the value is used instead of the solve (a quarter of the
+/// distortion solves of the cylinder run).
+bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope,
+                std::optional<double> main_phi1 = std::nullopt) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
   ok = ok && r.s[0] >= r.s[1] - tol && r.s[1] >= r.s[2] - tol;
-  return ok && admissible_F(all_F(p, r.s, r.mu, r.eta, tol), scope, tol);
+  if (!ok) return false;
+  if (main_phi1 && single_critical_plane(p, r.s[0] - r.s[2], r.mu))
+    return admissible_F({*main_phi1, cap(p, r.s, r.eta).phi2}, scope, tol);
+  return admissible_F(all_F(p, r.s, r.mu, r.eta, tol), scope, tol);
 }
 
 /// The cap alone (eqs. 22-25), reduced to two scalars. The associated flow keeps the trial
@@ -189,13 +217,45 @@ std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, co
   return out;
 }
 
+/// The solution of a x = b by Gaussian elimination with partial pivoting: Eigen 3.4's
+/// PartialPivLU (its unblocked factorisation: the first largest |pivot|, the rows swapped, the
+/// column divided by the pivot, the rank-1 update of the corner) written out for a fixed size,
+/// the same operations in the same order, then Eigen's own permutation and triangular solves,
+/// as PartialPivLU::solve does them: the same bits. Its loops over corner blocks of runtime size
+/// were a tenth of the laws' time in the cylinder run; these the compiler unrolls.
+template <int n>
+Eigen::Matrix<double, n, 1> lu_solve(Eigen::Matrix<double, n, n> a, Eigen::Matrix<double, n, 1> b) {
+  std::array<int, n> swap_with{};
+  for (int k = 0; k < n - 1; ++k) {
+    int pivot = k;
+    double biggest = std::abs(a(k, k));
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(a(i, k)) > biggest) {
+        biggest = std::abs(a(i, k));
+        pivot = i;
+      }
+    swap_with[static_cast<std::size_t>(k)] = pivot;
+    if (biggest != 0.0) {
+      if (pivot != k) a.row(k).swap(a.row(pivot));
+      const double akk = a(k, k);
+      for (int i = k + 1; i < n; ++i) a(i, k) /= akk;
+    }
+    for (int j = k + 1; j < n; ++j)
+      for (int i = k + 1; i < n; ++i) a(i, j) -= a(i, k) * a(k, j);
+  }
+  for (int k = 0; k < n - 1; ++k) std::swap(b[k], b[swap_with[static_cast<std::size_t>(k)]]);
+  a.template triangularView<Eigen::UnitLower>().solveInPlace(b);
+  a.template triangularView<Eigen::Upper>().solveInPlace(b);
+  return b;
+}
+
 /// Solve one active set of K surfaces by Newton's method from the trial (start values mu_n,
 /// eta_n; elastic moduli `mod`, fixed through the step); the result if it is admissible in
 /// `scope`. 3 + K + 2 unknowns: fixed-size matrices (Eigen unrolls their LU; the dynamic-size
 /// LU was a tenth of the cylinder run).
 template <int K>
 std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
-                                         double eta_n, const Candidate& cand, Scope scope) {
+                                         double eta_n, const Candidate& cand, Scope scope, const KnownPlane& known) {
   const double S = stress_scale(p_, trial);
   constexpr int k = K;
   constexpr int n = 3 + k + 2;  // stresses, multipliers, mu, ln eta
@@ -205,20 +265,22 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
   Vector x;
   for (int i = 0; i < 3; ++i) x[i] = trial[static_cast<std::size_t>(i)] / S;
   for (int j = 0; j < k; ++j) x[3 + j] = 0.0;
+  const double ln_eta_n = std::log(eta_n);
   x[3 + k] = mu_n;
-  x[4 + k] = std::log(eta_n);
+  x[4 + k] = ln_eta_n;
   bool bad = false;
   // Newton with the analytic Jacobian, from the derivatives of the planes (plane_flow) and of the
   // cap (cap(), extended across p-bar = p_c/2); the residual is linear in the multipliers.
-  // Of the last residual evaluation: the flow tensors, h(mu), and the surfaces' derivatives.
+  // Of the last residual evaluation: the flow tensors, h(mu), the surfaces' derivatives, and eta.
   std::array<Arr3, 3> flows{};
   std::array<PlaneFlow, 3> planes{};
   Cap capv{};
-  double hardening = 0.0;
+  double hardening = 0.0, last_eta = eta_n;
   auto residual = [&](const Vector& y) {
     Vector r;
     const Arr3 s{y[0] * S, y[1] * S, y[2] * S};
     const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    last_eta = eta;
     const double c = cohesion(p_, eta);
     Arr3 flow{0, 0, 0};
     double dg1 = 0, trflow = 0;
@@ -227,8 +289,12 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
       SurfaceEval e;
       if (!sf.is_cap) {
         // Newton for the critical plane from the last evaluation's (a nearby stress).
+        // The first evaluation (f.sigma NaN: the cold start) of the main plane at known's numbers: known's solution.
         PlaneFlow& f = planes[static_cast<std::size_t>(j)];
-        f = plane_flow(p_, s[sf.a], s[sf.b], mu, c, f.sigma);
+        if (sf.a == 0 && sf.b == 2 && std::isnan(f.sigma) && known.matches(s[0], s[2], mu, c))
+          f = plane_flow(p_, s[0], s[2], mu, known.d);
+        else
+          f = plane_flow(p_, s[sf.a], s[sf.b], mu, c, f.sigma);
         e.F = f.phi1;
         e.M = {0, 0, 0};
         e.M[sf.a] = f.M_a;
@@ -251,13 +317,13 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
               2.0 * mod.G * flow[static_cast<std::size_t>(i)]) /
              S;
     hardening = friction_hardening(p_, mu, eta);
-    r[3 + k] = mu - mu_n - dg1 * hardening;          // eqs. 9-10, implicit
-    r[4 + k] = y[4 + k] - std::log(eta_n) + trflow;  // eq. 25, implicit
+    r[3 + k] = mu - mu_n - dg1 * hardening;   // eqs. 9-10, implicit
+    r[4 + k] = y[4 + k] - ln_eta_n + trflow;  // eq. 25, implicit
     return r;
   };
   // The analytic Jacobian of the residual at y (its last evaluation).
   auto jacobian = [&](const Vector& y, Matrix& Jm) {
-    const double mu = y[3 + k], eta = std::exp(y[4 + k]);
+    const double mu = y[3 + k], eta = last_eta;
     const double dc_dlneta = eta * cohesion_slope(p_, eta);
     const auto [dh_dmu, dh_deta] = friction_hardening_slopes(p_, mu, eta);
     Jm.setZero();
@@ -325,7 +391,7 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
     // impact spent ~200 residual evaluations each).
     if (it == 12 && inf_norm(r) > 1e-6) break;
     jacobian(x, J);
-    const Vector dx = J.partialPivLu().solve(-r);
+    const Vector dx = lu_solve<n>(J, -r);
     double step = 1.0;
     Vector xn = x + dx, rn = residual(xn);
     for (int ls = 0; ls < 8 && inf_norm(rn) > inf_norm(r); ++ls) {
@@ -343,27 +409,30 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
   AnandGu::Return out{{x[0] * S, x[1] * S, x[2] * S}, x[3 + k], std::exp(x[4 + k]), 0.0, 0.0, cand.active};
   bool cap_active = false;
   double dgamma_min = 0.0;
+  std::optional<double> main_phi1;  // of the last residual, at x
   for (int j = 0; j < k; ++j) {
-    const bool is_cap = cand.surfaces[static_cast<std::size_t>(j)].is_cap;
-    cap_active = cap_active || is_cap;
+    const Surface& sf = cand.surfaces[static_cast<std::size_t>(j)];
+    cap_active = cap_active || sf.is_cap;
+    if (!sf.is_cap && sf.a == 0 && sf.b == 2) main_phi1 = planes[static_cast<std::size_t>(j)].phi1;
     dgamma_min = std::min(dgamma_min, x[3 + j]);
-    (is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
+    (sf.is_cap ? out.dgamma2 : out.dgamma1) += x[3 + j];
   }
-  if (!admissible(p_, out, dgamma_min, cap_active, S, scope)) return std::nullopt;
+  if (!admissible(p_, out, dgamma_min, cap_active, S, scope, main_phi1)) return std::nullopt;
   return out;
 }
 
 /// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
+/// `known`: the main plane's solution at the trial if update() has it.
 std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
-                                       const Candidate& cand, Scope scope) {
+                                       const Candidate& cand, Scope scope, const KnownPlane& known = {}) {
   if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
   switch (cand.surfaces.size()) {
     case 1:
-      return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<1>(p, mod, trial, mu_n, eta_n, cand, scope, known);
     case 2:
-      return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<2>(p, mod, trial, mu_n, eta_n, cand, scope, known);
     default:
-      return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope);
+      return solve_set<3>(p, mod, trial, mu_n, eta_n, cand, scope, known);
   }
 }
 
@@ -484,10 +553,10 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
   return std::nullopt;
 }
 
-/// return_map with the moduli at eta_n given (update() has them from the trial); nullopt when
-/// no active set admits a return.
+/// return_map with the moduli at eta_n given (update() has them from the trial, and perhaps the
+/// main plane's solution there: `known`); nullopt when no active set admits a return.
 std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
-                                           double eta_n, int hint) {
+                                           double eta_n, int hint, const KnownPlane& known = {}) {
   using enum AnandGu::Active;
   // The last step's set first (loading paths keep their set for many steps): any admissible set
   // is a solution, so the order only saves work; then the fixed order. A point that needed the
@@ -501,10 +570,10 @@ std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, 
   }
   for (const auto& cand : candidates())
     if (cand.active == hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all, known)) return *r;
   for (const auto& cand : candidates())
     if (cand.active != hint)
-      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all)) return *r;
+      if (auto r = try_set(p_, mod, trial, mu_n, eta_n, cand, Scope::all, known)) return *r;
   if (auto r = apex_return(p_, mod, trial, mu_n, eta_n, Scope::all)) return *r;
   if (auto r = split_return(p_, mod, trial, mu_n, eta_n)) return *r;
   return std::nullopt;
@@ -556,14 +625,15 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
   // cheap tests first: the distortion needs an inner Newton solve).
   const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
+  KnownPlane known;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
                              (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S) <= 1e-9 * S;
+                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S, &known) <= 1e-9 * S;
   const Mat3 trial_sym = 0.5 * (trial + trial.transpose());
   // The rate-independent return (Tbar, qbar) of the trial; an elastic trial is its own return.
-  const std::optional<Return> returned = elastic_trial
-                                             ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
-                                             : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active));
+  const std::optional<Return> returned =
+      elastic_trial ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
+                    : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active), known);
   if (!returned) return {s0, Status::failed};
   const Return& ret = *returned;
   const Mat3 Tbar =
@@ -592,18 +662,23 @@ void AnandGu::derive(State& s) const {
   s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
 }
 
+namespace {
+double p_wave_modulus(const Moduli& m) { return m.K + 4.0 * m.G / 3.0; }  // K + 4G/3, eq. 3's moduli
+}  // namespace
+
 double AnandGu::bulk_sound_speed(const State& s, double rho) const {
   return std::sqrt(elastic_moduli(p_, s.eta).K / rho);
 }
 
 double AnandGu::wave_speed(const State& s, double rho) const {
-  const auto m = elastic_moduli(p_, s.eta);
-  return std::sqrt((m.K + 4.0 * m.G / 3.0) / rho);
+  return std::sqrt(p_wave_modulus(elastic_moduli(p_, s.eta)) / rho);
 }
 
-double AnandGu::contact_modulus(const State& s) const {
+double AnandGu::contact_modulus(const State& s) const { return p_wave_modulus(elastic_moduli(p_, s.eta)); }
+
+AnandGu::ElasticTerms AnandGu::elastic_terms(const State& s, double rho) const {
   const auto m = elastic_moduli(p_, s.eta);
-  return m.K + 4.0 * m.G / 3.0;
+  return {std::sqrt(m.K / rho), std::sqrt(p_wave_modulus(m) / rho), p_wave_modulus(m)};
 }
 
 double AnandGu::stored_energy(const State& s) const {
