@@ -232,6 +232,40 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
     }
     std::fflush(stdout);
   }
+  // Above which value the path cannot measure each candidate's main parameter (its term at the
+  // value against the range's end: an expected chi2 below 1 from there up).
+  if (truth.empty()) {
+    std::printf(
+        "\n| effect | what this path can measure (the term at the value against the range's end: expected chi2) "
+        "|\n|---|---|\n");
+    for (const auto* e : pool) {
+      discovery::Resolution res;
+      try {
+        res = discovery::resolution(prob, pool, e->name);
+      } catch (const NumericalError& err) {
+        std::printf("| %s | the model run failed: %s |\n", e->name.c_str(), err.what());
+        continue;
+      }
+      const auto& q = e->parameters.front();
+      const std::string u = q.unit == "1" ? "" : " " + q.unit;
+      std::string lam;
+      for (const auto& [x, l] : res.lambda) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%s%.3g: %.3g", lam.empty() ? "" : ", ", x, l);
+        lam += b;
+      }
+      char line[256];
+      if (std::isnan(res.above))
+        std::snprintf(line, sizeof line, "%s measurable up to the range's end %g%s", q.fit.name.c_str(), q.fit.upper,
+                      u.c_str());
+      else
+        std::snprintf(line, sizeof line,
+                      "this path cannot measure %s above %.3g%s (flat within 1 to the range's end %g)",
+                      q.fit.name.c_str(), res.above, u.c_str(), q.fit.upper);
+      std::printf("| %s | %s (%s) |\n", e->name.c_str(), line, lam.c_str());
+      std::fflush(stdout);
+    }
+  }
   return failed > 0 ? 3 : 0;
 }
 

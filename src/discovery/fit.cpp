@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <nlopt.hpp>
 #include <optional>
@@ -253,31 +254,15 @@ double profile_chi2(const Problem& p, const Fitted& f, std::size_t k, double val
   return refit_chi2(p, f, k, value, others, start);
 }
 
-ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta) {
-  const long e0 = p.evaluations();
-  const FitParameter& par = f.parameters.at(k);
-  // Not a structured binding: a lambda below captures it (clang before 16 refuses that).
-  const auto split = others_of(f, k);
-  const auto& others = split.first;
-  const auto& others_at = split.second;
-  const double target = f.chi2 + delta;
-  auto chi2_at = [&](double z, std::vector<double>& start) {
-    return refit_chi2(p, f, k, from_unit(par, z), others, start);
-  };
-  const double z0 = to_unit(par, f.values[k]);
-  // The Jacobian's sigma on the unit scale, for the first step.
-  const double dz =
-      par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower)) : 1.0 / (par.upper - par.lower);
-  const double s = std::sqrt(delta) * f.sigma.at(k) * dz;
-  const double first = std::isfinite(s) && s > 0 ? std::clamp(s, 1e-4, 0.1) : 1e-2;
-  ProfileInterval out;
+UnitInterval profile_walk(const std::function<double(double)>& chi2_at, double z0, double target, double first) {
+  UnitInterval out;
   for (const int dir : {-1, 1}) {
     double inside = z0, step = first, outside = z0;
-    std::vector<double> start = others_at;
     bool open = true;
     for (int it = 0; it < 40; ++it) {
       const double z = std::clamp(inside + dir * step, 0.0, 1.0);
-      if (chi2_at(z, start) >= target) {
+      if (z == inside) break;  // at the range's end already
+      if (chi2_at(z) >= target) {
         outside = z;
         open = false;
         break;
@@ -289,14 +274,65 @@ ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double
     if (!open)
       while (std::abs(outside - inside) > 1e-3 * first) {
         const double mid = 0.5 * (inside + outside);
-        (chi2_at(mid, start) >= target ? outside : inside) = mid;
+        (chi2_at(mid) >= target ? outside : inside) = mid;
       }
-    const double end = from_unit(par, open ? inside : 0.5 * (inside + outside));
-    (dir < 0 ? out.lower : out.upper) = end;
+    (dir < 0 ? out.lower : out.upper) = open ? inside : 0.5 * (inside + outside);
     (dir < 0 ? out.lower_open : out.upper_open) = open;
   }
+  return out;
+}
+
+BoundShape bound_shape(const std::function<double(double)>& chi2_at, double z_end, double chi2_min, double span,
+                       double delta) {
+  BoundShape b;
+  const double z = z_end > 0.5 ? std::max(0.0, z_end - span) : std::min(1.0, z_end + span);
+  b.rise = chi2_at(z) - chi2_min;
+  b.flat = b.rise < delta;
+  return b;
+}
+
+namespace {
+
+/// The first step of a profile walk on the unit scale: the Jacobian's sigma of parameter k (for
+/// delta), within [1e-4, 0.1]; 1e-2 where that sigma is 0 or not finite (a flat profile).
+double first_step(const Fitted& f, std::size_t k, double delta) {
+  const FitParameter& par = f.parameters.at(k);
+  const double dz =
+      par.scale == Scale::log ? 1.0 / (f.values[k] * std::log(par.upper / par.lower)) : 1.0 / (par.upper - par.lower);
+  const double s = std::sqrt(delta) * f.sigma.at(k) * dz;
+  return std::isfinite(s) && s > 0 ? std::clamp(s, 1e-4, 0.1) : 1e-2;
+}
+
+}  // namespace
+
+ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta) {
+  const long e0 = p.evaluations();
+  const FitParameter& par = f.parameters.at(k);
+  // Not a structured binding: a lambda below captures it (clang before 16 refuses that).
+  const auto split = others_of(f, k);
+  const auto& others = split.first;
+  // Each side's refits start from the last point's values (reset at the minimum for the second side).
+  std::vector<double> start = split.second;
+  double last_z = -1;
+  auto chi2_at = [&](double z) {
+    if ((last_z - to_unit(par, f.values[k])) * (z - to_unit(par, f.values[k])) < 0) start = split.second;
+    last_z = z;
+    return refit_chi2(p, f, k, from_unit(par, z), others, start);
+  };
+  const UnitInterval u = profile_walk(chi2_at, to_unit(par, f.values[k]), f.chi2 + delta, first_step(f, k, delta));
+  ProfileInterval out;
+  out.lower = from_unit(par, u.lower);
+  out.upper = from_unit(par, u.upper);
+  out.lower_open = u.lower_open;
+  out.upper_open = u.upper_open;
   out.evaluations = p.evaluations() - e0;
   return out;
+}
+
+BoundShape bound_shape(const Problem& p, const Fitted& f, std::size_t k, double span, double delta) {
+  const FitParameter& par = f.parameters.at(k);
+  auto chi2_at = [&](double z) { return profile_chi2(p, f, k, from_unit(par, z)); };
+  return bound_shape(chi2_at, to_unit(par, f.values[k]), f.chi2, span, delta);
 }
 
 }  // namespace gransph::discovery

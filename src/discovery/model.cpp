@@ -15,34 +15,67 @@ namespace {
 
 using Segments = std::vector<materials::PathSegment>;
 
-/// The point tier's default loadings: the last segment held, repeated ten times faster, reversed.
-const std::vector<std::pair<std::string, Segments (*)(Segments)>>& point_loadings() {
-  static const std::vector<std::pair<std::string, Segments (*)(Segments)>> all = {
-      {"hold: the last segment held for its own duration (relaxation)",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate = 0.0;
-         h.L = Mat3::Zero();
-         s.push_back(h);
-         return s;
-       }},
-      {"rate jump: the last segment repeated at 10 times its rate",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate *= 10.0;
-         h.L *= 10.0;
-         h.duration /= 10.0;
-         s.push_back(h);
-         return s;
-       }},
-      {"reversal: the last segment run backwards (unloading)",
-       [](Segments s) {
-         auto h = s.back();
-         h.rate = -h.rate;
-         h.L = -h.L;
-         s.push_back(h);
-         return s;
-       }},
+/// The rate scale of a segment: |rate|, or the largest |L_ij| of a velocity gradient.
+double rate_scale(const materials::PathSegment& s) {
+  return s.kind == materials::PathKind::velocity_gradient ? s.L.cwiseAbs().maxCoeff() : std::abs(s.rate);
+}
+
+std::string g(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+/// A segment of the point driver's list appended to the path: its name with its parameters.
+std::pair<std::string, Segments> appended(Segments s, const materials::PathSegment& h, const std::string& what) {
+  s.push_back(h);
+  if (h.kind != materials::PathKind::hydrostatic) return {what, s};
+  return {what + " (path \"hydrostatic\", rate " + g(h.rate) + " /s, duration " + g(h.duration) +
+              " s, after the experiment's path)",
+          s};
+}
+
+/// The point tier's default loadings, each appended to the experiment's path: the last segment
+/// held, repeated ten times faster, reversed; and two paths of the point driver's list the
+/// shipped experiments do not run: a hydrostatic compaction (D = rate I, the last segment's
+/// rate scale over 3) and a hydrostatic unloading (a tenth of that rate and of the duration:
+/// an elastic unload, where the bulk modulus K(eta) shows alone).
+const std::vector<std::pair<std::string, Segments> (*)(Segments)>& point_loadings() {
+  using Out = std::pair<std::string, Segments>;
+  static const std::vector<Out (*)(Segments)> all = {
+      [](Segments s) -> Out {
+        auto h = s.back();
+        h.rate = 0.0;
+        h.L = Mat3::Zero();
+        return appended(s, h, "hold: the last segment held for its own duration (relaxation)");
+      },
+      [](Segments s) -> Out {
+        auto h = s.back();
+        h.rate *= 10.0;
+        h.L *= 10.0;
+        h.duration /= 10.0;
+        return appended(s, h, "rate jump: the last segment repeated at 10 times its rate");
+      },
+      [](Segments s) -> Out {
+        auto h = s.back();
+        h.rate = -h.rate;
+        h.L = -h.L;
+        return appended(s, h, "reversal: the last segment run backwards (unloading)");
+      },
+      [](Segments s) -> Out {
+        materials::PathSegment h;
+        h.kind = materials::PathKind::hydrostatic;
+        h.rate = -rate_scale(s.back()) / 3.0;
+        h.duration = s.back().duration;
+        return appended(s, h, "hydrostatic compaction");
+      },
+      [](Segments s) -> Out {
+        materials::PathSegment h;
+        h.kind = materials::PathKind::hydrostatic;
+        h.rate = rate_scale(s.back()) / 30.0;
+        h.duration = s.back().duration / 10.0;
+        return appended(s, h, "hydrostatic unloading");
+      },
   };
   return all;
 }
@@ -118,9 +151,10 @@ PointModel::PointModel(const Experiment& e) : experiment_path_(e.path) {
     throw InputError(e.path + ": key 'experiment.material': the case's material is '" + pc.material.name + "', not '" +
                      e.material + "'");
   if (e.loadings.empty()) {
-    for (const auto& [name, transform] : point_loadings()) {
+    for (const auto& transform : point_loadings()) {
       auto c = pc;
-      c.segments = transform(c.segments);
+      auto [name, segments] = transform(c.segments);
+      c.segments = std::move(segments);
       cases_.push_back(std::move(c));
       loading_names_.push_back(name);
     }

@@ -45,9 +45,37 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)), 
     if (wp.index.empty()) throw InputError(e_.path + ": window '" + w.name + "' holds no measurement");
     windows_.push_back(std::move(wp));
   }
-  // One evaluation now: the quantities exist and the path covers the data.
-  predict({});
+  // One evaluation now: the quantities exist and the path covers the data; and every whitened
+  // residual squares to a finite number (a sigma of 1e-150 passes the reader, whose 1/sigma^2 is
+  // finite, but a residual of 1 MPa over it squares to 1e312: chi2 inf, p nan, "consistent").
+  // Invalid data, named by their row; a model value that is not finite is the model's (detect()).
+  const auto model = predict({});
+  const Eigen::VectorXd w = whiten(model);
+  bool model_finite = true;
+  for (const auto& c : model)
+    for (const double x : c) model_finite = model_finite && std::isfinite(x);
+  if (model_finite && !std::isfinite(w.squaredNorm()))
+    for (Eigen::Index i = 0; i < w.size(); ++i)
+      if (!std::isfinite(w[i] * w[i]) || !std::isfinite(w.head(i + 1).squaredNorm())) {
+        char b[40];
+        std::snprintf(b, sizeof b, "%.6g", w[i]);
+        throw InputError(row_of(i) + ": invalid data: column 'sigma' is too small for the residual y - model " +
+                         "(the whitened residual " + b + " makes chi2 not finite): no statistic can judge it");
+      }
   evaluations_ = 0;
+}
+
+std::string Problem::row_of(Eigen::Index i) const {
+  for (std::size_t c = d_.channels.size(); c-- > 0;)
+    if (i >= offsets_[c]) {
+      const Series& s = d_.channels[c];
+      const auto k = static_cast<std::size_t>(i - offsets_[c]);
+      char b[160];
+      std::snprintf(b, sizeof b, ": channel '%s' at t = %.6g s (y = %.6g, sigma = %.6g)", s.channel.c_str(), s.t[k],
+                    s.y[k], s.sigma[k]);
+      return d_.path + ":" + std::to_string(s.lines[k]) + b;
+    }
+  return d_.path;
 }
 
 const materials::Material& Problem::material() const {

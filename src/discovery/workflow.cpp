@@ -8,6 +8,7 @@
 #include <random>
 
 #include "gransph/core/error.hpp"
+#include "gransph/materials/material.hpp"
 
 namespace gransph::discovery {
 
@@ -18,11 +19,22 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   d.chi2 = f.chi2;
   // An infinite or nan misfit has no p-value (nan, which no test flagged: the outcome was
   // "consistent"): it is an error, never a verdict.
-  if (!std::isfinite(d.chi2))
-    throw NumericalError("discover: the misfit chi2 = " + std::to_string(d.chi2) + " over " +
-                         std::to_string(f.w.size()) +
-                         " points is not finite (a model value that is not finite, or a sigma too small for its "
-                         "residual): the fit cannot be judged");
+  // Where the model is finite, the data are the cause (a sigma too small for its residual: 1e-300
+  // gave chi2/dof inf and p nan): invalid data, an input error naming the row.
+  if (!std::isfinite(d.chi2)) {
+    Eigen::Index worst = 0;
+    for (Eigen::Index i = 0; i < f.w.size(); ++i)
+      if (!std::isfinite(f.w[i] * f.w[i]) || std::abs(f.w[i]) > std::abs(f.w[worst])) {
+        worst = i;
+        if (!std::isfinite(f.w[i] * f.w[i])) break;
+      }
+    char w[40];
+    std::snprintf(w, sizeof w, "%.6g", f.w[worst]);
+    throw InputError(p.row_of(worst) + ": invalid data: the whitened residual (y - model) / sigma = " + w +
+                     " makes the misfit chi2 over " + std::to_string(f.w.size()) +
+                     " points not finite (a sigma too small for its residual, or a value the model cannot "
+                     "reach): no statistic can judge it");
+  }
   d.dof = n - k;
   d.p_value = chi2_sf(d.chi2, d.dof);
   const std::vector<double> w(f.w.data(), f.w.data() + f.w.size());
@@ -170,7 +182,27 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
     all_off = all_off && to_unit(free[k_new], d.fit.values[k_new]) < 1e-3;
     if (d.fit.at_bound[k_new]) d.flags.push_back(e.name + ": " + free[k_new].name + " at a bound of its range");
   }
-  const bool stands_in = d.fit.at_bound[k0] || all_off;  // the new term only stands in for the old ones
+  // The main parameter at an end of its range that is not its off value: a flat profile there
+  // (measured: h_beta's chi2 486.8 at the range end 5, 487.3 at the truth 3, 488.5 at 2) bounds it
+  // on one side only, which is no reason to refuse the term; a profile still falling into the end
+  // wants values beyond the range (a stand-in, or a range too narrow). One refit decides.
+  const auto& main = e.parameters.front();
+  d.main_at_bound = d.fit.at_bound[k0] && !all_off &&
+                    std::abs(to_unit(free[k0], d.fit.values[k0]) - to_unit(free[k0], main.off)) > 1e-3;
+  if (d.main_at_bound && d.lrt_p < significance && d.delta_bic > 0) {
+    const BoundShape b = bound_shape(p, d.fit, k0);
+    d.bound_flat = b.flat;
+    d.bound_rise = b.rise;
+    d.beyond_range = !b.flat;
+    d.flags.push_back(e.name + ": " + free[k0].name + " at the end of its range, its profile " +
+                      (b.flat ? "flat there (chi2 rises by " + std::to_string(b.rise) +
+                                    " over the last tenth of the range): bounded on one side only"
+                              : "still falling into it (chi2 rises by " + std::to_string(b.rise) +
+                                    " over the last tenth of the range): the data want it beyond the range"));
+  }
+  // The new term only stands in for the old ones: fitted off, or its main parameter at an end of
+  // its range it would pass if it could, or at its off value.
+  const bool stands_in = all_off || (d.fit.at_bound[k0] && !d.bound_flat);
   for (std::size_t k = 0; k < k0; ++k) {
     for (std::size_t k_new = k0; k_new < free.size(); ++k_new) {
       const double r = d.fit.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k_new));
@@ -195,7 +227,8 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
   d.explained = excess > 0 ? d.lrt / excess : 0.0;
   if (d.explained < 0.5)
     d.flags.push_back(e.name + ": removes only " + std::to_string(d.explained) + " of the excess misfit");
-  d.accepted = d.lrt_p < significance && d.delta_bic > 0 && !stands_in && d.explained >= 0.5;
+  d.passes_tests = d.lrt_p < significance && d.delta_bic > 0 && d.explained >= 0.5;
+  d.accepted = d.passes_tests && !stands_in;
   return d;
 }
 
@@ -259,6 +292,137 @@ Detectability detectability(const Problem& p, const std::vector<const Effect*>& 
   return d;
 }
 
+namespace {
+
+/// The largest difference between two models on the loadings other than the experiment's, in
+/// units of each channel's median sigma, and the loading where it is. `after`: only at times
+/// after the data's last (the point tier's loadings append to the experiment's path; two models
+/// fitted to the same data differ there only by what they predict beyond it).
+std::pair<std::string, double> separate(const Problem& p, const Values& a_at, const Values& b_at, bool after) {
+  std::pair<std::string, double> out{"", -1.0};
+  for (std::size_t k = 0; k < p.loading_names().size(); ++k) {
+    std::vector<std::pair<std::vector<double>, std::vector<double>>> a, b;
+    try {
+      a = p.predict_loading(a_at, k);
+      b = p.predict_loading(b_at, k);
+    } catch (const NumericalError&) {
+      continue;  // a model that fails on that loading: no advice from it
+    }
+    double m = 0;
+    for (std::size_t c = 0; c < a.size(); ++c) {
+      const auto& ch = p.data().channels[c];
+      auto sig = ch.sigma;
+      std::nth_element(sig.begin(), sig.begin() + static_cast<long>(sig.size() / 2), sig.end());
+      const double s = sig[sig.size() / 2], t_end = ch.t.back();
+      for (std::size_t i = 0; i < std::min(a[c].second.size(), b[c].second.size()); ++i)
+        if (!after || a[c].first[i] > t_end * (1 + 1e-9))
+          m = std::max(m, std::abs(a[c].second[i] - b[c].second[i]) / s);
+    }
+    if (m > out.second) out = {p.loading_names()[k], m};
+  }
+  return out;
+}
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+/// The index of `name` among f's free parameters (f.parameters.size() when absent).
+std::size_t index_of(const Fitted& f, const std::string& name) {
+  std::size_t k = 0;
+  while (k < f.parameters.size() && f.parameters[k].name != name) ++k;
+  return k;
+}
+
+}  // namespace
+
+std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law) {
+  std::vector<CalibrationDistance> out;
+  for (const auto& q : e.parameters) {
+    const std::size_t k = index_of(f, q.fit.name);
+    if (k == f.parameters.size()) continue;
+    CalibrationDistance d;
+    d.effect = e.name;
+    d.parameter = q.fit.name;
+    d.unit = q.unit;
+    d.value = f.values[k];
+    d.sigma = f.sigma[k];
+    const auto info = materials::find_parameter(law, q.fit.name);
+    const auto ends = [&](double x) { return std::abs(x - d.value) > 3 * d.sigma; };  // beyond 3 sigma of the value
+    if (info) {
+      d.calibrated = info->calibrated;
+      const auto& r = info->plausible;
+      if (r.lower_kind != materials::Bound::none) d.plausible_lower = r.lower;
+      if (r.upper_kind != materials::Bound::none) d.plausible_upper = r.upper;
+      d.outside_plausible = (d.value < d.plausible_lower && ends(d.plausible_lower)) ||
+                            (d.value > d.plausible_upper && ends(d.plausible_upper));
+    }
+    if (d.calibrated && *d.calibrated != 0) {
+      const double c = *d.calibrated;
+      d.ratio = d.value / c;
+      d.sigmas = d.sigma > 0 ? (d.value - c) / d.sigma : (d.value == c ? 0.0 : std::copysign(HUGE_VAL, d.value - c));
+      d.far_from_calibration = ends(c) && (!(d.ratio > 0) || std::abs(std::log(d.ratio)) > std::log(kLookAlikeFactor));
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::string look_alike_text(const std::vector<CalibrationDistance>& ds) {
+  std::string out;
+  for (const auto& d : ds) {
+    if (!d.look_alike()) continue;
+    const std::string u = d.unit == "1" ? "" : " " + d.unit;
+    std::string line = "explained by " + d.effect + ", but only with " + d.parameter + " = " + num(d.value) + u;
+    if (d.calibrated)
+      line += " against the calibrated " + num(*d.calibrated) + u + " (ratio " + num(d.ratio) + ", " +
+              num(std::abs(d.sigmas)) + " sigma)";
+    if (d.outside_plausible)
+      line += ", outside its plausible range [" + num(d.plausible_lower) + ", " + num(d.plausible_upper) + "]" + u;
+    line += "; a different effect may be at work";
+    out += (out.empty() ? "" : "\n") + line;
+  }
+  return out;
+}
+
+Resolution resolution(const Problem& p, const std::vector<const Effect*>& pool, const std::string& name) {
+  const Experiment& ex = p.experiment();
+  const Effect& e = effect(name);
+  Resolution r;
+  r.effect = name;
+  r.parameter = e.parameters.front().fit.name;
+  const Values off = off_values(pool);
+  std::vector<double> start;
+  for (const auto& b : ex.baseline) start.push_back(p.case_value(b.name));
+  const Fitted base = fit(p, ex.baseline, start, off, ex.starts);
+  const Projector project(base.J);
+  auto at = [&](double z) {
+    Values v = base.all;
+    for (const auto& [k, x] : at_probe(e, z)) v[k] = x;
+    return p.whitened(v);
+  };
+  Eigen::VectorXd top;
+  try {
+    top = at(1.0);
+  } catch (const NumericalError&) {
+    return r;  // the model fails at the range's end: no statement
+  }
+  bool flat_from_here = true;
+  for (int i = 9; i >= 1; --i) {
+    const double z = 0.1 * i, x = from_unit(e.parameters.front().fit, z);
+    double lam = HUGE_VAL;
+    try {
+      lam = project(at(z) - top).squaredNorm();
+    } catch (const NumericalError&) {}
+    r.lambda.insert(r.lambda.begin(), {x, lam});
+    flat_from_here = flat_from_here && lam < 1.0;
+    if (flat_from_here) r.above = x;
+  }
+  return r;
+}
+
 Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE* log) {
   const auto t0 = std::chrono::steady_clock::now();
   const Experiment& ex = p.experiment();
@@ -288,18 +452,19 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       step.outcome = why;
       r.iterations.push_back(step);
       r.outcome = outcome;
+      r.stop = why;
       say(why);
     };
     if (step.detection.consistent) {
-      finish("consistent", "the misfit is consistent with noise: stop");
+      finish(kConsistent, "the misfit is consistent with noise: stop");
       break;
     }
     if (it >= ex.max_iterations) {
-      finish("iterations", "max_iterations effects added: stop");
+      finish(kUnexplained, "max_iterations effects added and the misfit is still not noise: unexplained");
       break;
     }
     if (p.evaluations() - e0 > ex.budget) {
-      finish("budget", "the evaluation budget is spent: stop");
+      finish(kUnexplained, "the evaluation budget is spent and the misfit is still not noise: unexplained");
       break;
     }
     for (const auto* e : pool)
@@ -311,7 +476,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       for (std::size_t b = 0; b < ns; ++b)
         step.collinearity[a][b] = std::abs(step.scores[a].direction.dot(step.scores[b].direction));
     if (ns == 0 || !(step.scores[0].p_value < ex.significance)) {
-      finish("unexplained", "a misfit no candidate's score test explains: unexplained");
+      finish(kUnexplained, "a misfit no candidate's score test explains: unexplained");
       break;
     }
     // The best and every rival whose score is within a factor 2 of it: refit each.
@@ -325,9 +490,24 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       return a.accepted != b.accepted ? a.accepted : a.fit.chi2 < b.fit.chi2;
     });
     const Decision& best = step.tried.front();
+    // Never a term that fits far worse (chi2 more than 9 above) than one that passes every test
+    // and was refused only because its main parameter wants to leave its range: the better fit
+    // says the worse one is not the effect (measured: density elasticity 1,100 worse than
+    // dilatancy at h_beta's bound was added, and the outcome contradicted itself).
+    const Decision* fits_best = nullptr;
+    for (const auto& d : step.tried)
+      if (d.passes_tests && (!fits_best || d.fit.chi2 < fits_best->fit.chi2)) fits_best = &d;
+    if (best.accepted && fits_best && !fits_best->accepted && best.fit.chi2 - fits_best->fit.chi2 > 9.0) {
+      finish(kUnexplained, fits_best->effect + " fits best (chi2 " + num(fits_best->fit.chi2) +
+                               ") but only with its main parameter at the end of its range, where the data want it "
+                               "further; " +
+                               best.effect + " fits worse by " + num(best.fit.chi2 - fits_best->fit.chi2) +
+                               ": neither is added, unexplained");
+      break;
+    }
     if (!best.accepted) {
-      finish("unexplained", "the best candidate (" + best.effect +
-                                ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
+      finish(kUnexplained, "the best candidate (" + best.effect +
+                               ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
       break;
     }
     // Ambiguity: a rival within a chi^2 of 9 (three sigma) of the best that is accepted too, or
@@ -335,34 +515,19 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     // bound of its range (its profile goes on beyond the range, where it may fit better still:
     // measured, cohesion at A = 100 MPa within 7.5 of a hidden T_R under monotonic shear).
     const auto rival_of = [&](const Decision& d) {
-      const bool only_bound = !d.accepted && d.lrt_p < ex.significance && d.delta_bic > 0 && d.explained >= 0.5 &&
-                              d.fit.at_bound[cur.parameters.size()];
-      return (d.accepted || only_bound) && d.fit.chi2 - best.fit.chi2 < 9.0;
+      return (d.accepted || (d.passes_tests && d.beyond_range)) && d.fit.chi2 - best.fit.chi2 < 9.0;
     };
     const auto rival_it = std::find_if(step.tried.begin() + 1, step.tried.end(), rival_of);
     if (rival_it != step.tried.end()) {
       const Decision& rival = *rival_it;
       r.ambiguous = {best.effect, rival.effect};
-      double sep = -1;
-      for (std::size_t k = 0; k < p.loading_names().size(); ++k) {
-        const auto a = p.predict_loading(best.fit.all, k), b = p.predict_loading(rival.fit.all, k);
-        double m = 0;
-        for (std::size_t c = 0; c < a.size(); ++c) {
-          auto sig = p.data().channels[c].sigma;
-          std::nth_element(sig.begin(), sig.begin() + static_cast<long>(sig.size() / 2), sig.end());
-          const double s = sig[sig.size() / 2];
-          for (std::size_t i = 0; i < std::min(a[c].second.size(), b[c].second.size()); ++i)
-            m = std::max(m, std::abs(a[c].second[i] - b[c].second[i]) / s);
-        }
-        if (m > sep) {
-          sep = m;
-          r.separating_loading = p.loading_names()[k];
-        }
-      }
+      const auto [where, sep] = separate(p, best.fit.all, rival.fit.all, false);
+      r.separating_loading = where;
       r.separation = sep;
-      finish("ambiguous", best.effect + " and " + rival.effect + " explain the misfit equally (chi2 " +
-                              std::to_string(best.fit.chi2) + " and " + std::to_string(rival.fit.chi2) +
-                              "): ambiguous, nothing added");
+      r.separation_between = best.effect + " and " + rival.effect + " at their fits";
+      finish(kAmbiguous, best.effect + " and " + rival.effect + " explain the misfit equally (chi2 " +
+                             std::to_string(best.fit.chi2) + " and " + std::to_string(rival.fit.chi2) +
+                             "): ambiguous, nothing added");
       break;
     }
     step.added = best.effect;
@@ -374,6 +539,62 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
   }
   r.final = cur;
   r.final_detection = detect(p, cur, ex.significance);
+  const bool point = ex.tier == Tier::point;
+  for (const auto& name : r.added) {
+    const Effect& e = effect(name);
+    const auto d = calibration_distances(e, cur, p.law());
+    r.calibration.insert(r.calibration.end(), d.begin(), d.end());
+    // A main parameter at an end of its range (accepted on a flat profile there) or with no
+    // Jacobian sigma: its one-sided interval.
+    const std::size_t k = index_of(cur, e.parameters.front().fit.name);
+    if (k < cur.parameters.size() && (cur.at_bound[k] || !(cur.sigma[k] > 0))) {
+      const ProfileInterval i = profile(p, cur, k, 1.0);
+      const std::string& q = cur.parameters[k].name;
+      const std::string u = e.parameters.front().unit == "1" ? "" : " " + e.parameters.front().unit;
+      if (i.upper_open && !i.lower_open)
+        r.one_sided.push_back(q + " >= " + num(i.lower) + u + " (delta chi2 = 1); the data cannot bound it above (" +
+                              "its profile is flat to the range's end " + num(i.upper) + u + ")");
+      else if (i.lower_open && !i.upper_open)
+        r.one_sided.push_back(q + " <= " + num(i.upper) + u + " (delta chi2 = 1); the data cannot bound it below (" +
+                              "its profile is flat to the range's end " + num(i.lower) + u + ")");
+      else if (i.lower_open && i.upper_open)
+        r.one_sided.push_back(q + ": the data bound it on neither side within its range [" + num(i.lower) + ", " +
+                              num(i.upper) + "]" + u);
+    }
+  }
+  if (r.outcome == kUnexplained && !r.added.empty()) {
+    // The terms added on the way removed part of the misfit and left a part that is not noise:
+    // the analysis does not stand on them. Where would a measurement tell them from the rest?
+    r.partial = std::move(r.added);
+    r.added.clear();
+    const auto [where, sep] = separate(p, cur.all, r.initial.all, point);
+    r.separating_loading = where;
+    r.separation = sep;
+    r.separation_between = "the fit with the partial terms and the starting fit" +
+                           std::string(point ? ", after the experiment's path" : "");
+  }
+  if (r.outcome == kConsistent) {
+    r.look_alike = look_alike_text(r.calibration);
+    if (!r.look_alike.empty()) {
+      r.outcome = kLookAlike;
+      // The loading on which the look-alike's fitted values and its calibrated ones (off where
+      // none) differ most: a measurement there tests the values the term needed.
+      Values cal = cur.all;
+      for (const auto& d : r.calibration)
+        if (d.look_alike()) {
+          const auto& e = effect(d.effect);
+          for (const auto& q : e.parameters) {
+            const auto info = materials::find_parameter(p.law(), q.fit.name);
+            cal[q.fit.name] = info && info->calibrated ? *info->calibrated : q.off;
+          }
+        }
+      const auto [where, sep] = separate(p, cur.all, cal, point);
+      r.separating_loading = where;
+      r.separation = sep;
+      r.separation_between = "the look-alike term at its fitted and at its calibrated values" +
+                             std::string(point ? ", after the experiment's path" : "");
+    }
+  }
   r.evaluations = p.evaluations() - e0;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

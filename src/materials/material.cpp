@@ -160,6 +160,10 @@ void law_markdown(std::string& out) {
     out += "| `" + std::string(r.name) + "` | " + std::string(r.unit) + " | " + r.range.text() + " | " +
            std::string(r.description);
     if (r.need == Need::optional) out += " (optional, default " + g(defaults.*r.member) + ")";
+    // The discovery workflow's prior, where one is stated.
+    const ParameterInfo i = r.info();
+    if (i.plausible.lower_kind != Bound::none || i.plausible.upper_kind != Bound::none)
+      out += "; plausible " + i.plausible.text() + (i.calibrated ? ", calibrated " + g(*i.calibrated) : "");
     out += " |\n";
   }
   if constexpr (has_eos<L>()) {

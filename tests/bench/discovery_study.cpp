@@ -60,9 +60,9 @@ int main(int argc, char** argv) {
   const Values off = off_values(pool);
   std::printf(
       "| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, "
-      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | mean wall (s) "
-      "|\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | look-alike "
+      "warnings | mean wall (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* candidate : pool) {
     const std::string& name = candidate->name;
     const Values value = truth_values(name, tier);
@@ -70,9 +70,9 @@ int main(int argc, char** argv) {
     const std::string param = effect(name).parameters.front().fit.name;
     // What the experiment can see of it before any seed (gransph detectability).
     const Detectability seen = detectability(reference, pool, name, value, 1000);
-    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0;
+    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0, look = 0;
     double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, wall)
+#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, wall, look)
     for (int s = first; s <= last; ++s) {
       const Problem p0 = load_problem(exp);
       Values truth = off;
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
       const Report r = discover(p);
       wall += r.wall_time;
       right += r.added.size() == 1 && r.added[0] == name;
+      look += r.outcome == kLookAlike;
       const Recovery ok = recovery(r, truth, &p);
       const auto& fitted = r.final.parameters;
       const bool fitted_ok = ok.parameters && std::any_of(fitted.begin(), fitted.end(),
@@ -90,9 +91,9 @@ int main(int argc, char** argv) {
       chi_ok += ok.chi2;
       excess_ok += ok.excess;
     }
-    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %.2f |\n", name.c_str(),
+    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %.2f |\n", name.c_str(),
                 describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled, chi_ok, excess_ok,
-                wall / seeds);
+                look, wall / seeds);
     std::fflush(stdout);
   }
   if (only == "pairs" || (only.empty() && tier == Tier::point)) {
@@ -145,10 +146,10 @@ int main(int argc, char** argv) {
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};
     std::printf(
-        "\n| hidden change outside the library | seeds | unexplained | nothing added | added "
-        "|\n|---|---|---|---|---|\n");
+        "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | plain consistent "
+        "(wrong) | nothing added | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& [param, value] : outside) {
-      int unexplained = 0, nothing = 0;
+      int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
       std::string added;
       for (int s = first; s <= last; ++s) {
         const Problem p0 = load_problem(exp);
@@ -156,13 +157,18 @@ int main(int argc, char** argv) {
         truth[param] = value;
         const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(2000 + s)));
         const Report r = discover(p);
-        unexplained += r.outcome == "unexplained";
+        unexplained += r.outcome == kUnexplained;
+        look += r.outcome == kLookAlike;
+        ambiguous += r.outcome == kAmbiguous;
+        plain += r.outcome == kConsistent;
         nothing += r.added.empty();
         for (const auto& a : r.added)
           if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
+        for (const auto& a : r.partial)
+          if (added.find("(" + a + ")") == std::string::npos) added += (added.empty() ? "" : ", ") + ("(" + a + ")");
       }
-      std::printf("| %s = %g | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, nothing,
-                  added.empty() ? "-" : added.c_str());
+      std::printf("| %s = %g | %d | %d | %d | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, look,
+                  ambiguous, plain, nothing, added.empty() ? "-" : added.c_str());
       std::fflush(stdout);
     }
   }

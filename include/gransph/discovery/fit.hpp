@@ -4,6 +4,7 @@
 // unit cube of the parameters' scales, then polished by Gauss-Newton steps; the covariance is
 // (J^T J)^-1 with J the whitened Jacobian.
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,31 @@ double profile_chi2(const Problem& p, const Fitted& f, std::size_t k, double val
 /// last point's values); each side walks out from the minimum in steps doubling from the
 /// Jacobian's sigma, then bisects the crossing to 1/1000 of the first step.
 ProfileInterval profile(const Problem& p, const Fitted& f, std::size_t k, double delta);
+
+/// The walk of profile() on any profile: chi2_at(z) on the unit scale of a parameter's range,
+/// from its minimum z0 out to where chi2_at reaches `target` (the minimum plus delta) on each
+/// side, in steps doubling from `first`, the crossing bisected to 1/1000 of `first`. A side whose
+/// rise is not reached within [0, 1] is open: its end is the range's, and the interval is
+/// one-sided there ("h_beta >= 1.9; the data cannot bound it above"). Unit-tested on synthetic
+/// ridges (flat to a bound, flat inside, sharp).
+struct UnitInterval {
+  double lower = 0.0, upper = 1.0;
+  bool lower_open = false, upper_open = false;
+};
+UnitInterval profile_walk(const std::function<double(double)>& chi2_at, double z0, double target, double first);
+
+/// A fit whose parameter sits at the end of its range: how much its profile rises over `span` of
+/// the range inward from that end. flat (rise < delta): the data cannot tell the end from values
+/// inside it, and the end is no evidence of a value beyond the range (the parameter is bounded on
+/// one side only); else the data want the parameter beyond its range (a stand-in).
+struct BoundShape {
+  bool flat = false;
+  double rise = 0.0;  ///< chi2 at span inside the end minus the minimum
+};
+BoundShape bound_shape(const std::function<double(double)>& chi2_at, double z_end, double chi2_min, double span = 0.1,
+                       double delta = 1.0);
+/// The same for free parameter k of f (one refit of the others).
+BoundShape bound_shape(const Problem& p, const Fitted& f, std::size_t k, double span = 0.1, double delta = 1.0);
 
 /// d w / d theta by central differences on the unit scale (one-sided at a bound).
 Eigen::MatrixXd jacobian(const Problem& p, const std::vector<FitParameter>& free, const std::vector<double>& at,

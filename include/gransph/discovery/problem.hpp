@@ -55,6 +55,9 @@ class Problem {
     std::vector<Eigen::Index> index;
   };
   const std::vector<WindowPoints>& windows() const { return windows_; }
+  /// "file:line: channel 'c' at t = ... s (y = ..., sigma = ...)": the data row of point i of
+  /// the whitened vector (messages).
+  std::string row_of(Eigen::Index i) const;
   /// The offset of each channel's first point in the whitened vector.
   const std::vector<Eigen::Index>& offsets() const { return offsets_; }
 

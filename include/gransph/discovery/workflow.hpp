@@ -2,7 +2,9 @@
 // `gransph discover`: find where simulation and measurement disagree, name the missing effect,
 // add it, and show the gap shrink. cases/README.md "Discrepancy workflow" states every test,
 // threshold and formula used here.
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +53,38 @@ struct Decision {
   double explained = 0.0;         ///< lrt / (chi2_before - dof): the share of the excess removed
   bool accepted = false;
   std::vector<std::string> flags;  ///< compensation
+  /// The term's main (first) parameter at an end of its search range that is not its off value:
+  /// the rise of its profile over the last tenth of the range. Flat (rise < 1): the data cannot
+  /// bound it on that side, and the term is judged as any other (bounded on one side only).
+  /// Not flat: the data want it beyond the range; the term is refused on that technicality
+  /// (beyond_range), but its chi2 still counts against rivals that fit far worse.
+  bool main_at_bound = false, bound_flat = false, beyond_range = false;
+  double bound_rise = 0.0;
+  /// Passes the likelihood-ratio test, BIC and the half-the-excess rule (accepted or not).
+  bool passes_tests = false;
 };
+
+/// A fitted parameter of an added term measured against its prior (the law's parameter table:
+/// its plausible range and calibrated value, `gransph laws`).
+struct CalibrationDistance {
+  std::string effect, parameter, unit;
+  double value = 0.0, sigma = 0.0;
+  std::optional<double> calibrated;  ///< none where the table states no calibration
+  double plausible_lower = -HUGE_VAL, plausible_upper = HUGE_VAL;
+  double sigmas = 0.0;  ///< (value - calibrated) / sigma (inf where sigma = 0 and value != calibrated)
+  double ratio = 1.0;   ///< value / calibrated
+  /// The value lies outside the plausible range by more than 3 sigma; or more than a factor
+  /// kLookAlikeFactor from the calibration and more than 3 sigma from it.
+  bool outside_plausible = false, far_from_calibration = false;
+  bool look_alike() const { return outside_plausible || far_from_calibration; }
+};
+/// The factor from a calibrated value beyond which a fitted value is a look-alike's.
+inline constexpr double kLookAlikeFactor = 10.0;
+/// The distances of the parameters of effect `e` in fit `f` (the law `law`'s table).
+std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law);
+/// One line per look-alike parameter: "explained by E, but only with e2 = 0.5 (1) against the
+/// calibrated 3.66 (ratio 0.14, 420 sigma), outside its plausible range [1, 8]"; empty when none.
+std::string look_alike_text(const std::vector<CalibrationDistance>& d);
 
 struct Iteration {
   Fitted before;
@@ -63,18 +96,35 @@ struct Iteration {
   std::string outcome;                            ///< why the loop went on or stopped
 };
 
+/// The outcomes, best first (cases/README.md "Discrepancy workflow", Outcomes): each is what one
+/// rule yields, and none can hold with another. Invalid data never reach a report: the reader
+/// or detect() refuses them (exit 2, naming the file, line and column).
+inline constexpr const char* kConsistent = "consistent";  ///< the misfit is noise, every added term plausible
+inline constexpr const char* kLookAlike = "look-alike";  ///< consistent, but an added term only with implausible values
+inline constexpr const char* kAmbiguous = "ambiguous";   ///< two candidates explain it alike: nothing added for it
+inline constexpr const char* kUnexplained = "unexplained";  ///< a misfit left that no candidate explains: nothing added
+
 struct Report {
   std::vector<Iteration> iterations;
   Fitted initial, final;
   Detection final_detection;
+  /// The terms the outcome stands on: empty unless it is consistent or look-alike (or ambiguous
+  /// after earlier terms were added and the misfit they left was split alike).
   std::vector<std::string> added;
-  /// "consistent": the misfit is noise; "unexplained": a misfit no candidate explains;
-  /// "ambiguous": two candidates explain it equally; "budget": evaluations spent;
-  /// "iterations": max_iterations effects added.
-  std::string outcome;
+  std::string outcome;  ///< kConsistent, kLookAlike, kAmbiguous or kUnexplained
+  std::string stop;     ///< why the loop stopped, one line
+  /// Unexplained: the terms the loop had added on the way (each removed part of the misfit, the
+  /// rest is not noise); `final` is the fit with them, `added` is empty.
+  std::vector<std::string> partial;
+  std::vector<CalibrationDistance> calibration;  ///< every parameter of every term added (or partial)
+  std::string look_alike;                        ///< look_alike_text of `calibration`, "" when none
+  /// Bounded on one side only: a main parameter at an end of its range on a flat profile, with its
+  /// one-sided interval at delta chi2 = 1 (e.g. "h_beta >= 1.9 (1); the data cannot bound it above").
+  std::vector<std::string> one_sided;
   std::vector<std::string> ambiguous;  ///< the pair
-  std::string separating_loading;      ///< the loading that would separate them
+  std::string separating_loading;      ///< the loading that would separate them (or test the look-alike)
   double separation = 0.0;             ///< their largest difference on it, in units of the data's sigma
+  std::string separation_between;      ///< what the separation compares, one line
   long evaluations = 0;
   double wall_time = 0.0;  ///< s
 };
@@ -124,5 +174,18 @@ struct Detectability {
 /// `at`: the effect's parameters' values (a missing one stays off).
 Detectability detectability(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect,
                             const Values& at, int draws = 1000, unsigned long seed = 1);
+
+/// Above which value an experiment cannot measure an effect's main parameter: the term at z of
+/// its range (every parameter together, as a score probe) against it at the range's upper end,
+/// for z = 0.1, 0.2, ..., 0.9. lambda(z) = |P (w(z) - w(1))|^2, P off the baseline fit's
+/// sensitivities, is the expected chi2 by which data made at one would reject the other. The
+/// path cannot measure the parameter above `above` when lambda < 1 for every z from there up (the
+/// profile of such data is flat within 1 to the range's end); NaN: it can everywhere.
+struct Resolution {
+  std::string effect, parameter;
+  double above = std::nan("");
+  std::vector<std::pair<double, double>> lambda;  ///< (value, lambda) per z
+};
+Resolution resolution(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect);
 
 }  // namespace gransph::discovery

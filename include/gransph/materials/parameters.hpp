@@ -38,6 +38,15 @@ constexpr Range between(double lo, Bound lk, double hi, Bound hk) { return {lo, 
 /// Whether a case file must give the key, or may leave it out (the Params default then holds).
 enum class Need : unsigned char { required, optional };
 
+/// What a value of the parameter is expected to be, beyond what the law allows: the range a
+/// physically plausible material has, and whether the Params default is a calibrated value (the
+/// paper's). The discovery workflow measures a fitted value against both (its look-alike warning,
+/// cases/README.md "Discrepancy workflow"); `gransph laws` prints them.
+struct Prior {
+  Range plausible = any();  ///< finite: no prior stated
+  bool calibrated = false;  ///< the Params default is the calibrated value
+};
+
 /// The type-erased part of a row: what the reader, the README and discovery need to know.
 struct ParameterInfo {
   std::string_view name;  ///< case-file key
@@ -46,6 +55,8 @@ struct ParameterInfo {
   std::string_view description;  ///< one line
   Need need = Need::required;
   std::string_view table = {};  ///< the sub-table the key is in ("eos"), empty at the material's level
+  Range plausible = any();      ///< the prior's plausible range (any(): none stated)
+  std::optional<double> calibrated = std::nullopt;  ///< the calibrated value, where there is one
   /// "name = value must be <range> (unit)", the validation message.
   std::string violation(double value) const;
 };
@@ -59,8 +70,13 @@ struct Parameter {
   Range range;
   std::string_view description;
   Need need = Need::required;
+  Prior prior = {};
 
-  constexpr ParameterInfo info() const { return {name, unit, range, description, need}; }
+  /// The calibrated value is the Params default's (one number, written once).
+  ParameterInfo info() const {
+    return {name, unit, range,           description,
+            need, {},   prior.plausible, prior.calibrated ? std::optional<double>(P{}.*member) : std::nullopt};
+  }
 };
 
 /// A constraint between parameters, checked after every row's range: `ok(p)` must hold, else

@@ -228,7 +228,7 @@ TEST_CASE("effects are bitwise neutral when off") {
     if (r[a] != 0) CHECK(std::abs(std::max(r[f1], r[f2])) < 1e-6 * 5e8);  // s* = 500 MPa
 }
 
-TEST_CASE("a misfit that is not finite is an error, never consistent with noise") {
+TEST_CASE("a misfit that is not finite is invalid data, an input error naming the row, never consistent") {
   // chi2 = inf gave p = nan, which no test of the family flagged: the outcome was "consistent".
   const Problem p = point_problem();
   Fitted f;
@@ -236,8 +236,96 @@ TEST_CASE("a misfit that is not finite is an error, never consistent with noise"
   for (const double bad : {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
     f.w[0] = bad;
     f.chi2 = f.w.squaredNorm();
-    CHECK_THROWS_WITH_AS(detect(p, f, 0.01), doctest::Contains("is not finite"), NumericalError);
+    CHECK_THROWS_WITH_AS(detect(p, f, 0.01), doctest::Contains("invalid data"), InputError);
   }
+  // A sigma the reader accepts (1/sigma^2 = 1e300 is finite) whose residual still overflows chi2:
+  // (1 MPa / 1e-150)^2 = 1e312. The message names the data file's line of that row.
+  Dataset d = p.data();
+  const std::size_t c = 1, i = 7;  // shear_stress, its eighth row
+  d.channels[c].sigma[i] = 1e-150;
+  d.channels[c].y[i] += 1e6;
+  const std::string line = ":" + std::to_string(d.channels[c].lines[i]) + ": channel 'shear_stress'";
+  CHECK_THROWS_WITH_AS(discover(Problem(p.experiment(), d)), doctest::Contains(line.c_str()), InputError);
+  CHECK_THROWS_WITH_AS(Problem(p.experiment(), d), doctest::Contains("column 'sigma' is too small"), InputError);
+}
+
+TEST_CASE("profile walks on synthetic ridges: flat to a bound, flat inside, sharp, and falling into a bound") {
+  // chi2(z) on the unit scale; the walk's ends are where chi2 has risen by 1 (bisected to 1e-3 of
+  // the first step), a side that never rises is open (one-sided).
+  const double lo = 100.0;
+  SUBCASE("flat to a bound: one-sided, the bound side open, and the bound is flat") {
+    const auto chi2 = [&](double z) { return lo + 400.0 * std::pow(std::max(0.0, 0.6 - z), 2); };
+    const UnitInterval u = profile_walk(chi2, 1.0, lo + 1.0, 1e-2);
+    CHECK(u.upper_open);
+    CHECK(u.upper == 1.0);
+    CHECK_FALSE(u.lower_open);
+    CHECK(u.lower == doctest::Approx(0.55).epsilon(1e-4));  // 400 (0.6 - z)^2 = 1
+    const BoundShape b = bound_shape(chi2, 1.0, lo);
+    CHECK(b.flat);
+    CHECK(b.rise == 0.0);
+  }
+  SUBCASE("flat inside: two-sided, the plateau's width plus the rise") {
+    const auto chi2 = [&](double z) { return lo + 400.0 * std::pow(std::max(0.0, std::abs(z - 0.5) - 0.15), 2); };
+    const UnitInterval u = profile_walk(chi2, 0.5, lo + 1.0, 1e-2);
+    CHECK_FALSE(u.lower_open);
+    CHECK_FALSE(u.upper_open);
+    CHECK(u.lower == doctest::Approx(0.30).epsilon(1e-4));
+    CHECK(u.upper == doctest::Approx(0.70).epsilon(1e-4));
+  }
+  SUBCASE("sharp: +-1/sqrt(a) of a quadratic a (z - z0)^2") {
+    const auto chi2 = [&](double z) { return lo + 1e6 * (z - 0.4) * (z - 0.4); };
+    const UnitInterval u = profile_walk(chi2, 0.4, lo + 1.0, 1e-3);
+    CHECK(u.lower == doctest::Approx(0.399).epsilon(1e-5));
+    CHECK(u.upper == doctest::Approx(0.401).epsilon(1e-5));
+  }
+  SUBCASE("falling into a bound: the minimum beyond the range, the bound not flat") {
+    // Minimum at z = 1.2: within [0, 1] chi2 falls all the way to the end.
+    const auto chi2 = [&](double z) { return lo + 1000.0 * ((1.2 - z) * (1.2 - z) - 0.04); };
+    const BoundShape b = bound_shape(chi2, 1.0, lo);
+    CHECK_FALSE(b.flat);
+    CHECK(b.rise == doctest::Approx(50.0).epsilon(1e-9));  // 1000 (0.3^2 - 0.2^2)
+    const UnitInterval u = profile_walk(chi2, 1.0, lo + 1.0, 1e-2);
+    CHECK(u.upper_open);
+    CHECK(u.lower == doctest::Approx(1.2 - std::sqrt(0.041)).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("calibration distance: a fitted value far from Table 3 or outside its plausible range is a look-alike") {
+  // The issue's case: density elasticity absorbing a pressure-dependent shear modulus with
+  // E2 = 0.50 and nu2 = 0.55 against Table 3's 3.66 and 0.181 (plausible 1-8 and 0-0.45).
+  Fitted f;
+  f.parameters = {effect("density_elasticity").parameters[0].fit, effect("density_elasticity").parameters[1].fit};
+  f.values = {0.50, 0.55};
+  f.sigma = {0.01, 0.02};
+  auto d = calibration_distances(effect("density_elasticity"), f, "anand_gu");
+  REQUIRE(d.size() == 2);
+  REQUIRE(d[0].calibrated);
+  CHECK(*d[0].calibrated == 3.6619);
+  CHECK(d[0].ratio == doctest::Approx(0.50 / 3.6619));
+  CHECK(d[0].sigmas == doctest::Approx((0.50 - 3.6619) / 0.01));
+  CHECK(d[0].outside_plausible);
+  CHECK(d[1].outside_plausible);
+  CHECK_FALSE(d[1].far_from_calibration);  // a factor 3 only
+  const std::string text = look_alike_text(d);
+  CHECK(text.find("explained by density_elasticity, but only with e2 = 0.5 against the calibrated 3.662") !=
+        std::string::npos);
+  CHECK(text.find("a different effect may be at work") != std::string::npos);
+  // Table 3's values within their sigma: no warning; a value outside the range but within 3
+  // sigma of it is not accused either.
+  f.values = {3.5, 0.2};
+  CHECK(look_alike_text(calibration_distances(effect("density_elasticity"), f, "anand_gu")).empty());
+  f.values = {0.99, 0.2};
+  f.sigma = {0.1, 0.02};
+  CHECK(look_alike_text(calibration_distances(effect("density_elasticity"), f, "anand_gu")).empty());
+  // T_R has no calibration (Table 3 gives none): only its plausible range is asked.
+  Fitted t;
+  t.parameters = {effect("rate_dependence").parameters[0].fit};
+  t.values = {1e-10};
+  t.sigma = {1e-13};
+  const auto dt = calibration_distances(effect("rate_dependence"), t, "anand_gu");
+  REQUIRE(dt.size() == 1);
+  CHECK_FALSE(dt[0].calibrated);
+  CHECK_FALSE(dt[0].look_alike());
 }
 
 TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
@@ -510,9 +598,9 @@ TEST_CASE("PointModel puts the values on the typed material: the table of the ca
            {"material.relaxation_time=1.2345678901234567e-10", "material.cohesion_a=2e7", "material.h_mu=300"});
   const auto c = io::read_point_case(e.case_path, o);
   CHECK(same_table(m.evaluate(v, -1), solver::point_table(c)));
-  // The default loadings are the same case with its last segment held, sped up or reversed; the
-  // second repeats it at ten times the rate.
-  REQUIRE(m.loading_names().size() == 3);
+  // The default loadings are the same case with its last segment held, sped up or reversed, or
+  // a hydrostatic compaction or unloading appended; the second repeats it at ten times the rate.
+  REQUIRE(m.loading_names().size() == 5);
   auto fast = c;
   auto last = fast.segments.back();
   last.rate *= 10.0;
@@ -520,6 +608,18 @@ TEST_CASE("PointModel puts the values on the typed material: the table of the ca
   last.duration /= 10.0;
   fast.segments.push_back(last);
   CHECK(same_table(m.evaluate(v, 1), solver::point_table(fast)));
+  // The fourth: D = r I with r a third of the last segment's rate (1e7 /s), over its duration;
+  // its name states the path and both numbers.
+  auto hydro = c;
+  materials::PathSegment h;
+  h.kind = materials::PathKind::hydrostatic;
+  h.rate = -1e7 / 3.0;
+  h.duration = c.segments.back().duration;
+  hydro.segments.push_back(h);
+  CHECK(same_table(m.evaluate(v, 3), solver::point_table(hydro)));
+  CHECK(m.loading_names()[3] ==
+        "hydrostatic compaction (path \"hydrostatic\", rate -3.33e+06 /s, duration 2e-08 s, after the experiment's "
+        "path)");
   // The model is unchanged by an evaluation: no values, the case's own table.
   CHECK(same_table(m.evaluate({}, -1), solver::point_table(io::read_point_case(e.case_path, e.overrides))));
 }
