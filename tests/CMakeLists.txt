@@ -44,6 +44,8 @@ add_executable(bench_laws ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws.cpp)
 target_link_libraries(bench_laws PRIVATE gransph_core gransph_io)
 add_executable(discovery_study ${CMAKE_CURRENT_SOURCE_DIR}/bench/discovery_study.cpp)
 target_link_libraries(discovery_study PRIVATE gransph_core gransph_io gransph_discovery)
+add_executable(discovery_independent ${CMAKE_CURRENT_SOURCE_DIR}/bench/discovery_independent.cpp)
+target_link_libraries(discovery_independent PRIVATE gransph_core gransph_io gransph_discovery)
 
 # The Python tools' tests (tools/gransph_run.py and the plotting tools) against quick runs of the
 # program: Debian's python3-numpy, python3-matplotlib and python3-vtk9.

@@ -232,6 +232,60 @@ Decision try_effect(const Problem& p, const Fitted& before, const Effect& e, con
   return d;
 }
 
+/// Two terms whose tries each pass the likelihood-ratio test and BIC but remove less than half of
+/// the excess alone (two effects hidden together can share it: measured, T_R with Table 3's E2 and
+/// nu2 at the point took 29% and 46% with the backward-Euler Duvaut-Lions, and both were refused in
+/// 20 of 20 seeds), refitted together from their own fits. Accepted when the pair passes the tests
+/// a single term must (LRT with both terms' parameters, BIC, half of the excess) and each term is
+/// still needed beside the other (dropping it: LRT and BIC on its own parameters), with neither's
+/// main parameter at a bound of its range.
+Decision try_pair(const Problem& p, const Fitted& before, const Decision& a, const Decision& b, int starts,
+                  double significance) {
+  Decision d;
+  d.effect = a.effect + " + " + b.effect;
+  auto free = before.parameters;
+  auto start = before.values;
+  Values fixed = before.all;
+  for (const auto& q : before.parameters) fixed.erase(q.name);
+  const std::size_t k0 = before.parameters.size();
+  std::vector<std::size_t> mains;
+  int ka = 0, kb = 0;
+  for (const Decision* t : {&a, &b}) {
+    mains.push_back(free.size());
+    for (std::size_t k = k0; k < t->fit.parameters.size(); ++k) {
+      free.push_back(t->fit.parameters[k]);
+      start.push_back(t->fit.values[k]);
+      fixed.erase(t->fit.parameters[k].name);
+      ++(t == &a ? ka : kb);
+    }
+  }
+  d.fit = fit(p, free, start, fixed, starts);
+  const double n = static_cast<double>(p.points());
+  d.lrt = std::max(0.0, before.chi2 - d.fit.chi2);
+  d.lrt_p = lrt_p_value(d.lrt, ka + kb);
+  d.delta_bic = d.lrt - (ka + kb) * std::log(n);
+  const double excess = before.chi2 - static_cast<double>(p.points() - before.parameters.size());
+  d.explained = excess > 0 ? d.lrt / excess : 0.0;
+  bool each = true;
+  for (const auto& [other, k] : {std::pair{&b, ka}, std::pair{&a, kb}}) {
+    const double drop = std::max(0.0, other->fit.chi2 - d.fit.chi2);  // the pair against the other alone
+    const bool needed = lrt_p_value(drop, k) < significance && drop - k * std::log(n) > 0;
+    if (!needed)
+      d.flags.push_back((other == &b ? a.effect : b.effect) + ": not needed beside " + other->effect +
+                        " (chi2 falls by only " + std::to_string(drop) + ")");
+    each = each && needed;
+  }
+  bool bound = false;
+  for (const std::size_t k : mains)
+    if (d.fit.at_bound[k]) {
+      bound = true;
+      d.flags.push_back(d.effect + ": " + free[k].name + " at a bound of its range");
+    }
+  d.passes_tests = d.lrt_p < significance && d.delta_bic > 0 && d.explained >= 0.5;
+  d.accepted = d.passes_tests && each && !bound;
+  return d;
+}
+
 }  // namespace
 
 Values at_probe(const Effect& e, double z) {
@@ -338,7 +392,8 @@ std::size_t index_of(const Fitted& f, const std::string& name) {
 
 }  // namespace
 
-std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law) {
+std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law,
+                                                       const Problem* p) {
   std::vector<CalibrationDistance> out;
   for (const auto& q : e.parameters) {
     const std::size_t k = index_of(f, q.fit.name);
@@ -350,7 +405,15 @@ std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fi
     d.value = f.values[k];
     d.sigma = f.sigma[k];
     const auto info = materials::find_parameter(law, q.fit.name);
-    const auto ends = [&](double x) { return std::abs(x - d.value) > 3 * d.sigma; };  // beyond 3 sigma of the value
+    // x lies beyond 3 sigma of the value: outside the likelihood-ratio set at delta chi2 = 9 when
+    // the problem is given (one refit of the others with the parameter held at x: the Jacobian's
+    // sigma overstate the spread of a pair with one at its bound, e.g. e2 +- 0.31 with nu2 at 0
+    // where the profile gives +- 0.06), else by the Jacobian's sigma.
+    const auto ends = [&](double x) {
+      if (!p) return std::abs(x - d.value) > 3 * d.sigma;
+      const double held = std::clamp(x, q.fit.lower, q.fit.upper);
+      return profile_chi2(*p, f, k, held) - f.chi2 > 9.0;
+    };
     if (info) {
       d.calibrated = info->calibrated;
       const auto& r = info->plausible;
@@ -363,6 +426,10 @@ std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fi
       const double c = *d.calibrated;
       d.ratio = d.value / c;
       d.sigmas = d.sigma > 0 ? (d.value - c) / d.sigma : (d.value == c ? 0.0 : std::copysign(HUGE_VAL, d.value - c));
+      if (p)  // the likelihood ratio's: sqrt of chi2's rise with the parameter held at its calibration
+        d.sigmas = std::copysign(
+            std::sqrt(std::max(0.0, profile_chi2(*p, f, k, std::clamp(c, q.fit.lower, q.fit.upper)) - f.chi2)),
+            d.value - c);
       d.far_from_calibration = ends(c) && (!(d.ratio > 0) || std::abs(std::log(d.ratio)) > std::log(kLookAlikeFactor));
     }
     out.push_back(d);
@@ -506,6 +573,30 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       break;
     }
     if (!best.accepted) {
+      // Two tries refused only for removing less than half of the excess each: the pair together.
+      std::vector<const Decision*> part;
+      for (const auto& d : step.tried)
+        if (d.lrt_p < ex.significance && d.delta_bic > 0 && d.explained < 0.5 && !d.beyond_range &&
+            !(d.fit.at_bound[cur.parameters.size()] && !d.bound_flat))
+          part.push_back(&d);
+      std::sort(part.begin(), part.end(),
+                [](const Decision* a, const Decision* b) { return a->fit.chi2 < b->fit.chi2; });
+      if (part.size() >= 2) {
+        Decision pair = try_pair(p, cur, *part[0], *part[1], ex.starts, ex.significance);
+        const std::string a = part[0]->effect, b = part[1]->effect;
+        const bool ok = pair.accepted;
+        step.tried.push_back(std::move(pair));
+        if (ok) {
+          step.added = a + " + " + b;
+          step.outcome = "added " + a + " and " + b + " together (each removes less than half of the excess alone)";
+          say(step.outcome);
+          r.added.push_back(a);
+          r.added.push_back(b);
+          cur = step.tried.back().fit;
+          r.iterations.push_back(step);
+          continue;
+        }
+      }
       finish(kUnexplained, "the best candidate (" + best.effect +
                                ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
       break;
@@ -542,12 +633,15 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
   const bool point = ex.tier == Tier::point;
   for (const auto& name : r.added) {
     const Effect& e = effect(name);
-    const auto d = calibration_distances(e, cur, p.law());
+    const auto d = calibration_distances(e, cur, p.law(), &p);
     r.calibration.insert(r.calibration.end(), d.begin(), d.end());
-    // A main parameter at an end of its range (accepted on a flat profile there) or with no
-    // Jacobian sigma: its one-sided interval.
+    // A main parameter at an end of its range (accepted on a flat profile there), with no
+    // Jacobian sigma or one wider than a tenth of its range (a flat profile): its interval, which
+    // is one-sided where the profile stays flat to the range's end.
     const std::size_t k = index_of(cur, e.parameters.front().fit.name);
-    if (k < cur.parameters.size() && (cur.at_bound[k] || !(cur.sigma[k] > 0))) {
+    const auto& par = k < cur.parameters.size() ? cur.parameters[k] : e.parameters.front().fit;
+    const bool wide = !(cur.sigma.at(std::min(k, cur.sigma.size() - 1)) <= 0.1 * std::abs(par.upper - par.lower));
+    if (k < cur.parameters.size() && (cur.at_bound[k] || !(cur.sigma[k] > 0) || wide)) {
       const ProfileInterval i = profile(p, cur, k, 1.0);
       const std::string& q = cur.parameters[k].name;
       const std::string u = e.parameters.front().unit == "1" ? "" : " " + e.parameters.front().unit;

@@ -71,7 +71,7 @@ struct CalibrationDistance {
   double value = 0.0, sigma = 0.0;
   std::optional<double> calibrated;  ///< none where the table states no calibration
   double plausible_lower = -HUGE_VAL, plausible_upper = HUGE_VAL;
-  double sigmas = 0.0;  ///< (value - calibrated) / sigma (inf where sigma = 0 and value != calibrated)
+  double sigmas = 0.0;  ///< distance from the calibration in sigma (see calibration_distances)
   double ratio = 1.0;   ///< value / calibrated
   /// The value lies outside the plausible range by more than 3 sigma; or more than a factor
   /// kLookAlikeFactor from the calibration and more than 3 sigma from it.
@@ -79,9 +79,13 @@ struct CalibrationDistance {
   bool look_alike() const { return outside_plausible || far_from_calibration; }
 };
 /// The factor from a calibrated value beyond which a fitted value is a look-alike's.
-inline constexpr double kLookAlikeFactor = 10.0;
-/// The distances of the parameters of effect `e` in fit `f` (the law `law`'s table).
-std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law);
+inline constexpr double kLookAlikeFactor = 5.0;
+/// The distances of the parameters of effect `e` in fit `f` (the law `law`'s table). With the
+/// problem, "3 sigma" is the likelihood-ratio set at delta chi2 = 9 (a refit with the parameter
+/// held at the plausible end or the calibration, where the test needs it) and `sigmas` the
+/// signed sqrt of chi2's rise at the calibration; without, the Jacobian's sigma.
+std::vector<CalibrationDistance> calibration_distances(const Effect& e, const Fitted& f, const std::string& law,
+                                                       const Problem* p = nullptr);
 /// One line per look-alike parameter: "explained by E, but only with e2 = 0.5 (1) against the
 /// calibrated 3.66 (ratio 0.14, 420 sigma), outside its plausible range [1, 8]"; empty when none.
 std::string look_alike_text(const std::vector<CalibrationDistance>& d);

@@ -15,6 +15,7 @@
 #include "gransph/io/case_file.hpp"
 #include "gransph/materials/anand_gu_functions.hpp"
 #include "gransph/solver/point_run.hpp"
+#include "hydrostatic_reference.hpp"
 
 using namespace gransph;
 using namespace gransph::discovery;
@@ -305,7 +306,7 @@ TEST_CASE("calibration distance: a fitted value far from Table 3 or outside its 
   CHECK(d[0].sigmas == doctest::Approx((0.50 - 3.6619) / 0.01));
   CHECK(d[0].outside_plausible);
   CHECK(d[1].outside_plausible);
-  CHECK_FALSE(d[1].far_from_calibration);  // a factor 3 only
+  CHECK_FALSE(d[1].far_from_calibration);  // a factor 3 only (the threshold: 5)
   const std::string text = look_alike_text(d);
   CHECK(text.find("explained by density_elasticity, but only with e2 = 0.5 against the calibrated 3.662") !=
         std::string::npos);
@@ -630,4 +631,124 @@ TEST_CASE("PointModel refuses a parameter the law does not have and one that mov
   // The point case's density (and an SPH case's bodies) took the material's when it was read.
   CHECK_THROWS_WITH_AS(m.evaluate({{"solid_density", 3000.0}}, -1), doctest::Contains("changes the material's density"),
                        InputError);
+}
+
+TEST_CASE("the independent hydrostatic reference agrees with gransph point on its experiments' paths") {
+  // The reference (hydrostatic_reference.hpp) shares no code with the law; on the same steps it
+  // must give the same pressure and density, or its data would carry a difference of the
+  // implementations that the analysis would have to explain. Measured: within 7e-10 of the
+  // pressure's range and 6e-12 in eta (a bisection against the law's Newton; the largest with rate
+  // dependence, whose blend w = dt/(dt + T_R) carries the returns' rounding along).
+  for (const auto& path : reference::paths()) {
+    CAPTURE(path.experiment);
+    const Experiment e = read_experiment(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + path.experiment);
+    for (const Values& v : std::vector<Values>{
+             {{"e2", 0}, {"nu2", 0}, {"cap_n", 0}, {"relaxation_time", 0}, {"cohesion_a", 0}},
+             {{"e2", 0}, {"nu2", 0}, {"cap_n", 5}, {"relaxation_time", 0}, {"cohesion_a", 0}},
+             {{"e2", 3.6619}, {"nu2", 0.18149}, {"cap_n", 0}, {"relaxation_time", 1e-9}, {"cohesion_a", 0}},
+             {{"e2", 3.6619}, {"nu2", 0.18149}, {"cap_n", 5}, {"relaxation_time", 3e-9}, {"cohesion_a", 30e6}},
+             {{"e2", 2.0},
+              {"nu2", 0.1},
+              {"cap_n", 2},
+              {"relaxation_time", 0},
+              {"cohesion_a", 0},
+              {"eta_m", 0.35},
+              {"cap_b", 3e8},
+              {"dense_youngs_modulus", 2.5e11}}}) {
+      CAPTURE(describe(v));
+      auto o = e.overrides;
+      reference::Params par;
+      for (const auto& [k, x] : v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "material.%s=%.17g", k.c_str(), x);
+        o.emplace_back(b);
+        par.set(k, x);
+      }
+      const io::PointCase c = io::read_point_case(e.case_path, o);
+      REQUIRE(c.segments.size() == path.segments.size());
+      for (std::size_t k = 0; k < path.segments.size(); ++k) {
+        CHECK(c.segments[k].kind == materials::PathKind::hydrostatic);
+        CHECK(c.segments[k].rate == path.segments[k].rate);
+        CHECK(c.segments[k].duration == path.segments[k].duration);
+      }
+      const auto tab = solver::point_table(c);
+      const auto rows = reference::run(par, path.segments, path.dt, path.every);
+      REQUIRE(tab.rows.size() == rows.size());
+      const std::size_t tp = tab.column("time"), pp = tab.column("pressure"), ep = tab.column("eta");
+      double range = 0, dp = 0, de = 0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        CHECK(tab.rows[i][tp] == doctest::Approx(rows[i].t).epsilon(1e-12));
+        range = std::max(range, std::abs(rows[i].pressure));
+        dp = std::max(dp, std::abs(tab.rows[i][pp] - rows[i].pressure));
+        de = std::max(de, std::abs(tab.rows[i][ep] - rows[i].eta));
+      }
+      MESSAGE("largest difference: pressure ", dp / range, " of its range, eta ", de);
+      CHECK(dp <= 1e-9 * range);
+      CHECK(de <= 1e-10);
+    }
+  }
+}
+
+TEST_CASE("a main parameter at the end of its range on a flat profile: accepted, bounded on one side") {
+  // Dilatancy in the dilatancy experiment: the layer dilates onto the cap whatever h_beta is from
+  // about 2.3 up, so chi2 is flat to the range's end 5. Measured (seed 2): the refit stops at 5,
+  // which the old rule refused as a stand-in; the profile rises by less than 1 over the last tenth
+  // of the range, so the term is accepted with h_beta >= 2.26 and nothing above it.
+  const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", {{"h_beta", 4.5}}, 2);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "dilatancy");
+  CHECK(r.outcome == kConsistent);
+  const Decision& d = r.iterations.front().tried.front();
+  CHECK(d.effect == "dilatancy");
+  CHECK(d.main_at_bound);
+  CHECK(d.bound_flat);
+  CHECK(d.bound_rise < 1.0);
+  REQUIRE(r.one_sided.size() == 1);
+  CHECK(r.one_sided[0].find("h_beta >= 2.2") == 0);
+  CHECK(r.one_sided[0].find("cannot bound it above") != std::string::npos);
+}
+
+TEST_CASE("a look-alike: a change outside the registry absorbed with implausible values is not a plain consistent") {
+  // nu(1) = 0.12 instead of 0.22 (not a candidate): density elasticity absorbs it to chi2/dof 1.14
+  // with E2 = 0.63 against Table 3's 3.66 (measured, seed 3). The outcome ranks below consistent,
+  // names the parameter and its calibration, and a loading that would test it.
+  const Report r = hidden({{"dense_poisson_ratio", 0.12}}, 3);
+  CAPTURE(r.outcome);
+  CHECK(r.outcome == kLookAlike);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "density_elasticity");
+  CHECK(r.look_alike.find("explained by density_elasticity, but only with e2 = ") == 0);
+  CHECK(r.look_alike.find("against the calibrated 3.662") != std::string::npos);
+  CHECK(!r.separating_loading.empty());
+  CHECK(r.separation > 3.0);
+}
+
+TEST_CASE("two effects that each take less than half of the excess are added together") {
+  // T_R = 1e-10 s with Table 3's E2 and nu2: alone each removes 29% and 46% of the excess and was
+  // refused (20 of 20 seeds "unexplained"); refitted as a pair they remove it all, and each is
+  // needed beside the other.
+  const Values truth{{"relaxation_time", 1e-10}, {"e2", 3.6619}, {"nu2", 0.18149}};
+  const Report r = hidden(truth, 3001);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "rate_dependence") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "density_elasticity") != r.added.end());
+  CHECK(r.outcome == kConsistent);
+  check_recovery(r, truth);
+}
+
+TEST_CASE("no outcome contradicts itself: unexplained adds nothing, consistent passes every test") {
+  // s* = 300 MPa (outside the registry): friction evolution removes 72% of the excess on the way,
+  // and the misfit left is not noise. The outcome is unexplained, and the term is reported as
+  // partial, not added.
+  const Report u = hidden({{"s_star", 300e6}}, 4);
+  CHECK(u.outcome == kUnexplained);
+  CHECK(u.added.empty());
+  CHECK(!u.partial.empty());
+  CHECK(!u.final_detection.consistent);
+  for (const Report& r : {hidden({{"cohesion_a", 30e6}}, 1), hidden({}, 2)}) {
+    CHECK((r.outcome == kConsistent || r.outcome == kLookAlike) == r.final_detection.consistent);
+    if (r.outcome == kConsistent) CHECK(r.look_alike.empty());
+  }
 }

@@ -1,0 +1,225 @@
+// The discrepancy workflow on data it did not make: the hydrostatic experiments'
+// (cases/discovery/al2o3_hydrostatic*_experiment.toml) measurements come from the independent
+// implementation of the Anand-Gu law in tests/unit/discovery/hydrostatic_reference.hpp, with
+// Gaussian noise of 1% of each channel's range; gransph discover then analyses them with the
+// law's own code.
+//   discovery_independent EXPERIMENT write NAME=VALUE ... [seed=N]
+//       write the experiment's data file: every candidate off but the values given (seed 1)
+//   discovery_independent EXPERIMENT study [SEEDS=20] [NULL_SEEDS=100] [FIRST_SEED=1]
+//       the statistics of tools/discovery_study on such data: each candidate hidden alone, changes
+//       outside the registry, nothing hidden (tools/discovery_study independent)
+// Seeds run in parallel (OMP_NUM_THREADS).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gransph/discovery/workflow.hpp"
+#include "../unit/discovery/hydrostatic_reference.hpp"
+
+using namespace gransph::discovery;
+namespace ref = gransph::discovery::reference;
+
+namespace {
+
+const ref::Path& path_of(const std::string& experiment) {
+  const std::string name = std::filesystem::path(experiment).filename().string();
+  for (const auto& p : ref::paths())
+    if (p.experiment == name) return p;
+  throw std::invalid_argument("discovery_independent: no reference path for " + name);
+}
+
+/// Measurements of the reference at `truth` (every other parameter as the reference's
+/// defaults, Table 3): the data times are every 10 ns, and every ns where the path has a segment
+/// shorter than 100 ns (the unload); sigma 1% of the noise-free channel's range; seed 0: no noise.
+Dataset measure(const Experiment& e, const Values& truth, unsigned long seed) {
+  const ref::Path& path = path_of(e.path);
+  ref::Params par;
+  for (const auto& [k, v] : truth) par.set(k, v);
+  const auto rows = ref::run(par, path.segments, path.dt, path.every);
+  // Times of the short segments: sampled at every row.
+  std::vector<std::pair<double, double>> dense;
+  double t0 = 0;
+  for (const auto& s : path.segments) {
+    if (s.duration < 1e-7) dense.emplace_back(t0, t0 + s.duration);
+    t0 += s.duration;
+  }
+  Dataset d;
+  d.path = e.data_path;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (const auto& ch : e.channels) {
+    Series s;
+    s.channel = ch.name;
+    std::vector<double> y;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const double t = rows[i].t;
+      const bool on_grid = std::abs(t / 1e-8 - std::round(t / 1e-8)) < 1e-6;
+      const bool in_dense =
+          std::any_of(dense.begin(), dense.end(), [&](const auto& w) { return t > w.first && t <= w.second + 1e-15; });
+      if (!on_grid && !in_dense) continue;
+      s.t.push_back(t);
+      y.push_back(ch.quantity == "eta" ? rows[i].eta : rows[i].pressure);
+    }
+    const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+    const double sigma = 0.01 * (*hi - *lo);
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      s.y.push_back(y[i] + (seed ? sigma * z(rng) : 0.0));
+      s.sigma.push_back(sigma);
+      s.lines.push_back(static_cast<int>(d.points() + i + 2));
+    }
+    d.channels.push_back(std::move(s));
+  }
+  return d;
+}
+
+Values parse(int argc, char** argv, int from, unsigned long& seed) {
+  Values v;
+  for (int i = from; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("expected NAME=VALUE, got " + a);
+    if (a.substr(0, eq) == "seed")
+      seed = std::stoul(a.substr(eq + 1));
+    else
+      v[a.substr(0, eq)] = std::stod(a.substr(eq + 1));
+  }
+  return v;
+}
+
+/// The hidden values of the study: Table 3 where it gives one; T_R a relaxation time whose
+/// overstress shows at 3e5 /s of volume strain rate (about 60 MPa with the dense modulus).
+Values truth_values(const std::string& effect) {
+  if (effect == "rate_dependence") return {{"relaxation_time", 1e-9}};
+  if (effect == "friction_evolution") return {{"h_mu", 300.0}};
+  if (effect == "dilatancy") return {{"h_beta", 2.5}};
+  if (effect == "cohesion") return {{"cohesion_a", 30e6}};
+  if (effect == "density_elasticity") return {{"e2", 3.6619}, {"nu2", 0.18149}};
+  if (effect == "cap_hardening") return {{"cap_n", 5.0}};
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr,
+                 "usage: discovery_independent EXPERIMENT write NAME=VALUE ... [seed=N]\n"
+                 "       discovery_independent EXPERIMENT study [SEEDS] [NULL_SEEDS] [FIRST_SEED]\n");
+    return 2;
+  }
+  const std::string exp = argv[1], what = argv[2];
+  const Experiment e = read_experiment(exp);
+  if (what == "write") {
+    // Every Anand-Gu candidate off (the data file may not exist yet: no Problem is built).
+    unsigned long seed = 1;
+    const Values given = parse(argc, argv, 3, seed);
+    Values truth;
+    for (const auto& x : effects())
+      if (x.law == "anand_gu")
+        for (const auto& q : x.parameters) truth[q.fit.name] = q.off;
+    for (const auto& [k, v] : given) truth[k] = v;
+    write_measurements(e.data_path, measure(e, truth, seed));
+    std::printf("wrote %s (%s, seed %lu)\n", e.data_path.c_str(), describe(truth).c_str(), seed);
+    return 0;
+  }
+  const int seeds = argc > 3 ? std::stoi(argv[3]) : 20, null_seeds = argc > 4 ? std::stoi(argv[4]) : 100;
+  const int first = argc > 5 ? std::stoi(argv[5]) : 1, last = first + seeds - 1;
+  const Problem reference = load_problem(exp);
+  const auto pool = candidate_pool(reference);
+  const Values off = off_values(pool);
+  // The reference against the law's code on noise-free data of the off model: chi2 per point.
+  {
+    const Problem p(e, measure(e, off, 0));
+    std::printf("reference against the law's code (every candidate off, no noise): chi2 %.3g over %zu points\n\n",
+                p.whitened(off).squaredNorm(), p.points());
+  }
+  std::printf(
+      "| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, "
+      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | look-alike "
+      "warnings | other outcomes | mean wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto* c : pool) {
+    const std::string& name = c->name;
+    const Values value = truth_values(name);
+    const Detectability seen = detectability(reference, pool, name, value, 1000);
+    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0, look = 0;
+    double wall = 0;
+    std::string other;
+#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, look, wall)
+    for (int s = first; s <= last; ++s) {
+      Values truth = off;
+      for (const auto& [k, x] : value) truth[k] = x;
+      const Problem p(e, measure(e, truth, static_cast<unsigned long>(s)));
+      const Report r = discover(p);
+      wall += r.wall_time;
+      const bool named = r.added.size() == 1 && r.added[0] == name;
+      right += named;
+      look += r.outcome == kLookAlike;
+      const Recovery ok = recovery(r, truth, &p);
+      param_ok += named && ok.parameters;
+      profiled += named && ok.parameters && ok.by_profile > 0;
+      chi_ok += ok.chi2;
+      excess_ok += ok.excess;
+      if (!named) {
+        std::string got = r.outcome + ":";
+        for (const auto& x : r.added) got += " " + x;
+#pragma omp critical
+        if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
+      }
+    }
+    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %s | %.2f |\n",
+                name.c_str(), describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled,
+                chi_ok, excess_ok, look, other.empty() ? "-" : other.c_str(), wall / seeds);
+    std::fflush(stdout);
+  }
+  // Changes the registry has no term for: the answer must not be a plain "consistent".
+  const std::vector<std::pair<std::string, double>> outside = {
+      {"eta_m", 0.35}, {"cap_b", 300e6}, {"dense_youngs_modulus", 250e9}, {"bulk_pressure_coefficient", -1e-9},
+      {"bulk_pressure_coefficient", 1e-8}};
+  std::printf(
+      "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | plain consistent "
+      "(wrong) | nothing added | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [param, value] : outside) {
+    int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
+    std::string added;
+#pragma omp parallel for schedule(dynamic) reduction(+ : unexplained, nothing, look, ambiguous, plain)
+    for (int s = first; s <= last; ++s) {
+      Values truth = off;
+      truth[param] = value;
+      const Problem p(e, measure(e, truth, static_cast<unsigned long>(2000 + s)));
+      const Report r = discover(p);
+      unexplained += r.outcome == kUnexplained;
+      look += r.outcome == kLookAlike;
+      ambiguous += r.outcome == kAmbiguous;
+      plain += r.outcome == kConsistent;
+      nothing += r.added.empty();
+#pragma omp critical
+      {
+        for (const auto& a : r.added)
+          if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
+        for (const auto& a : r.partial)
+          if (added.find("(" + a + ")") == std::string::npos) added += (added.empty() ? "" : ", ") + ("(" + a + ")");
+      }
+    }
+    std::printf("| %s = %g | %d | %d | %d | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, look,
+                ambiguous, plain, nothing, added.empty() ? "-" : added.c_str());
+    std::fflush(stdout);
+  }
+  int nothing = 0;
+  double wall = 0;
+#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, wall)
+  for (int s = 1; s <= null_seeds; ++s) {
+    const Problem p(e, measure(e, off, static_cast<unsigned long>(1000 + s)));
+    const Report r = discover(p);
+    wall += r.wall_time;
+    nothing += r.added.empty() && r.outcome == kConsistent;
+  }
+  std::printf("\nnull (nothing hidden): consistent with nothing added in %d of %d seeds (mean %.2f s)\n", nothing,
+              null_seeds, wall / std::max(null_seeds, 1));
+  return 0;
+}
