@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <nlopt.hpp>
@@ -64,11 +65,31 @@ Eigen::MatrixXd unit_jacobian(const Problem& p, const std::vector<FitParameter>&
       return std::nullopt;
     }
   };
+  // The 2 m runs are independent: on the SPH tier (a run of seconds) they go to threads, one run
+  // a thread (the runs' own loops then serial, OpenMP's nested regions being inactive); the point
+  // tier's runs take milliseconds and stay serial (the studies run their seeds on the threads).
+  const auto m = static_cast<long>(free.size());
+  std::vector<std::optional<Eigen::VectorXd>> runs(static_cast<std::size_t>(2 * m));
+  std::vector<std::vector<double>> ups(free.size(), z), dns(free.size(), z);
   for (std::size_t k = 0; k < free.size(); ++k) {
-    auto up = z, dn = z;
-    up[k] = std::min(1.0, z[k] + h);
-    dn[k] = std::max(0.0, z[k] - h);
-    auto wu = at(up), wd = at(dn);
+    ups[k][k] = std::min(1.0, z[k] + h);
+    dns[k][k] = std::max(0.0, z[k] - h);
+  }
+  std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic) if (p.experiment().tier == Tier::sph && 2 * m > 1)
+  for (long i = 0; i < 2 * m; ++i) {
+    try {
+      const auto k = static_cast<std::size_t>(i / 2);
+      runs[static_cast<std::size_t>(i)] = at(i % 2 == 0 ? ups[k] : dns[k]);
+    } catch (...) {  // not a NumericalError (at() takes those): rethrown after the loop
+#pragma omp critical
+      error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    auto up = ups[k], dn = dns[k];
+    auto wu = runs[2 * k], wd = runs[2 * k + 1];
     if (!wu || !wd) {
       if (!centre) centre = p.whitened(with(fixed, free, z));
       if (!wu && !wd) throw NumericalError("fit: the model fails on both sides of parameter " + free[k].name);

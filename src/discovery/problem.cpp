@@ -62,7 +62,7 @@ Problem::Problem(Experiment e, Dataset d) : e_(std::move(e)), d_(std::move(d)), 
         throw InputError(row_of(i) + ": invalid data: column 'sigma' is too small for the residual y - model " +
                          "(the whitened residual " + b + " makes chi2 not finite): no statistic can judge it");
       }
-  evaluations_ = 0;
+  evaluations_.n = 0;
 }
 
 std::string Problem::row_of(Eigen::Index i) const {
@@ -89,7 +89,7 @@ const std::vector<std::string>& Problem::loading_names() const {
 double Problem::case_value(const std::string& name) const { return law_parameter(material(), name, e_.case_path); }
 
 solver::Table Problem::table(const Values& v, int k) const {
-  ++evaluations_;
+  ++evaluations_.n;
   return std::visit([&](const auto& m) { return m.evaluate(v, k); }, model_);
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <random>
 
@@ -534,8 +535,22 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       finish(kUnexplained, "the evaluation budget is spent and the misfit is still not noise: unexplained");
       break;
     }
+    // The candidates' scores are independent: threads on the SPH tier (as the Jacobian's runs).
+    std::vector<const Effect*> inactive;
     for (const auto* e : pool)
-      if (std::find(r.added.begin(), r.added.end(), e->name) == r.added.end()) step.scores.push_back(score(p, cur, *e));
+      if (std::find(r.added.begin(), r.added.end(), e->name) == r.added.end()) inactive.push_back(e);
+    step.scores.resize(inactive.size());
+    std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic) if (ex.tier == Tier::sph && inactive.size() > 1)
+    for (long i = 0; i < static_cast<long>(inactive.size()); ++i) {
+      try {
+        step.scores[static_cast<std::size_t>(i)] = score(p, cur, *inactive[static_cast<std::size_t>(i)]);
+      } catch (...) {
+#pragma omp critical
+        error = std::current_exception();
+      }
+    }
+    if (error) std::rethrow_exception(error);
     std::sort(step.scores.begin(), step.scores.end(), [](const Score& a, const Score& b) { return a.lm > b.lm; });
     const std::size_t ns = step.scores.size();
     step.collinearity.assign(ns, std::vector<double>(ns, 0.0));

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "gransph/discovery/workflow.hpp"
 #include "../unit/discovery/hydrostatic_reference.hpp"
+#include "gransph/discovery/workflow.hpp"
 
 using namespace gransph::discovery;
 namespace ref = gransph::discovery::reference;
@@ -172,15 +172,17 @@ int main(int argc, char** argv) {
         if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
       }
     }
-    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %s | %.2f |\n",
-                name.c_str(), describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled,
-                chi_ok, excess_ok, look, other.empty() ? "-" : other.c_str(), wall / seeds);
+    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %s | %.2f |\n", name.c_str(),
+                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled, chi_ok, excess_ok,
+                look, other.empty() ? "-" : other.c_str(), wall / seeds);
     std::fflush(stdout);
   }
   // Changes the registry has no term for: the answer must not be a plain "consistent".
-  const std::vector<std::pair<std::string, double>> outside = {
-      {"eta_m", 0.35}, {"cap_b", 300e6}, {"dense_youngs_modulus", 250e9}, {"bulk_pressure_coefficient", -1e-9},
-      {"bulk_pressure_coefficient", 1e-8}};
+  const std::vector<std::pair<std::string, double>> outside = {{"eta_m", 0.35},
+                                                               {"cap_b", 300e6},
+                                                               {"dense_youngs_modulus", 250e9},
+                                                               {"bulk_pressure_coefficient", -1e-9},
+                                                               {"bulk_pressure_coefficient", 1e-8}};
   std::printf(
       "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | plain consistent "
       "(wrong) | nothing added | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");

@@ -173,18 +173,21 @@ int main(int argc, char** argv) {
     }
   }
   if (only.empty() || only == "null") {
-    int nothing = 0;
+    int nothing = 0, consistent = 0;
     double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, wall)
+#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, consistent, wall)
     for (int s = 1; s <= null_seeds; ++s) {
       const Problem p0 = load_problem(exp);
       const Problem p(p0.experiment(), synthesize(p0, off, static_cast<unsigned long>(1000 + s)));
       const Report r = discover(p);
       wall += r.wall_time;
       nothing += r.added.empty();
+      consistent += r.added.empty() && r.outcome == kConsistent;
     }
-    std::printf("\nnull (nothing hidden): nothing added in %d of %d seeds (mean %.2f s)\n", nothing, null_seeds,
-                wall / null_seeds);
+    std::printf(
+        "\nnull (nothing hidden): nothing added in %d of %d seeds, of them %d consistent (the rest unexplained: "
+        "noise the test family flags) (mean %.2f s)\n",
+        nothing, null_seeds, consistent, wall / null_seeds);
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 // driven by the same update the SPH loop calls. SPH tier: the experiment's SPH case run in
 // memory and read at its impedance faces (a plate impact's probes).
 #include <Eigen/Dense>
+#include <atomic>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,7 +46,7 @@ class Problem {
   /// Whitened residuals w = L^-1 (y - model), channels concatenated (C = L L^T per channel).
   Eigen::VectorXd whitened(const Values& v) const;
   Eigen::VectorXd whiten(const std::vector<std::vector<double>>& model) const;
-  long evaluations() const { return evaluations_; }
+  long evaluations() const { return evaluations_.n.load(); }
   std::size_t points() const { return d_.points(); }
 
   /// The points (offsets into the whitened vector) of each window; every channel is one
@@ -71,7 +72,18 @@ class Problem {
   std::vector<Eigen::MatrixXd> chol_;  ///< lower Cholesky factor per correlated channel (empty: diagonal)
   std::vector<Eigen::Index> offsets_;
   std::vector<WindowPoints> windows_;
-  mutable long evaluations_ = 0;
+  /// Model runs so far: atomic, as the SPH tier runs a Jacobian's and the scores' evaluations on
+  /// threads (a copy takes the count).
+  struct Counter {
+    std::atomic<long> n{0};
+    Counter() = default;
+    Counter(const Counter& o) : n(o.n.load()) {}
+    Counter& operator=(const Counter& o) {
+      n = o.n.load();
+      return *this;
+    }
+  };
+  mutable Counter evaluations_;
 };
 
 /// The Problem of an experiment TOML: the experiment, its measurements (read for its channels).

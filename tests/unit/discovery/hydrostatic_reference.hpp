@@ -37,18 +37,29 @@ struct Params {
   double bulk_pressure_coefficient = 0.0;
   /// Set a parameter by its case-file key (only those above; any other is an error).
   void set(const std::string& key, double v) {
-    if (key == "dense_youngs_modulus") dense_youngs_modulus = v;
-    else if (key == "dense_poisson_ratio") dense_poisson_ratio = v;
-    else if (key == "e2") e2 = v;
-    else if (key == "nu2") nu2 = v;
-    else if (key == "cap_b") cap_b = v;
-    else if (key == "cap_n") cap_n = v;
-    else if (key == "eta_m") eta_m = v;
-    else if (key == "cohesion_a") cohesion_a = v;
-    else if (key == "relaxation_time") relaxation_time = v;
-    else if (key == "bulk_pressure_coefficient") bulk_pressure_coefficient = v;
+    if (key == "dense_youngs_modulus")
+      dense_youngs_modulus = v;
+    else if (key == "dense_poisson_ratio")
+      dense_poisson_ratio = v;
+    else if (key == "e2")
+      e2 = v;
+    else if (key == "nu2")
+      nu2 = v;
+    else if (key == "cap_b")
+      cap_b = v;
+    else if (key == "cap_n")
+      cap_n = v;
+    else if (key == "eta_m")
+      eta_m = v;
+    else if (key == "cohesion_a")
+      cohesion_a = v;
+    else if (key == "relaxation_time")
+      relaxation_time = v;
+    else if (key == "bulk_pressure_coefficient")
+      bulk_pressure_coefficient = v;
     else if (key == "h_mu" || key == "h_beta") {  // no effect on an isotropic stress (no shear flow)
-    } else throw std::invalid_argument("reference: no parameter '" + key + "'");
+    } else
+      throw std::invalid_argument("reference: no parameter '" + key + "'");
   }
 };
 
@@ -93,8 +104,8 @@ inline std::vector<Row> run(const Params& p, const std::vector<Segment>& path, d
         eta_bar = 0.5 * (lo + hi);
         pbar = cap_pressure(p, eta_bar);
       }
-      const double c = eta <= p.eta_m ? 0.0
-                                      : p.cohesion_a * std::pow(eta, p.cohesion_m) * (eta - p.eta_m) / (1.0 - p.eta_m);
+      const double c =
+          eta <= p.eta_m ? 0.0 : p.cohesion_a * std::pow(eta, p.cohesion_m) * (eta - p.eta_m) / (1.0 - p.eta_m);
       if (pt < -(p.s_star / p.mu0) * std::atanh(c / p.s_star))
         throw std::runtime_error("reference: the path reaches the tension limit, which it does not implement");
       const double w = dt / (dt + p.relaxation_time);
