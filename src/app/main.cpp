@@ -255,7 +255,10 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
         lam += b;
       }
       char line[256];
-      if (std::isnan(res.above))
+      if (res.top_vs_off < 1.0)
+        std::snprintf(line, sizeof line, "this path cannot see %s at all (its range's end changes chi2 by %.3g)",
+                      q.fit.name.c_str(), res.top_vs_off);
+      else if (std::isnan(res.above))
         std::snprintf(line, sizeof line, "%s measurable up to the range's end %g%s", q.fit.name.c_str(), q.fit.upper,
                       u.c_str());
       else

@@ -477,6 +477,10 @@ Resolution resolution(const Problem& p, const std::vector<const Effect*>& pool, 
   } catch (const NumericalError&) {
     return r;  // the model fails at the range's end: no statement
   }
+  try {
+    r.top_vs_off = project(p.whitened(base.all) - top).squaredNorm();
+  } catch (const NumericalError&) {
+  }
   bool flat_from_here = true;
   for (int i = 9; i >= 1; --i) {
     const double z = 0.1 * i, x = from_unit(e.parameters.front().fit, z);

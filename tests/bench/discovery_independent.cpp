@@ -184,8 +184,8 @@ int main(int argc, char** argv) {
                                                                {"bulk_pressure_coefficient", -1e-9},
                                                                {"bulk_pressure_coefficient", 1e-8}};
   std::printf(
-      "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | plain consistent "
-      "(wrong) | nothing added | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
+      "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | consistent with a term "
+      "(wrong) | consistent, nothing added (not seen) | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& [param, value] : outside) {
     int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
     std::string added;
@@ -198,8 +198,8 @@ int main(int argc, char** argv) {
       unexplained += r.outcome == kUnexplained;
       look += r.outcome == kLookAlike;
       ambiguous += r.outcome == kAmbiguous;
-      plain += r.outcome == kConsistent;
-      nothing += r.added.empty();
+      plain += r.outcome == kConsistent && !r.added.empty();
+      nothing += r.outcome == kConsistent && r.added.empty();
 #pragma omp critical
       {
         for (const auto& a : r.added)

@@ -146,8 +146,8 @@ int main(int argc, char** argv) {
     const std::vector<std::pair<std::string, double>> outside = {
         {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};
     std::printf(
-        "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | plain consistent "
-        "(wrong) | nothing added | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
+        "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | consistent with a term "
+        "(wrong) | consistent, nothing added (not seen) | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
     for (const auto& [param, value] : outside) {
       int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
       std::string added;
@@ -160,8 +160,8 @@ int main(int argc, char** argv) {
         unexplained += r.outcome == kUnexplained;
         look += r.outcome == kLookAlike;
         ambiguous += r.outcome == kAmbiguous;
-        plain += r.outcome == kConsistent;
-        nothing += r.added.empty();
+        plain += r.outcome == kConsistent && !r.added.empty();
+        nothing += r.outcome == kConsistent && r.added.empty();
         for (const auto& a : r.added)
           if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
         for (const auto& a : r.partial)

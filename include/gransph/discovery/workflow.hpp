@@ -189,6 +189,7 @@ struct Resolution {
   std::string effect, parameter;
   double above = std::nan("");
   std::vector<std::pair<double, double>> lambda;  ///< (value, lambda) per z
+  double top_vs_off = HUGE_VAL;                   ///< lambda of the range's end against the term off
 };
 Resolution resolution(const Problem& p, const std::vector<const Effect*>& pool, const std::string& effect);
 
