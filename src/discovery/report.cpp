@@ -190,8 +190,8 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
       m << "No other loading is available to separate them (the experiment's [[loadings]], or the point tier's "
            "defaults).\n\n";
     else
-      m << "The loading that would separate them: " << r.separating_loading << " (" << r.separation_between
-        << " differ there by up to " << r.separation << " sigma).\n\n";
+      m << "The loading that would tell them apart: " << r.separating_loading << ". There " << r.separation_between
+        << " differ by up to " << r.separation << " sigma.\n\n";
   }
   m << "| | chi2/dof | p | runs p | Ljung-Box p | flagged windows |\n|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& label, const Detection& d) {

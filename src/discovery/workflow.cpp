@@ -479,8 +479,7 @@ Resolution resolution(const Problem& p, const std::vector<const Effect*>& pool, 
   }
   try {
     r.top_vs_off = project(p.whitened(base.all) - top).squaredNorm();
-  } catch (const NumericalError&) {
-  }
+  } catch (const NumericalError&) {}
   bool flat_from_here = true;
   for (int i = 9; i >= 1; --i) {
     const double z = 0.1 * i, x = from_unit(e.parameters.front().fit, z);
@@ -684,7 +683,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     r.separating_loading = where;
     r.separation = sep;
     r.separation_between = "the fit with the partial terms and the starting fit" +
-                           std::string(point ? ", after the experiment's path" : "");
+                           std::string(point ? " (after the experiment's path)" : "");
   }
   if (r.outcome == kConsistent) {
     r.look_alike = look_alike_text(r.calibration);
@@ -704,8 +703,8 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       const auto [where, sep] = separate(p, cur.all, cal, point);
       r.separating_loading = where;
       r.separation = sep;
-      r.separation_between = "the look-alike term at its fitted and at its calibrated values" +
-                             std::string(point ? ", after the experiment's path" : "");
+      r.separation_between = "the look-alike term at its fitted values and at its calibrated ones" +
+                             std::string(point ? " (after the experiment's path)" : "");
     }
   }
   r.evaluations = p.evaluations() - e0;
