@@ -574,6 +574,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     std::sort(step.tried.begin(), step.tried.end(), [](const Decision& a, const Decision& b) {
       return a.accepted != b.accepted ? a.accepted : a.fit.chi2 < b.fit.chi2;
     });
+    step.tried.reserve(step.tried.size() + 1);  // a pair's try is appended below: `best` must stay valid
     const Decision& best = step.tried.front();
     // Never a term that fits far worse (chi2 more than 9 above) than one that passes every test
     // and was refused only because its main parameter wants to leave its range: the better fit
@@ -583,6 +584,23 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     for (const auto& d : step.tried)
       if (d.passes_tests && (!fits_best || d.fit.chi2 < fits_best->fit.chi2)) fits_best = &d;
     if (best.accepted && fits_best && !fits_best->accepted && best.fit.chi2 - fits_best->fit.chi2 > 9.0) {
+      // Two effects hidden together can do this: one term pushed past its range by the other's
+      // missing share (measured: cap hardening at n = 10 with dilatancy missing, truth n = 5).
+      // The two refitted together, both added if the pair is accepted (try_pair's rule).
+      Decision pair = try_pair(p, cur, *fits_best, best, ex.starts, ex.significance);
+      const std::string a = fits_best->effect, b = best.effect;
+      const bool ok = pair.accepted;
+      step.tried.push_back(std::move(pair));
+      if (ok) {
+        step.added = a + " + " + b;
+        step.outcome = "added " + a + " and " + b + " together (" + a + " alone wants values beyond its range)";
+        say(step.outcome);
+        r.added.push_back(a);
+        r.added.push_back(b);
+        cur = step.tried.back().fit;
+        r.iterations.push_back(step);
+        continue;
+      }
       finish(kUnexplained, fits_best->effect + " fits best (chi2 " + num(fits_best->fit.chi2) +
                                ") but only with its main parameter at the end of its range, where the data want it "
                                "further; " +

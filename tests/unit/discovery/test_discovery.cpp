@@ -752,3 +752,21 @@ TEST_CASE("no outcome contradicts itself: unexplained adds nothing, consistent p
     if (r.outcome == kConsistent) CHECK(r.look_alike.empty());
   }
 }
+
+TEST_CASE("a term pushed past its range by a missing other: the two refitted together, both added") {
+  // Dilatancy (h_beta = 1) and cap hardening (n = 5) hidden together in the dilatancy experiment
+  // (seed 3001): alone, cap hardening fits best but at n = 10, the end of its range, its profile
+  // still falling (chi2 4.1e4), and dilatancy is accepted 2.8e6 worse. Never the far worse term;
+  // the pair refitted together fits (chi2 287 on 299 dof) with n = 5.02 and both are added.
+  const Values truth{{"h_beta", 1.0}, {"cap_n", 5.0}};
+  const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", truth, 3001);
+  CAPTURE(r.outcome);
+  CHECK(r.outcome == kConsistent);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "dilatancy") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "cap_hardening") != r.added.end());
+  const auto& tried = r.iterations.front().tried;
+  REQUIRE(tried.size() >= 2);
+  CHECK(std::any_of(tried.begin(), tried.end(), [](const Decision& d) { return d.beyond_range; }));
+  check_recovery(r, truth);
+}
