@@ -768,5 +768,11 @@ TEST_CASE("a term pushed past its range by a missing other: the two refitted tog
   const auto& tried = r.iterations.front().tried;
   REQUIRE(tried.size() >= 2);
   CHECK(std::any_of(tried.begin(), tried.end(), [](const Decision& d) { return d.beyond_range; }));
-  check_recovery(r, truth);
+  // n within 1% of the truth; h_beta is flat here from about 0.4 up (its profile interval
+  // 0.36 .. 5, the truth 1 inside), so only the misfit criteria are asked of it.
+  for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
+    if (r.final.parameters[k].name == "cap_n") CHECK(r.final.values[k] == doctest::Approx(5.0).epsilon(0.01));
+  const Recovery ok = recovery(r, truth);
+  CHECK(ok.chi2);
+  CHECK(ok.excess);
 }
