@@ -357,7 +357,8 @@ int main(int argc, char** argv) {
                 "Profile-likelihood intervals of the final fit in the report (always at the point tier; "
                 "hundreds of model runs in an SPH one)");
   int model_threads = 0;
-  dis->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  dis->add_option("--threads", model_threads,
+                  "OpenMP threads: SPH-tier model runs at once, one thread each (default: OpenMP's)")
       ->check(CLI::Range(1, 1024));
 
   std::string syn_out;
@@ -372,7 +373,7 @@ int main(int argc, char** argv) {
   syn->add_option("--truth", truth, "A law parameter of the hidden model: name=value (repeatable)");
   syn->add_option("--seed", seed, "Noise seed (default 1)");
   syn->add_option("--out", syn_out, "CSV file to write")->required();
-  syn->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  syn->add_option("--threads", model_threads, "OpenMP threads (an SPH-tier model run takes one; kept for scripts)")
       ->check(CLI::Range(1, 1024));
 
   int draws = 1000;
@@ -386,7 +387,7 @@ int main(int argc, char** argv) {
                   "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 "
                   "and 1 of its range)");
   det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::Range(1, 100000000));
-  det->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  det->add_option("--threads", model_threads, "OpenMP threads (an SPH-tier model run takes one; kept for scripts)")
       ->check(CLI::Range(1, 1024));
 
   // A command line that cannot be parsed is an input error (exit 2), as a bad case file is;

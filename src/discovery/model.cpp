@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <optional>
 
+#include <omp.h>
+
 #include "gransph/core/error.hpp"
 #include "gransph/solver/point_run.hpp"
 #include "gransph/solver/run.hpp"
@@ -189,6 +191,17 @@ SphModel::SphModel(const Experiment& e) : experiment_path_(e.path) {
 solver::Table SphModel::evaluate(const Values& v, int k) const {
   io::Case c = cases_[static_cast<std::size_t>(k + 1)];
   put(c.materials[material_], v, experiment_path_);
+  // One thread a run: the experiment's cells are small (70 particles), where a barrier every pass
+  // costs more than a second thread gains, and on a loaded machine a team of threads waits at each
+  // barrier for a descheduled one (measured: one run took 470 s at --threads 2 beside other jobs,
+  // against 1.5 s alone). The threads run whole evaluations at once instead (fit.cpp's Jacobian,
+  // the scores). The calling thread's setting is restored.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  struct Restore {
+    int n;
+    ~Restore() { omp_set_num_threads(n); }
+  } restore{threads};
   return solver::face_table(c);
 }
 
