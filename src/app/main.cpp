@@ -238,6 +238,43 @@ int detectability(const discovery::Problem& prob, const std::vector<std::string>
     }
     std::fflush(stdout);
   }
+  // Above which value the path cannot measure each candidate's main parameter (its term at the
+  // value against the range's end: an expected chi2 below 1 from there up).
+  if (truth.empty()) {
+    std::printf(
+        "\n| effect | what this path can measure (the term at the value against the range's end: expected chi2) "
+        "|\n|---|---|\n");
+    for (const auto* e : pool) {
+      discovery::Resolution res;
+      try {
+        res = discovery::resolution(prob, pool, e->name);
+      } catch (const NumericalError& err) {
+        std::printf("| %s | the model run failed: %s |\n", e->name.c_str(), err.what());
+        continue;
+      }
+      const auto& q = e->parameters.front();
+      const std::string u = q.unit == "1" ? "" : " " + q.unit;
+      std::string lam;
+      for (const auto& [x, l] : res.lambda) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%s%.3g: %.3g", lam.empty() ? "" : ", ", x, l);
+        lam += b;
+      }
+      char line[256];
+      if (res.top_vs_off < 1.0)
+        std::snprintf(line, sizeof line, "this path cannot see %s at all (its range's end changes chi2 by %.3g)",
+                      q.fit.name.c_str(), res.top_vs_off);
+      else if (std::isnan(res.above))
+        std::snprintf(line, sizeof line, "%s measurable up to the range's end %g%s", q.fit.name.c_str(), q.fit.upper,
+                      u.c_str());
+      else
+        std::snprintf(line, sizeof line,
+                      "this path cannot measure %s above %.3g%s (flat within 1 to the range's end %g)",
+                      q.fit.name.c_str(), res.above, u.c_str(), q.fit.upper);
+      std::printf("| %s | %s (%s) |\n", e->name.c_str(), line, lam.c_str());
+      std::fflush(stdout);
+    }
+  }
   return failed > 0 ? 3 : 0;
 }
 
@@ -378,7 +415,8 @@ int main(int argc, char** argv) {
                 "Profile-likelihood intervals of the final fit in the report (always at the point tier; "
                 "hundreds of model runs in an SPH one)");
   int model_threads = 0;
-  dis->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  dis->add_option("--threads", model_threads,
+                  "OpenMP threads: SPH-tier model runs at once, one thread each (default: OpenMP's)")
       ->check(CLI::Range(1, 1024));
 
   std::string syn_out;
@@ -393,7 +431,7 @@ int main(int argc, char** argv) {
   syn->add_option("--truth", truth, "A law parameter of the hidden model: name=value (repeatable)");
   syn->add_option("--seed", seed, "Noise seed (default 1)");
   syn->add_option("--out", syn_out, "CSV file to write")->required();
-  syn->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  syn->add_option("--threads", model_threads, "OpenMP threads (an SPH-tier model run takes one; kept for scripts)")
       ->check(CLI::Range(1, 1024));
 
   int draws = 1000;
@@ -407,7 +445,7 @@ int main(int argc, char** argv) {
                   "An effect's parameter at a value: name=value (repeatable; default: each candidate at 0.2, 0.5, 0.8 "
                   "and 1 of its range)");
   det->add_option("--draws", draws, "Noise draws per value (default 1000)")->check(CLI::Range(1, 100000000));
-  det->add_option("--threads", model_threads, "OpenMP threads of an SPH-tier model run (default: OpenMP's)")
+  det->add_option("--threads", model_threads, "OpenMP threads (an SPH-tier model run takes one; kept for scripts)")
       ->check(CLI::Range(1, 1024));
 
   // A command line that cannot be parsed is an input error (exit 2), as a bad case file is;

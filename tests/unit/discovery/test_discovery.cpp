@@ -15,6 +15,7 @@
 #include "gransph/io/case_file.hpp"
 #include "gransph/materials/anand_gu_functions.hpp"
 #include "gransph/solver/point_run.hpp"
+#include "hydrostatic_reference.hpp"
 
 using namespace gransph;
 using namespace gransph::discovery;
@@ -228,7 +229,7 @@ TEST_CASE("effects are bitwise neutral when off") {
     if (r[a] != 0) CHECK(std::abs(std::max(r[f1], r[f2])) < 1e-6 * 5e8);  // s* = 500 MPa
 }
 
-TEST_CASE("a misfit that is not finite is an error, never consistent with noise") {
+TEST_CASE("a misfit that is not finite is invalid data, an input error naming the row, never consistent") {
   // chi2 = inf gave p = nan, which no test of the family flagged: the outcome was "consistent".
   const Problem p = point_problem();
   Fitted f;
@@ -236,8 +237,96 @@ TEST_CASE("a misfit that is not finite is an error, never consistent with noise"
   for (const double bad : {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
     f.w[0] = bad;
     f.chi2 = f.w.squaredNorm();
-    CHECK_THROWS_WITH_AS(detect(p, f, 0.01), doctest::Contains("is not finite"), NumericalError);
+    CHECK_THROWS_WITH_AS(detect(p, f, 0.01), doctest::Contains("invalid data"), InputError);
   }
+  // A sigma the reader accepts (1/sigma^2 = 1e300 is finite) whose residual still overflows chi2:
+  // (1 MPa / 1e-150)^2 = 1e312. The message names the data file's line of that row.
+  Dataset d = p.data();
+  const std::size_t c = 1, i = 7;  // shear_stress, its eighth row
+  d.channels[c].sigma[i] = 1e-150;
+  d.channels[c].y[i] += 1e6;
+  const std::string line = ":" + std::to_string(d.channels[c].lines[i]) + ": channel 'shear_stress'";
+  CHECK_THROWS_WITH_AS(discover(Problem(p.experiment(), d)), doctest::Contains(line.c_str()), InputError);
+  CHECK_THROWS_WITH_AS(Problem(p.experiment(), d), doctest::Contains("column 'sigma' is too small"), InputError);
+}
+
+TEST_CASE("profile walks on synthetic ridges: flat to a bound, flat inside, sharp, and falling into a bound") {
+  // chi2(z) on the unit scale; the walk's ends are where chi2 has risen by 1 (bisected to 1e-3 of
+  // the first step), a side that never rises is open (one-sided).
+  const double lo = 100.0;
+  SUBCASE("flat to a bound: one-sided, the bound side open, and the bound is flat") {
+    const auto chi2 = [&](double z) { return lo + 400.0 * std::pow(std::max(0.0, 0.6 - z), 2); };
+    const UnitInterval u = profile_walk(chi2, 1.0, lo + 1.0, 1e-2);
+    CHECK(u.upper_open);
+    CHECK(u.upper == 1.0);
+    CHECK_FALSE(u.lower_open);
+    CHECK(u.lower == doctest::Approx(0.55).epsilon(1e-4));  // 400 (0.6 - z)^2 = 1
+    const BoundShape b = bound_shape(chi2, 1.0, lo);
+    CHECK(b.flat);
+    CHECK(b.rise == 0.0);
+  }
+  SUBCASE("flat inside: two-sided, the plateau's width plus the rise") {
+    const auto chi2 = [&](double z) { return lo + 400.0 * std::pow(std::max(0.0, std::abs(z - 0.5) - 0.15), 2); };
+    const UnitInterval u = profile_walk(chi2, 0.5, lo + 1.0, 1e-2);
+    CHECK_FALSE(u.lower_open);
+    CHECK_FALSE(u.upper_open);
+    CHECK(u.lower == doctest::Approx(0.30).epsilon(1e-4));
+    CHECK(u.upper == doctest::Approx(0.70).epsilon(1e-4));
+  }
+  SUBCASE("sharp: +-1/sqrt(a) of a quadratic a (z - z0)^2") {
+    const auto chi2 = [&](double z) { return lo + 1e6 * (z - 0.4) * (z - 0.4); };
+    const UnitInterval u = profile_walk(chi2, 0.4, lo + 1.0, 1e-3);
+    CHECK(u.lower == doctest::Approx(0.399).epsilon(1e-5));
+    CHECK(u.upper == doctest::Approx(0.401).epsilon(1e-5));
+  }
+  SUBCASE("falling into a bound: the minimum beyond the range, the bound not flat") {
+    // Minimum at z = 1.2: within [0, 1] chi2 falls all the way to the end.
+    const auto chi2 = [&](double z) { return lo + 1000.0 * ((1.2 - z) * (1.2 - z) - 0.04); };
+    const BoundShape b = bound_shape(chi2, 1.0, lo);
+    CHECK_FALSE(b.flat);
+    CHECK(b.rise == doctest::Approx(50.0).epsilon(1e-9));  // 1000 (0.3^2 - 0.2^2)
+    const UnitInterval u = profile_walk(chi2, 1.0, lo + 1.0, 1e-2);
+    CHECK(u.upper_open);
+    CHECK(u.lower == doctest::Approx(1.2 - std::sqrt(0.041)).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("calibration distance: a fitted value far from Table 3 or outside its plausible range is a look-alike") {
+  // The issue's case: density elasticity absorbing a pressure-dependent shear modulus with
+  // E2 = 0.50 and nu2 = 0.55 against Table 3's 3.66 and 0.181 (plausible 1-8 and 0-0.45).
+  Fitted f;
+  f.parameters = {effect("density_elasticity").parameters[0].fit, effect("density_elasticity").parameters[1].fit};
+  f.values = {0.50, 0.55};
+  f.sigma = {0.01, 0.02};
+  auto d = calibration_distances(effect("density_elasticity"), f, "anand_gu");
+  REQUIRE(d.size() == 2);
+  REQUIRE(d[0].calibrated);
+  CHECK(*d[0].calibrated == 3.6619);
+  CHECK(d[0].ratio == doctest::Approx(0.50 / 3.6619));
+  CHECK(d[0].sigmas == doctest::Approx((0.50 - 3.6619) / 0.01));
+  CHECK(d[0].outside_plausible);
+  CHECK(d[1].outside_plausible);
+  CHECK_FALSE(d[1].far_from_calibration);  // a factor 3 only (the threshold: 5)
+  const std::string text = look_alike_text(d);
+  CHECK(text.find("explained by density_elasticity, but only with e2 = 0.5 against the calibrated 3.662") !=
+        std::string::npos);
+  CHECK(text.find("a different effect may be at work") != std::string::npos);
+  // Table 3's values within their sigma: no warning; a value outside the range but within 3
+  // sigma of it is not accused either.
+  f.values = {3.5, 0.2};
+  CHECK(look_alike_text(calibration_distances(effect("density_elasticity"), f, "anand_gu")).empty());
+  f.values = {0.99, 0.2};
+  f.sigma = {0.1, 0.02};
+  CHECK(look_alike_text(calibration_distances(effect("density_elasticity"), f, "anand_gu")).empty());
+  // T_R has no calibration (Table 3 gives none): only its plausible range is asked.
+  Fitted t;
+  t.parameters = {effect("rate_dependence").parameters[0].fit};
+  t.values = {1e-10};
+  t.sigma = {1e-13};
+  const auto dt = calibration_distances(effect("rate_dependence"), t, "anand_gu");
+  REQUIRE(dt.size() == 1);
+  CHECK_FALSE(dt[0].calibrated);
+  CHECK_FALSE(dt[0].look_alike());
 }
 
 TEST_CASE("a fit recovers a parameter from exact data, with its covariance") {
@@ -510,9 +599,9 @@ TEST_CASE("PointModel puts the values on the typed material: the table of the ca
            {"material.relaxation_time=1.2345678901234567e-10", "material.cohesion_a=2e7", "material.h_mu=300"});
   const auto c = io::read_point_case(e.case_path, o);
   CHECK(same_table(m.evaluate(v, -1), solver::point_table(c)));
-  // The default loadings are the same case with its last segment held, sped up or reversed; the
-  // second repeats it at ten times the rate.
-  REQUIRE(m.loading_names().size() == 3);
+  // The default loadings are the same case with its last segment held, sped up or reversed, or
+  // a hydrostatic compaction or unloading appended; the second repeats it at ten times the rate.
+  REQUIRE(m.loading_names().size() == 5);
   auto fast = c;
   auto last = fast.segments.back();
   last.rate *= 10.0;
@@ -520,6 +609,18 @@ TEST_CASE("PointModel puts the values on the typed material: the table of the ca
   last.duration /= 10.0;
   fast.segments.push_back(last);
   CHECK(same_table(m.evaluate(v, 1), solver::point_table(fast)));
+  // The fourth: D = r I with r a third of the last segment's rate (1e7 /s), over its duration;
+  // its name states the path and both numbers.
+  auto hydro = c;
+  materials::PathSegment h;
+  h.kind = materials::PathKind::hydrostatic;
+  h.rate = -1e7 / 3.0;
+  h.duration = c.segments.back().duration;
+  hydro.segments.push_back(h);
+  CHECK(same_table(m.evaluate(v, 3), solver::point_table(hydro)));
+  CHECK(m.loading_names()[3] ==
+        "hydrostatic compaction (path \"hydrostatic\", rate -3.33e+06 /s, duration 2e-08 s, after the experiment's "
+        "path)");
   // The model is unchanged by an evaluation: no values, the case's own table.
   CHECK(same_table(m.evaluate({}, -1), solver::point_table(io::read_point_case(e.case_path, e.overrides))));
 }
@@ -530,4 +631,148 @@ TEST_CASE("PointModel refuses a parameter the law does not have and one that mov
   // The point case's density (and an SPH case's bodies) took the material's when it was read.
   CHECK_THROWS_WITH_AS(m.evaluate({{"solid_density", 3000.0}}, -1), doctest::Contains("changes the material's density"),
                        InputError);
+}
+
+TEST_CASE("the independent hydrostatic reference agrees with gransph point on its experiments' paths") {
+  // The reference (hydrostatic_reference.hpp) shares no code with the law; on the same steps it
+  // must give the same pressure and density, or its data would carry a difference of the
+  // implementations that the analysis would have to explain. Measured: within 7e-10 of the
+  // pressure's range and 6e-12 in eta (a bisection against the law's Newton; the largest with rate
+  // dependence, whose blend w = dt/(dt + T_R) carries the returns' rounding along).
+  for (const auto& path : reference::paths()) {
+    CAPTURE(path.experiment);
+    const Experiment e = read_experiment(std::string(GRANSPH_SOURCE_DIR) + "/cases/discovery/" + path.experiment);
+    for (const Values& v : std::vector<Values>{
+             {{"e2", 0}, {"nu2", 0}, {"cap_n", 0}, {"relaxation_time", 0}, {"cohesion_a", 0}},
+             {{"e2", 0}, {"nu2", 0}, {"cap_n", 5}, {"relaxation_time", 0}, {"cohesion_a", 0}},
+             {{"e2", 3.6619}, {"nu2", 0.18149}, {"cap_n", 0}, {"relaxation_time", 1e-9}, {"cohesion_a", 0}},
+             {{"e2", 3.6619}, {"nu2", 0.18149}, {"cap_n", 5}, {"relaxation_time", 3e-9}, {"cohesion_a", 30e6}},
+             {{"e2", 2.0},
+              {"nu2", 0.1},
+              {"cap_n", 2},
+              {"relaxation_time", 0},
+              {"cohesion_a", 0},
+              {"eta_m", 0.35},
+              {"cap_b", 3e8},
+              {"dense_youngs_modulus", 2.5e11}}}) {
+      CAPTURE(describe(v));
+      auto o = e.overrides;
+      reference::Params par;
+      for (const auto& [k, x] : v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "material.%s=%.17g", k.c_str(), x);
+        o.emplace_back(b);
+        par.set(k, x);
+      }
+      const io::PointCase c = io::read_point_case(e.case_path, o);
+      REQUIRE(c.segments.size() == path.segments.size());
+      for (std::size_t k = 0; k < path.segments.size(); ++k) {
+        CHECK(c.segments[k].kind == materials::PathKind::hydrostatic);
+        CHECK(c.segments[k].rate == path.segments[k].rate);
+        CHECK(c.segments[k].duration == path.segments[k].duration);
+      }
+      const auto tab = solver::point_table(c);
+      const auto rows = reference::run(par, path.segments, path.dt, path.every);
+      REQUIRE(tab.rows.size() == rows.size());
+      const std::size_t tp = tab.column("time"), pp = tab.column("pressure"), ep = tab.column("eta");
+      double range = 0, dp = 0, de = 0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        CHECK(tab.rows[i][tp] == doctest::Approx(rows[i].t).epsilon(1e-12));
+        range = std::max(range, std::abs(rows[i].pressure));
+        dp = std::max(dp, std::abs(tab.rows[i][pp] - rows[i].pressure));
+        de = std::max(de, std::abs(tab.rows[i][ep] - rows[i].eta));
+      }
+      MESSAGE("largest difference: pressure ", dp / range, " of its range, eta ", de);
+      CHECK(dp <= 1e-9 * range);
+      CHECK(de <= 1e-10);
+    }
+  }
+}
+
+TEST_CASE("a main parameter at the end of its range on a flat profile: accepted, bounded on one side") {
+  // Dilatancy in the dilatancy experiment: the layer dilates onto the cap whatever h_beta is from
+  // about 2.3 up, so chi2 is flat to the range's end 5. Measured (seed 2): the refit stops at 5,
+  // which the old rule refused as a stand-in; the profile rises by less than 1 over the last tenth
+  // of the range, so the term is accepted with h_beta >= 2.26 and nothing above it.
+  const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", {{"h_beta", 4.5}}, 2);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "dilatancy");
+  CHECK(r.outcome == kConsistent);
+  const Decision& d = r.iterations.front().tried.front();
+  CHECK(d.effect == "dilatancy");
+  CHECK(d.main_at_bound);
+  CHECK(d.bound_flat);
+  CHECK(d.bound_rise < 1.0);
+  REQUIRE(r.one_sided.size() == 1);
+  CHECK(r.one_sided[0].find("h_beta >= 2.2") == 0);
+  CHECK(r.one_sided[0].find("cannot bound it above") != std::string::npos);
+}
+
+TEST_CASE("a look-alike: a change outside the registry absorbed with implausible values is not a plain consistent") {
+  // nu(1) = 0.12 instead of 0.22 (not a candidate): density elasticity absorbs it to chi2/dof 1.14
+  // with E2 = 0.63 against Table 3's 3.66 (measured, seed 3). The outcome ranks below consistent,
+  // names the parameter and its calibration, and a loading that would test it.
+  const Report r = hidden({{"dense_poisson_ratio", 0.12}}, 3);
+  CAPTURE(r.outcome);
+  CHECK(r.outcome == kLookAlike);
+  REQUIRE(r.added.size() == 1);
+  CHECK(r.added[0] == "density_elasticity");
+  CHECK(r.look_alike.find("explained by density_elasticity, but only with e2 = ") == 0);
+  CHECK(r.look_alike.find("against the calibrated 3.662") != std::string::npos);
+  CHECK(!r.separating_loading.empty());
+  CHECK(r.separation > 3.0);
+}
+
+TEST_CASE("two effects that each take less than half of the excess are added together") {
+  // T_R = 1e-10 s with Table 3's E2 and nu2: alone each removes 29% and 46% of the excess and was
+  // refused (20 of 20 seeds "unexplained"); refitted as a pair they remove it all, and each is
+  // needed beside the other.
+  const Values truth{{"relaxation_time", 1e-10}, {"e2", 3.6619}, {"nu2", 0.18149}};
+  const Report r = hidden(truth, 3001);
+  CAPTURE(r.outcome);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "rate_dependence") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "density_elasticity") != r.added.end());
+  CHECK(r.outcome == kConsistent);
+  check_recovery(r, truth);
+}
+
+TEST_CASE("no outcome contradicts itself: unexplained adds nothing, consistent passes every test") {
+  // s* = 300 MPa (outside the registry): friction evolution removes 72% of the excess on the way,
+  // and the misfit left is not noise. The outcome is unexplained, and the term is reported as
+  // partial, not added.
+  const Report u = hidden({{"s_star", 300e6}}, 4);
+  CHECK(u.outcome == kUnexplained);
+  CHECK(u.added.empty());
+  CHECK(!u.partial.empty());
+  CHECK(!u.final_detection.consistent);
+  for (const Report& r : {hidden({{"cohesion_a", 30e6}}, 1), hidden({}, 2)}) {
+    CHECK((r.outcome == kConsistent || r.outcome == kLookAlike) == r.final_detection.consistent);
+    if (r.outcome == kConsistent) CHECK(r.look_alike.empty());
+  }
+}
+
+TEST_CASE("a term pushed past its range by a missing other: the two refitted together, both added") {
+  // Dilatancy (h_beta = 1) and cap hardening (n = 5) hidden together in the dilatancy experiment
+  // (seed 3001): alone, cap hardening fits best but at n = 10, the end of its range, its profile
+  // still falling (chi2 4.1e4), and dilatancy is accepted 2.8e6 worse. Never the far worse term;
+  // the pair refitted together fits (chi2 287 on 299 dof) with n = 5.02 and both are added.
+  const Values truth{{"h_beta", 1.0}, {"cap_n", 5.0}};
+  const Report r = hidden_in("al2o3_point_dilatancy_experiment.toml", truth, 3001);
+  CAPTURE(r.outcome);
+  CHECK(r.outcome == kConsistent);
+  REQUIRE(r.added.size() == 2);
+  CHECK(std::find(r.added.begin(), r.added.end(), "dilatancy") != r.added.end());
+  CHECK(std::find(r.added.begin(), r.added.end(), "cap_hardening") != r.added.end());
+  const auto& tried = r.iterations.front().tried;
+  REQUIRE(tried.size() >= 2);
+  CHECK(std::any_of(tried.begin(), tried.end(), [](const Decision& d) { return d.beyond_range; }));
+  // n within 1% of the truth; h_beta is flat here from about 0.4 up (its profile interval
+  // 0.36 .. 5, the truth 1 inside), so only the misfit criteria are asked of it.
+  for (std::size_t k = 0; k < r.final.parameters.size(); ++k)
+    if (r.final.parameters[k].name == "cap_n") CHECK(r.final.values[k] == doctest::Approx(5.0).epsilon(0.01));
+  const Recovery ok = recovery(r, truth);
+  CHECK(ok.chi2);
+  CHECK(ok.excess);
 }
