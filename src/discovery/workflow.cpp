@@ -526,6 +526,23 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       r.stop = why;
       say(why);
     };
+    // Try two terms together (try_pair's rule); when the pair is accepted both are added, the
+    // pair's fit becomes the current model and the iteration is recorded (true: go on).
+    auto add_pair = [&](const Decision& x, const Decision& y, const std::string& reason) {
+      Decision pair = try_pair(p, cur, x, y, ex.starts, ex.significance);
+      const std::string a = x.effect, b = y.effect;
+      const bool ok = pair.accepted;
+      step.tried.push_back(std::move(pair));
+      if (!ok) return false;
+      step.added = a + " + " + b;
+      step.outcome = "added " + a + " and " + b + " together (" + reason + ")";
+      say(step.outcome);
+      r.added.push_back(a);
+      r.added.push_back(b);
+      cur = step.tried.back().fit;
+      r.iterations.push_back(step);
+      return true;
+    };
     if (step.detection.consistent) {
       finish(kConsistent, "the misfit is consistent with noise: stop");
       break;
@@ -587,20 +604,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       // Two effects hidden together can do this: one term pushed past its range by the other's
       // missing share (measured: cap hardening at n = 10 with dilatancy missing, truth n = 5).
       // The two refitted together, both added if the pair is accepted (try_pair's rule).
-      Decision pair = try_pair(p, cur, *fits_best, best, ex.starts, ex.significance);
-      const std::string a = fits_best->effect, b = best.effect;
-      const bool ok = pair.accepted;
-      step.tried.push_back(std::move(pair));
-      if (ok) {
-        step.added = a + " + " + b;
-        step.outcome = "added " + a + " and " + b + " together (" + a + " alone wants values beyond its range)";
-        say(step.outcome);
-        r.added.push_back(a);
-        r.added.push_back(b);
-        cur = step.tried.back().fit;
-        r.iterations.push_back(step);
-        continue;
-      }
+      if (add_pair(*fits_best, best, fits_best->effect + " alone wants values beyond its range")) continue;
       finish(kUnexplained, fits_best->effect + " fits best (chi2 " + num(fits_best->fit.chi2) +
                                ") but only with its main parameter at the end of its range, where the data want it "
                                "further; " +
@@ -618,20 +622,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       std::sort(part.begin(), part.end(),
                 [](const Decision* a, const Decision* b) { return a->fit.chi2 < b->fit.chi2; });
       if (part.size() >= 2) {
-        Decision pair = try_pair(p, cur, *part[0], *part[1], ex.starts, ex.significance);
-        const std::string a = part[0]->effect, b = part[1]->effect;
-        const bool ok = pair.accepted;
-        step.tried.push_back(std::move(pair));
-        if (ok) {
-          step.added = a + " + " + b;
-          step.outcome = "added " + a + " and " + b + " together (each removes less than half of the excess alone)";
-          say(step.outcome);
-          r.added.push_back(a);
-          r.added.push_back(b);
-          cur = step.tried.back().fit;
-          r.iterations.push_back(step);
-          continue;
-        }
+        if (add_pair(*part[0], *part[1], "each removes less than half of the excess alone")) continue;
       }
       finish(kUnexplained, "the best candidate (" + best.effect +
                                ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
