@@ -55,7 +55,7 @@ file(GLOB GRANSPH_CORE_SOURCES CONFIGURE_DEPENDS
 list(APPEND GRANSPH_CORE_SOURCES
      src/io/binary.cpp src/io/files.cpp
      src/solver/checkpoint.cpp src/solver/diagnostics.cpp src/solver/face_table.cpp src/solver/point_run.cpp
-     src/solver/setup.cpp src/solver/simulation.cpp src/solver/table.cpp)
+     src/solver/nonlocal.cpp src/solver/setup.cpp src/solver/simulation.cpp src/solver/table.cpp)
 set(GRANSPH_IO_SOURCES
     src/analysis/bands.cpp src/io/case_file.cpp src/io/checkpoint_file.cpp src/io/json.cpp src/io/progress.cpp
     src/io/render.cpp src/io/run_dir.cpp src/io/templates.cpp src/io/toml_reader.cpp src/io/toml_writer.cpp

@@ -181,6 +181,15 @@ std::string material_file_path(const std::string& case_path, const std::string& 
   return (std::filesystem::path(case_path).parent_path() / file).string();
 }
 
+/// Whether `key` is an optional parameter (Need::optional) of the model the material file names.
+bool optional_key_of(const toml::value& root, const std::string& key) {
+  if (!root.is_table() || !root.contains("model") || !root.at("model").is_string()) return false;
+  const std::string& model = root.at("model").as_string();
+  if (std::find(kModels.begin(), kModels.end(), model) == kModels.end()) return false;
+  const auto info = materials::find_parameter(model, key);
+  return info && info->need == materials::Need::optional && info->table.empty();
+}
+
 toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   const auto path = material_file_path(case_path, t.string("file"));
   if (!std::filesystem::exists(path))
@@ -189,7 +198,9 @@ toml::value merged_material_file(TableReader& t, const std::string& case_path) {
   toml::value root = parse_file(path);
   for (const auto& [key, value] : t.value().as_table()) {
     if (key == "name" || key == "file") continue;
-    if (!root.contains(key)) t.fail(key, "not a key of the material file " + path);
+    // A key the file leaves out may be given only if the law has it as an optional key (the
+    // internal length's nonlocal_length beside a file of the paper's parameters).
+    if (!root.contains(key) && !optional_key_of(root, key)) t.fail(key, "not a key of the material file " + path);
     const toml::value& v = t.raw(key);
     toml::value& old = root.as_table()[key];
     if (v.is_table() && old.is_table())

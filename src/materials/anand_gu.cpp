@@ -93,7 +93,7 @@ struct KnownPlane {
 
 /// phi1 for a test phi1 <= tol: the cheap bound where it already passes, the Newton solve
 /// otherwise (in compaction the bound settles most tests); `known`, if given, receives the solve.
-double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double tol, KnownPlane* known = nullptr) {
+double phi1_for_test(const StepParams& p, const Arr3& s, double mu, double c, double tol, KnownPlane* known = nullptr) {
   const double bound = distortion_bound(p, s, mu, c);
   if (bound <= tol) return bound;
   const Distortion d = distortion(p, s, mu, c, Corner::none);
@@ -107,7 +107,7 @@ double phi1_for_test(const Params& p, const Arr3& s, double mu, double c, double
 struct Yield {
   double phi1, phi2;  ///< phi1 as phi1_for_test(tol)
 };
-Yield all_F(const Params& p, const Arr3& s, double mu, double eta, double tol) {
+Yield all_F(const StepParams& p, const Arr3& s, double mu, double eta, double tol) {
   return {phi1_for_test(p, s, mu, cohesion(p, eta), tol), cap(p, s, eta).phi2};
 }
 
@@ -116,7 +116,7 @@ bool admissible_F(const Yield& F, Scope scope, double ftol) {
   return scope == Scope::cone ? cone : (scope == Scope::cap ? capped : cone && capped);
 }
 
-double stress_scale(const Params& p, const Arr3& trial) {
+double stress_scale(const StepParams& p, const Arr3& trial) {
   return std::max({std::abs(trial[0]), std::abs(trial[2]), p.s_star});
 }
 
@@ -127,7 +127,7 @@ double stress_scale(const Params& p, const Arr3& trial) {
 /// (single_critical_plane) a fresh solve finds the same root to round-off, |phi1| << tol, and
 /// the test passes either way: the value is used instead of the solve (a quarter of the
 /// distortion solves of the cylinder run).
-bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope,
+bool admissible(const StepParams& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope,
                 std::optional<double> main_phi1 = std::nullopt) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
@@ -145,7 +145,7 @@ bool admissible(const Params& p, const AnandGu::Return& r, double dgamma_min, bo
 ///   ln eta = ln eta_n + x a  (eq. 25: the plastic volume strain is -x a),
 ///   sqrt(a^2 + (tau-bar/M)^2) = p_c(eta)/2  (phi2 = 0, eq. 22).
 /// Newton on (x, ln eta) with the analytic Jacobian; mu is unchanged (no distortion flow).
-std::optional<AnandGu::Return> cap_return(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n,
+std::optional<AnandGu::Return> cap_return(const StepParams& p, const Moduli& mod, const Arr3& trial, double mu_n,
                                           double eta_n, Scope scope) {
   const double S = stress_scale(p, trial), M = p.cap_shape;
   const double mean_t = (trial[0] + trial[1] + trial[2]) / 3.0, pbar_t = -mean_t;
@@ -254,7 +254,7 @@ Eigen::Matrix<double, n, 1> lu_solve(Eigen::Matrix<double, n, n> a, Eigen::Matri
 /// `scope`. 3 + K + 2 unknowns: fixed-size matrices (Eigen unrolls their LU; the dynamic-size
 /// LU was a tenth of the cylinder run).
 template <int K>
-std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+std::optional<AnandGu::Return> solve_set(const StepParams& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                          double eta_n, const Candidate& cand, Scope scope, const KnownPlane& known) {
   const double S = stress_scale(p_, trial);
   constexpr int k = K;
@@ -423,7 +423,7 @@ std::optional<AnandGu::Return> solve_set(const Params& p_, const Moduli& mod, co
 
 /// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
 /// `known`: the main plane's solution at the trial if update() has it.
-std::optional<AnandGu::Return> try_set(const Params& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
+std::optional<AnandGu::Return> try_set(const StepParams& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
                                        const Candidate& cand, Scope scope, const KnownPlane& known = {}) {
   if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
   switch (cand.surfaces.size()) {
@@ -468,7 +468,7 @@ std::optional<double> apex_slip(double M_a, double M_b, const Arr3& dev, double 
 /// mu of eqs. 9-10 after a slip `slip` at eta, implicit: mu = mu_n + slip h(mu, eta). The
 /// left side minus the right rises with mu (h falls with it), and the root lies between mu_n
 /// and mu_s(eta): bisection (the apex is a rare return; no derivative needed).
-double hardened_friction(const Params& p, double mu_n, double slip, double eta) {
+double hardened_friction(const StepParams& p, double mu_n, double slip, double eta) {
   if (!(slip > 0) || p.h_mu == 0) return mu_n;
   const double ms = saturation_friction(p, eta);
   double lo = std::min(mu_n, ms), hi = std::max(mu_n, ms);
@@ -488,7 +488,7 @@ double hardened_friction(const Params& p, double mu_n, double slip, double eta) 
 /// all three stresses tensile, needs the cap: requiring the cut-off's share to be >= 0 there
 /// left it without a return). Below the limit the apex compacts, which only a contractive flow
 /// (beta < 0, mu < mu_cv) can do, and by at least that much.
-std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+std::optional<AnandGu::Return> apex_return(const StepParams& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                            double eta_n, Scope scope) {
   const double ftol = 1e-9 * stress_scale(p_, trial);
   const double mean_trial = (trial[0] + trial[1] + trial[2]) / 3.0;
@@ -523,7 +523,7 @@ std::optional<AnandGu::Return> apex_return(const Params& p_, const Moduli& mod, 
 /// then has no admissible solution). The operator split of the two mechanisms: alternate the
 /// distortion return (planes, edges or apex) and the cap return, each with non-negative
 /// multipliers, until the state satisfies both; reported as `cap_cone_split`, never silent.
-std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+std::optional<AnandGu::Return> split_return(const StepParams& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                             double eta_n) {
   using Return = AnandGu::Return;
   const double ftol = 1e-9 * stress_scale(p_, trial);
@@ -555,7 +555,7 @@ std::optional<AnandGu::Return> split_return(const Params& p_, const Moduli& mod,
 
 /// return_map with the moduli at eta_n given (update() has them from the trial, and perhaps the
 /// main plane's solution there: `known`); nullopt when no active set admits a return.
-std::optional<AnandGu::Return> return_with(const Params& p_, const Moduli& mod, const Arr3& trial, double mu_n,
+std::optional<AnandGu::Return> return_with(const StepParams& p_, const Moduli& mod, const Arr3& trial, double mu_n,
                                            double eta_n, int hint, const KnownPlane& known = {}) {
   using enum AnandGu::Active;
   // The last step's set first (loading paths keep their set for many steps): any admissible set
@@ -594,7 +594,7 @@ struct Trial {
   Mat3 stress;
   Principal pt;
 };
-Trial elastic_trial_of(const Params& p_, const AnandGu::State& s0, const Mat3& D, const Mat3& W, double dt) {
+Trial elastic_trial_of(const StepParams& p_, const AnandGu::State& s0, const Mat3& D, const Mat3& W, double dt) {
   const auto mod = elastic_moduli(p_, s0.eta);
   const Mat3 rotated = rotate_hughes_winget(s0.stress, W, dt);
   const Mat3 trial = rotated + dt * (mod.lambda * D.trace() * Mat3::Identity() + 2.0 * mod.G * D);  // eq. 1
@@ -604,36 +604,51 @@ Trial elastic_trial_of(const Params& p_, const AnandGu::State& s0, const Mat3& D
 }  // namespace
 
 AnandGu::Return AnandGu::return_map(const Arr3& trial, double mu_n, double eta_n, int hint) const {
-  if (auto r = return_with(p_, elastic_moduli(p_, eta_n), trial, mu_n, eta_n, hint)) return *r;
+  // The local law's return (no internal-length term: the test API takes no state).
+  if (auto r = return_with(StepParams{p_}, elastic_moduli(p_, eta_n), trial, mu_n, eta_n, hint)) return *r;
   throw NumericalError(no_return_message(trial, mu_n, eta_n));
 }
 
 std::string AnandGu::failure_message(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
-  return no_return_message(elastic_trial_of(p_, s0, D, W, dt).pt.values, s0.mu, s0.eta);
+  return no_return_message(elastic_trial_of(step_params(s0), s0, D, W, dt).pt.values, s0.mu, s0.eta);
+}
+
+StepParams AnandGu::step_params(const State& s) const {
+  StepParams q{p_};
+  if (p_.gradient_modulus > 0 && s.gamma1_excess != 0.0) {
+    const double c = cohesion(p_, s.eta);
+    q.cohesion_shift = std::clamp(p_.gradient_modulus * s.gamma1_excess, -c, 0.9 * p_.s_star - c);
+  }
+  return q;
 }
 
 Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat3& W, double dt) const {
+  return update_with(step_params(s0), s0, D, W, dt);
+}
+
+Update<AnandGu::State> AnandGu::update_with(const StepParams& p, const State& s0, const Mat3& D, const Mat3& W,
+                                            double dt) const {
   State s = s0;
-  const Trial tr = elastic_trial_of(p_, s0, D, W, dt);
+  const Trial tr = elastic_trial_of(p, s0, D, W, dt);
   const auto& mod = tr.mod;
   const Mat3& trial = tr.stress;
   const Principal& pt = tr.pt;  // s1 >= s2 >= s3
   const Arr3& ts = pt.values;
   const Mat3& V = pt.vectors;
-  const auto c = cohesion(p_, s0.eta);
-  const double S = stress_scale(p_, ts);
+  const auto c = cohesion(p, s0.eta);
+  const double S = stress_scale(p, ts);
   // Elastic if the trial satisfies the cap, the tension limit and the distortion surface (the
   // cheap tests first: the distortion needs an inner Newton solve).
-  const double f2 = anand_gu::cap(p_, ts, s0.eta).phi2;
+  const double f2 = anand_gu::cap(p, ts, s0.eta).phi2;
   KnownPlane known;
   const bool elastic_trial = (!std::isfinite(f2) || f2 <= 1e-9 * S) &&
-                             (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p_, s0.mu, c) &&
-                             phi1_for_test(p_, ts, s0.mu, c, 1e-9 * S, &known) <= 1e-9 * S;
+                             (ts[0] + ts[1] + ts[2]) / 3.0 <= -tension_limit(p, s0.mu, c) &&
+                             phi1_for_test(p, ts, s0.mu, c, 1e-9 * S, &known) <= 1e-9 * S;
   const Mat3 trial_sym = 0.5 * (trial + trial.transpose());
   // The rate-independent return (Tbar, qbar) of the trial; an elastic trial is its own return.
   const std::optional<Return> returned =
       elastic_trial ? std::optional<Return>(Return{ts, s0.mu, s0.eta, 0.0, 0.0, elastic})
-                    : return_with(p_, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active), known);
+                    : return_with(p, mod, ts, s0.mu, s0.eta, static_cast<int>(s0.active), known);
   if (!returned) return {s0, Status::failed};
   const Return& ret = *returned;
   const Mat3 Tbar =
@@ -645,7 +660,7 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
   // the stress takes the share w of the return's plastic correction and the internal variables
   // the same share of its plastic strain (ln eta: the plastic volume; the multipliers; mu), so
   // they stay consistent. w = 1 at T_R = 0 (rate independent), w -> 0 as T_R -> inf (elastic).
-  const double w = dt / (dt + p_.relaxation_time);
+  const double w = dt / (dt + p.relaxation_time);
   s.stress = trial_sym + w * (Tbar - trial_sym);
   s.mu = s0.mu + w * (ret.mu - s0.mu);
   s.eta = s0.eta * std::exp(w * std::log(ret.eta / s0.eta));
@@ -658,8 +673,9 @@ Update<AnandGu::State> AnandGu::update(const State& s0, const Mat3& D, const Mat
 
 void AnandGu::derive(State& s) const {
   const Arr3 fs = principal_values(s.stress);
-  s.phi1 = distortion(p_, fs, s.mu, cohesion(p_, s.eta), Corner::none).phi1;
-  s.phi2 = anand_gu::cap(p_, fs, s.eta).phi2;
+  const StepParams q = step_params(s);
+  s.phi1 = distortion(q, fs, s.mu, cohesion(q, s.eta), Corner::none).phi1;
+  s.phi2 = anand_gu::cap(q, fs, s.eta).phi2;
 }
 
 namespace {

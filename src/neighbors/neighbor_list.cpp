@@ -98,7 +98,7 @@ void compress(Index n, const std::vector<std::vector<std::int32_t>>& buffers, st
 
 /// collect(i, row, contact_row) appends row i's neighbours and contact candidates.
 template <class Collect>
-void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
+void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl, bool with_pairs = true) {
   nl.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   if (with_contact)
     nl.contact_offsets.assign(static_cast<std::size_t>(n) + 1, 0);
@@ -130,8 +130,27 @@ void assemble(Index n, bool with_contact, Collect&& collect, NeighborList& nl) {
     compress(n, nl.contact_buffers, nl.contact_offsets, nl.contact_index);
   else
     nl.contact_index.clear();
-  index_pairs(nl);
+  if (with_pairs) index_pairs(nl);
 }
+
+/// Result set for build_within: the particles j of i's group with radius[j] > 0 within
+/// radius[i] + skin.
+struct WithinCollector {
+  const particles::ParticleSet& p;
+  const std::vector<double>& radius;
+  Index i;
+  double worst_sq;
+  std::vector<std::int32_t>& out;
+  void init() {}
+  std::size_t size() const { return out.size(); }
+  bool full() const { return true; }
+  double worstDist() const { return worst_sq; }
+  bool addPoint(double dist_sq, std::uint32_t j) {
+    if (static_cast<Index>(j) != i && p.group[j] == p.group[i] && radius[j] > 0 && dist_sq < worst_sq)
+      out.push_back(static_cast<std::int32_t>(j));
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -152,6 +171,24 @@ void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, Neighb
         tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
       },
       out);
+}
+
+void build_within(const particles::ParticleSet& p, const std::vector<double>& radius, double skin, NeighborList& out) {
+  const Index n = p.n_real;
+  if (p.size() == 0)
+    return assemble(
+        0, false, [](Index, auto&, auto&) {}, out, false);
+  PositionsAdaptor adaptor{p.x.data(), static_cast<std::size_t>(p.size())};
+  Tree tree(dim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  assemble(
+      n, false,
+      [&](Index i, std::vector<std::int32_t>& list, std::vector<std::int32_t>&) {
+        if (!(radius[i] > 0)) return;
+        const double rad = radius[i] + skin;
+        WithinCollector c{p, radius, i, rad * rad, list};
+        tree.findNeighbors(c, p.x[i].data(), nanoflann::SearchParams(32, 0.0f, false));
+      },
+      out, false);
 }
 
 NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r) {

@@ -452,6 +452,7 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
   j.line(2).key("wall_time_s").number(s.wall_time);
   j.line(2).key("step_loop_wall_time_s").number(s.step_wall_time);
   j.line(2).key("material_update_wall_time_s").number(sim.material_seconds());
+  j.line(2).key("nonlocal_average_wall_time_s").number(sim.nonlocal_seconds());
   j.line(2).key("particle_steps_per_second").number(s.particle_steps_per_second);
   j.line(2).key("neighbor_rebuilds").integer(s.rebuilds);
   j.line(2).key("peak_memory_bytes").integer(peak_memory_bytes());

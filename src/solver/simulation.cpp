@@ -111,12 +111,14 @@ void Simulation::build_neighbors() {
   const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; }, sph_.kernel);
   // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
   const double contact_radius = case_.contact.enabled ? 1.5 * h_max / sph_.h_over_dx : 0.0;
-  const double band = std::max(support * h_max, contact_radius) + skin_;
+  // The ghosts reach as far as the SPH sums, the contact candidates and the nonlocal averages.
+  const double band = std::max({support * h_max, contact_radius, nonlocal_reach()}) + skin_;
   if (case_.sector.copies > 1)
     boundary::make_sector_ghosts(p_, case_.sector, band);
   else
     boundary::make_ghosts(p_, case_.periodic, band);
   neighbors::build_kdtree(p_, {support, skin_, contact_radius}, nl_);
+  build_nonlocal();
   x_ref_.assign(p_.x.begin(), p_.x.begin() + p_.n_real);
   ++rebuilds_;
   prepare();
@@ -303,6 +305,7 @@ double Simulation::step() {
   p_.refresh_ghosts();
 
   sph::kinematics_pass(p_, nl_, sph_, kin_);
+  nonlocal_averages();  // of the state at the step's start, at the mid-step positions
 
   // Material update with the mid-step rate of deformation and spin; continuity; drift to the end.
   update_materials(dt);

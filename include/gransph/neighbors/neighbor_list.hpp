@@ -56,6 +56,12 @@ NeighborList build_kdtree(const particles::ParticleSet& p, const SearchRadius& r
 /// The same, rebuilding `out` in place (its storage is reused: no allocation in steady state).
 void build_kdtree(const particles::ParticleSet& p, const SearchRadius& r, NeighborList& out);
 
+/// Lists for a second kernel sum of its own radius (the nonlocal average of a state variable):
+/// row i (a real particle) holds the particles j != i of i's group with radius[j] > 0 closer
+/// than radius[i] + skin, sorted; empty where radius[i] <= 0. `radius` has an entry per particle,
+/// ghosts included. Only offsets and index are filled (no pair ids, no contact list).
+void build_within(const particles::ParticleSet& p, const std::vector<double>& radius, double skin, NeighborList& out);
+
 /// The same lists by an O(N^2) scan: the reference for tests.
 NeighborList build_brute_force(const particles::ParticleSet& p, const SearchRadius& r);
 

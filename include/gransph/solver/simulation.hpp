@@ -55,6 +55,8 @@ class Simulation {
   long rebuilds() const { return rebuilds_; }
   /// Wall time spent in the material laws' updates so far, s.
   double material_seconds() const { return material_seconds_; }
+  /// Wall time in the nonlocal averages of the internal length (nonlocal.cpp), s.
+  double nonlocal_seconds() const { return nonlocal_seconds_; }
   const io::Case& config() const { return case_; }
   const particles::ParticleSet& particles() const { return p_; }
   particles::ParticleSet& particles() { return p_; }
@@ -133,6 +135,15 @@ class Simulation {
   /// The laws' step for every real particle and, from the same state, the law terms of prepare()
   /// at the end-of-step density rho + dt drho (the step's continuity update, computed alike).
   void update_materials(double dt);
+  /// The internal length (nonlocal.cpp): each nonlocal law's variable averaged over its radius R
+  /// with the weight (1 - r^2/R^2)^2 and the volumes m/rho, among the particles of the same SPH
+  /// group whose laws have one, and the excess (value - average) written into the law's state.
+  void nonlocal_averages();
+  /// The radius of the nonlocal average of every particle's law (0: local), ghosts included,
+  /// and the lists of nonlocal_averages (after the ghosts are made).
+  void build_nonlocal();
+  /// The largest radius of the laws' nonlocal averages, m (0: none).
+  double nonlocal_reach() const;
   void set_rigid(double t, bool positions);
   /// Non-finite values and the per-particle guards (speed, negative energy); throws NumericalError.
   void check_finite();
@@ -161,6 +172,9 @@ class Simulation {
   sph::Settings sph_;  ///< the case's, with the surface normals the contact and loads need
   particles::ParticleSet p_;
   neighbors::NeighborList nl_;
+  neighbors::NeighborList nonlocal_nl_;    ///< the internal length's lists (empty: no nonlocal law)
+  std::vector<double> nonlocal_radius_;    ///< all particles: their law's radius R, m (0: local)
+  std::vector<double> nonlocal_value_;     ///< scratch: the averaged variable of all particles
   sph::Prepared pre_;
   sph::KinematicRates kin_;
   sph::ForceRates force_;
@@ -174,6 +188,7 @@ class Simulation {
   double skin_ = 0.0;
   double dt_floor_ = 0.0;  ///< the run stops if the step falls to this, s
   double material_seconds_ = 0.0;
+  double nonlocal_seconds_ = 0.0;
   boundary::ImpedanceFaces faces_;
   double boundary_work_ = 0.0;
   boundary::PressureLoads loads_;

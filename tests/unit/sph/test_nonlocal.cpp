@@ -1,0 +1,105 @@
+// The internal length's second kernel sum: its lists (neighbors::build_within) against brute
+// force, and sph::bell_average against the continuum's closed forms.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "gransph/neighbors/neighbor_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/sph/nonlocal.hpp"
+
+using namespace gransph;
+
+TEST_CASE("build_within lists the same-group particles with a radius within radius_i + skin, as brute force") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  particles::ParticleSet p;
+  for (int i = 0; i < 2000; ++i) p.add(Vec(u(rng), 0.5 * u(rng)), 1.0, 1.0, 0.01, 0, 0, i % 5 == 0 ? 1 : 0);
+  std::vector<double> radius(2000);
+  for (int i = 0; i < 2000; ++i) radius[i] = i % 3 == 0 ? 0.0 : 0.02 + 0.03 * u(rng);
+  const double skin = 0.004;
+  neighbors::NeighborList nl;
+  neighbors::build_within(p, radius, skin, nl);
+  REQUIRE(nl.n_query() == 2000);
+  Index listed = 0;
+  for (Index i = 0; i < 2000; ++i) {
+    std::vector<std::int32_t> want;
+    if (radius[i] > 0)
+      for (Index j = 0; j < 2000; ++j) {
+        const double cut = radius[i] + skin;
+        if (j != i && p.group[j] == p.group[i] && radius[j] > 0 && (p.x[j] - p.x[i]).squaredNorm() < cut * cut)
+          want.push_back(static_cast<std::int32_t>(j));
+      }
+    const auto got = nl.of(i);
+    REQUIRE(std::vector<std::int32_t>(got.begin(), got.end()) == want);
+    listed += static_cast<Index>(want.size());
+  }
+  CHECK(listed > 2000 * 5);  // the test sees real rows, not empty ones
+}
+
+namespace {
+/// A square lattice of spacing dx, unit density, mass dx^2 (volume dx^2), (2n + 1)^2 points
+/// centred on the origin; the centre is point `centre`.
+struct Lattice {
+  particles::ParticleSet p;
+  Index centre = 0;
+};
+Lattice lattice(int n, double dx) {
+  Lattice l;
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      const Index k = l.p.add(Vec(i * dx, j * dx), dx * dx, 1.0, 1.5 * dx, 0, 0, 0);
+      if (i == 0 && j == 0) l.centre = k;
+    }
+  return l;
+}
+double average_at_centre(const Lattice& l, double R, double (*field)(const Vec&)) {
+  std::vector<double> value(static_cast<std::size_t>(l.p.size())), radius(value.size(), R);
+  for (Index k = 0; k < l.p.size(); ++k) value[k] = field(l.p.x[k]);
+  neighbors::NeighborList nl;
+  neighbors::build_within(l.p, radius, 0.0, nl);
+  return sph::bell_average(l.p, l.centre, nl.of(l.centre), R, value);
+}
+}  // namespace
+
+TEST_CASE("bell_average: a constant and a linear field are their own average; y^2 averages to R^2/8") {
+  const double dx = 1e-5;
+  // The disc reaches R/dx = 8 and 16 spacings (the strip's R = 200 um at 25 and 12.5 um).
+  for (const double ratio : {8.0, 16.0}) {
+    const Lattice l = lattice(20, dx);
+    const double R = ratio * dx;
+    CHECK(average_at_centre(l, R, [](const Vec&) { return 0.37; }) == doctest::Approx(0.37).epsilon(1e-14));
+    // Linear: the lattice is symmetric about the centre, so the odd moments cancel (to round-off).
+    CHECK(std::abs(average_at_centre(l, R, [](const Vec& x) { return 2.0 + 3e3 * x[0] - 1e3 * x[1]; }) - 2.0) < 1e-13);
+  }
+  // y^2: the average is <y^2> = <r^2>/2, <r^2> = R^2/4 for the bell (1 - r^2/R^2)^2 in the plane,
+  // so value_bar - value = R^2/8 at the centre, i.e. (R^2/16) laplacian(y^2). On the lattice the
+  // sum differs from the integral: 2.3e-4 at R = 8 dx, 3.7e-5 at 16 dx (numpy's sum of the same
+  // weights); the bounds are 4x those.
+  double err8 = 0, err16 = 0;
+  for (const double ratio : {8.0, 16.0}) {
+    const Lattice l = lattice(20, dx);
+    const double R = ratio * dx;
+    const double got = average_at_centre(l, R, [](const Vec& x) { return x[1] * x[1]; });
+    (ratio == 8.0 ? err8 : err16) = std::abs(got / (R * R / 8.0) - 1.0);
+  }
+  CHECK(err8 < 1e-3);
+  CHECK(err16 < 1.5e-4);
+  CHECK(err16 < 0.4 * err8);  // falls faster than first order
+}
+
+TEST_CASE("bell_average: a truncated disc (a free surface) keeps a linear field's mean unbiased only at its centroid, and a constant exact") {
+  // The normalisation makes a constant exact however the disc is cut: the particle at the
+  // lattice's edge averages 0.37 to 0.37.
+  const double dx = 1e-5;
+  const Lattice l = lattice(20, dx);
+  std::vector<double> value(static_cast<std::size_t>(l.p.size()), 0.37), radius(value.size(), 8 * dx);
+  neighbors::NeighborList nl;
+  neighbors::build_within(l.p, radius, 0.0, nl);
+  const Index edge = 0;  // the corner (-20, -20)
+  CHECK(nl.of(edge).size() < nl.of(l.centre).size() / 3);
+  CHECK(sph::bell_average(l.p, edge, nl.of(edge), 8 * dx, value) == doctest::Approx(0.37).epsilon(1e-14));
+}

@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""gamma1 of several runs side by side: the internal length's picture.
+
+Usage: tools/plot_length.py --out PNG [--field gamma1] [--range MIN,MAX] ROW ...
+  ROW = "LABEL:RUN_DIR,RUN_DIR,..."   one row of panels (e.g. the local law at three spacings),
+                                      each panel a run's last frame, titled with its spacing
+
+Each panel draws the granular particles (those with the field) as points coloured by the field,
+one colour range for all panels (default: 0 to the 99th percentile over all of them), so that a
+band's width reads the same in every panel. Sector runs are drawn as they are (one sector).
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gransph_run  # noqa: E402
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("rows", nargs="+")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--field", default="gamma1")
+    ap.add_argument("--range", default=None)
+    a = ap.parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    grid = []
+    for r in a.rows:
+        label, _, dirs = r.partition(":")
+        grid.append((label, [d for d in dirs.split(",") if d]))
+    ncol = max(len(d) for _, d in grid)
+    frames = {}
+    values = []
+    for _, dirs in grid:
+        for d in dirs:
+            run = gransph_run.Run(d)
+            f = run.frame(-1)
+            v = f[a.field]
+            ok = np.isfinite(v)
+            frames[d] = (run, f.points_m[ok], v[ok], f.time_s)
+            values.append(v[ok])
+    if a.range:
+        lo, hi = (float(x) for x in a.range.split(","))
+    else:
+        lo, hi = 0.0, float(np.percentile(np.concatenate(values), 99))
+    fig, axes = plt.subplots(len(grid), ncol, figsize=(3.2 * ncol, 3.2 * len(grid)), squeeze=False)
+    for i, (label, dirs) in enumerate(grid):
+        for j in range(ncol):
+            ax = axes[i][j]
+            ax.set_aspect("equal")
+            if j >= len(dirs):
+                ax.axis("off")
+                continue
+            run, x, v, t = frames[dirs[j]]
+            dx = float(run.bodies[1]["dx"]) if len(run.bodies) > 1 else float(run.bodies[0]["dx"])
+            sc = ax.scatter(x[:, 0] * 1e3, x[:, 1] * 1e3, c=v, s=max(0.05, 2e4 * dx), vmin=lo, vmax=hi,
+                            cmap="viridis", linewidths=0)
+            ax.set_title(f"{label}, dx = {dx * 1e6:g} um, t = {t * 1e6:.0f} us", fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.set_xlabel("x (mm)", fontsize=7)
+            ax.set_ylabel("y (mm)", fontsize=7)
+    fig.colorbar(sc, ax=axes, shrink=0.6, label=a.field)
+    fig.savefig(a.out, dpi=150)
+    print(a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
