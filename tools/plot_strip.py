@@ -7,7 +7,8 @@ For each run: the gamma1 profile across the layer (the last frame, particles bin
 one spacing), the band's FWHM (the width at half height of gamma1 - its minimum over the
 sheared section y in [0.3, 1.7] mm, crossings interpolated linearly), the peak gamma1, and the
 load-slip curve: the front face's shear stress against the slip, the time integral of the
-front face's shear velocity minus the rear face's. Prints a Markdown table; writes
+front face's shear velocity minus the rear face's, and its peak once the slip passes 20 um (the
+shear wave's arrival spikes the face stress before the layer slips). Prints a Markdown table; writes
 strip_profiles.png and strip_load_slip.png to --out (default: the first run's parent).
 """
 import argparse
@@ -83,17 +84,20 @@ def main(argv):
     a = ap.parse_args(argv)
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     rows = []
-    print("| run | spacing (um) | nonlocal R (um) | g (GPa) | band FWHM (um) | peak gamma1 | band centre (mm) | peak shear stress (MPa) | shear stress at the end (MPa) | slip at the end (um) |")
+    print("| run | spacing (um) | nonlocal R (um) | g (GPa) | band FWHM (um) | peak gamma1 | band centre (mm) | peak shear stress once sliding (MPa) | shear stress at the end (MPa) | slip at the end (um) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for d in a.runs:
         run = gransph_run.Run(d)
         y, g = profile(run)
         w, peak, yc, base = fwhm(y, g)
         slip, tau = load_slip(run)
+        sliding = slip > 20e-6
+        peak_tau = tau[sliding].max() if sliding.any() else float("nan")
         R, gm = override(run, "materials.sic.nonlocal_length"), override(run, "materials.sic.gradient_modulus")
-        rows.append(dict(run=d, dx=spacing_of(run), R=R, g=gm, y=y, prof=g, fwhm=w, peak=peak, slip=slip, tau=tau))
+        rows.append(dict(run=d, dx=spacing_of(run), R=R, g=gm, y=y, prof=g, fwhm=w, peak=peak, slip=slip, tau=tau,
+                         peak_tau=peak_tau))
         print(f"| {os.path.basename(os.path.normpath(d))} | {spacing_of(run) * 1e6:.1f} | {R * 1e6:.0f} | {gm / 1e9:.2f} | "
-              f"{w * 1e6:.0f} | {peak:.3f} | {yc * 1e3:.3f} | {tau.max() / 1e6:.1f} | {tau[-1] / 1e6:.1f} | {slip[-1] * 1e6:.0f} |")
+              f"{w * 1e6:.0f} | {peak:.3f} | {yc * 1e3:.3f} | {peak_tau / 1e6:.1f} | {tau[-1] / 1e6:.1f} | {slip[-1] * 1e6:.0f} |")
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -115,7 +119,8 @@ def main(argv):
         ax.plot(r["slip"] * 1e6, r["tau"] / 1e6, label=f"dx = {r['dx'] * 1e6:g} um, R = {r['R'] * 1e6:g} um")
     ax.set_xlabel("slip between the faces (um)")
     ax.set_ylabel("shear stress at the front face (MPa)")
-    ax.set_ylim(0, None)
+    top = np.nanmax([r["peak_tau"] for r in rows])
+    ax.set_ylim(0, 1.3 * top / 1e6 if np.isfinite(top) else None)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "strip_load_slip.png"), dpi=120)
