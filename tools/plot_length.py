@@ -48,7 +48,8 @@ def main(argv):
         lo, hi = (float(x) for x in a.range.split(","))
     else:
         lo, hi = 0.0, float(np.percentile(np.concatenate(values), 99))
-    fig, axes = plt.subplots(len(grid), ncol, figsize=(3.2 * ncol, 3.2 * len(grid)), squeeze=False)
+    fig, axes = plt.subplots(len(grid), ncol, figsize=(3.2 * ncol + 1.0, 2.8 * len(grid)), squeeze=False,
+                             layout="constrained")
     for i, (label, dirs) in enumerate(grid):
         for j in range(ncol):
             ax = axes[i][j]
@@ -58,8 +59,11 @@ def main(argv):
                 continue
             run, x, v, t = frames[dirs[j]]
             dx = float(run.bodies[1]["dx"]) if len(run.bodies) > 1 else float(run.bodies[0]["dx"])
-            sc = ax.scatter(x[:, 0] * 1e3, x[:, 1] * 1e3, c=v, s=max(0.05, 2e4 * dx), vmin=lo, vmax=hi,
-                            cmap="viridis", linewidths=0)
+            # A marker one spacing across: the panel is about 2.5 in wide for the larger extent.
+            extent = max(np.ptp(x[:, 0]), np.ptp(x[:, 1]))
+            size = (72.0 * 2.5 * dx / extent) ** 2 if extent > 0 else 1.0
+            sc = ax.scatter(x[:, 0] * 1e3, x[:, 1] * 1e3, c=v, s=size, vmin=lo, vmax=hi, cmap="viridis",
+                            linewidths=0)
             ax.set_title(f"{label}, dx = {dx * 1e6:g} um, t = {t * 1e6:.0f} us", fontsize=8)
             ax.tick_params(labelsize=7)
             ax.set_xlabel("x (mm)", fontsize=7)
