@@ -1,5 +1,5 @@
 // The internal length's convergence test (cases/internal_length/shear_strip.toml, cases/README.md
-// "Internal length"): a softening granular layer sheared across a weak imperfection. With the
+// "Internal length"): a softening granular layer sheared across a weak imperfection, to 40 us. With the
 // local law the band's width follows the spacing; with R = 200 um and g = 0.1 GPa it does not.
 // The band's width is the FWHM of the row-mean gamma1 above its minimum over the sheared section
 // (as tools/plot_strip.py measures it, written again here); the load is the mean shear stress of
@@ -78,17 +78,17 @@ TEST_CASE("internal_length_strip") {
           ", shear ", l50.shear / 1e6, " -> ", l25.shear / 1e6, " MPa");
   MESSAGE("R = 200 um: FWHM ", n50.fwhm * 1e6, " -> ", n25.fwhm * 1e6, " um, peak gamma1 ", n50.peak, " -> ", n25.peak,
           ", shear ", n50.shear / 1e6, " -> ", n25.shear / 1e6, " MPa");
-  // Local: the band narrows with the spacing (measured 172 -> 94 um by tools/plot_strip.py) and
-  // its peak strain grows (0.93 -> 1.64).
+  // At 40 us (the case's end). Local: the band narrows with the spacing (measured 178 -> 104 um,
+  // as tools/plot_strip.py reads it) and its peak strain grows (2.01 -> 3.28).
   CHECK(l25.fwhm < 0.7 * l50.fwhm);
   CHECK(l25.peak > 1.3 * l50.peak);
-  // ... and the load after the peak falls with it (measured 60.7 -> 53.3 MPa).
-  CHECK(l25.shear < 0.92 * l50.shear);
-  // R = 200 um: the width and the peak move by less than 15% (measured 371 -> 409 um, 0.570 ->
-  // 0.583), and the band is several times the local one's at 25 um.
+  // ... and the load after the peak falls with it (measured 49.8 -> 46.4 MPa, the section's mean).
+  CHECK(l25.shear < 0.96 * l50.shear);
+  // R = 200 um: the width and the peak move by less than 15% (measured 624 -> 572 um, 0.972 ->
+  // 0.983), and the band is several times the local one's at 25 um.
   CHECK(n25.fwhm == doctest::Approx(n50.fwhm).epsilon(0.15));
   CHECK(n25.peak == doctest::Approx(n50.peak).epsilon(0.15));
   CHECK(n25.fwhm > 3 * l25.fwhm);
-  // The load after the peak agrees within 5% (measured 76.4 and 75.6 MPa).
-  CHECK(n25.shear == doctest::Approx(n50.shear).epsilon(0.05));
+  // The load after the peak agrees within 2% (measured 58.34 and 58.43 MPa).
+  CHECK(n25.shear == doctest::Approx(n50.shear).epsilon(0.02));
 }
