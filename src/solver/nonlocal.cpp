@@ -61,11 +61,11 @@ void Simulation::nonlocal_averages() {
   });
   const Index n = p_.n_real, total = p_.size();
   nonlocal_value_.resize(static_cast<std::size_t>(total));
-  for (Index i = 0; i < total; ++i) {
+  parallel_for(total, [&](Index i) {
     const Index s = i < n ? i : p_.ghost_source[static_cast<std::size_t>(i - n)];
     const auto b = static_cast<std::size_t>(p_.body[s]);
     nonlocal_value_[i] = fields[b].value ? fields[b].value[s - p_.bodies[b].begin] : 0.0;
-  }
+  });
   parallel_for(n, [&](Index i) {
     const double R = nonlocal_radius_[i];
     if (!(R > 0)) return;
