@@ -127,8 +127,8 @@ double stress_scale(const StepParams& p, const Arr3& trial) {
 /// (single_critical_plane) a fresh solve finds the same root to round-off, |phi1| << tol, and
 /// the test passes either way: the value is used instead of the solve (a quarter of the
 /// distortion solves of the cylinder run).
-bool admissible(const StepParams& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S, Scope scope,
-                std::optional<double> main_phi1 = std::nullopt) {
+bool admissible(const StepParams& p, const AnandGu::Return& r, double dgamma_min, bool cap_active, double S,
+                Scope scope, std::optional<double> main_phi1 = std::nullopt) {
   const double tol = 1e-9 * S;
   bool ok = r.eta > 0 && r.eta < 1 && dgamma_min >= -1e-14;
   if (cap_active) ok = ok && -(r.s[0] + r.s[1] + r.s[2]) / 3.0 > 0.5 * cap_pressure(p, r.eta);
@@ -423,8 +423,8 @@ std::optional<AnandGu::Return> solve_set(const StepParams& p_, const Moduli& mod
 
 /// One active set: the cap alone (cap_return) or K = 1..3 surfaces (solve_set).
 /// `known`: the main plane's solution at the trial if update() has it.
-std::optional<AnandGu::Return> try_set(const StepParams& p, const Moduli& mod, const Arr3& trial, double mu_n, double eta_n,
-                                       const Candidate& cand, Scope scope, const KnownPlane& known = {}) {
+std::optional<AnandGu::Return> try_set(const StepParams& p, const Moduli& mod, const Arr3& trial, double mu_n,
+                                       double eta_n, const Candidate& cand, Scope scope, const KnownPlane& known = {}) {
   if (cand.active == AnandGu::cap) return cap_return(p, mod, trial, mu_n, eta_n, scope);
   switch (cand.surfaces.size()) {
     case 1:

@@ -147,7 +147,8 @@ struct AnandGu {
 
  private:
   /// update() with the step's parameters p (step_params).
-  Update<State> update_with(const anand_gu::StepParams& p, const State& s0, const Mat3& D, const Mat3& W, double dt) const;
+  Update<State> update_with(const anand_gu::StepParams& p, const State& s0, const Mat3& D, const Mat3& W,
+                            double dt) const;
   Params p_;
   double eta0_;
 };

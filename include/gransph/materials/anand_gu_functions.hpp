@@ -40,8 +40,8 @@ struct Params {
   // The internal length (not in the paper; cases/materials/README.md "Internal length"): the
   // distortion's strength carries g (gamma1 - gamma1_bar), gamma1_bar the average of gamma1 over
   // a disc of radius R (the integral form of gradient plasticity). Both 0: the paper's local law.
-  double nonlocal_length = 0.0;    ///< R, m: the radius of the weight (1 - r^2/R^2)^2 of gamma1_bar
-  double gradient_modulus = 0.0;   ///< g, Pa: the strength per unit of gamma1 - gamma1_bar
+  double nonlocal_length = 0.0;   ///< R, m: the radius of the weight (1 - r^2/R^2)^2 of gamma1_bar
+  double gradient_modulus = 0.0;  ///< g, Pa: the strength per unit of gamma1 - gamma1_bar
 };
 
 /// The parameters of one particle's step: the law's and the internal length's strength term

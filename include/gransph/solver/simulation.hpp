@@ -172,9 +172,9 @@ class Simulation {
   sph::Settings sph_;  ///< the case's, with the surface normals the contact and loads need
   particles::ParticleSet p_;
   neighbors::NeighborList nl_;
-  neighbors::NeighborList nonlocal_nl_;    ///< the internal length's lists (empty: no nonlocal law)
-  std::vector<double> nonlocal_radius_;    ///< all particles: their law's radius R, m (0: local)
-  std::vector<double> nonlocal_value_;     ///< scratch: the averaged variable of all particles
+  neighbors::NeighborList nonlocal_nl_;  ///< the internal length's lists (empty: no nonlocal law)
+  std::vector<double> nonlocal_radius_;  ///< all particles: their law's radius R, m (0: local)
+  std::vector<double> nonlocal_value_;   ///< scratch: the averaged variable of all particles
   sph::Prepared pre_;
   sph::KinematicRates kin_;
   sph::ForceRates force_;

@@ -91,7 +91,9 @@ TEST_CASE("bell_average: a constant and a linear field are their own average; y^
   CHECK(err16 < 0.4 * err8);  // falls faster than first order
 }
 
-TEST_CASE("bell_average: a truncated disc (a free surface) keeps a linear field's mean unbiased only at its centroid, and a constant exact") {
+TEST_CASE(
+    "bell_average: a truncated disc (a free surface) keeps a linear field's mean unbiased only at its centroid, and a "
+    "constant exact") {
   // The normalisation makes a constant exact however the disc is cut: the particle at the
   // lattice's edge averages 0.37 to 0.37.
   const double dx = 1e-5;
