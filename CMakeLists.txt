@@ -25,6 +25,8 @@ find_package(NLopt REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No errno from the math library (nothing reads it): lets square roots vectorise; no result changes.
+add_compile_options(-fno-math-errno)
 if(GRANSPH_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -40,6 +42,9 @@ endif()
 
 # Lattice coordinates must round identically on every build (particle counts depend on it).
 set_source_files_properties(src/particles/geometry.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The SPH passes assume no floating-point traps (nothing in gransph enables them), so that the
+# pair loops' selects if-convert and the loops vectorise; IEEE results are unchanged.
+set_source_files_properties(src/sph/passes.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 # Three static libraries, so that a program using the solver links only what it uses:
 #   gransph::core       particles, neighbours, kernels, SPH passes, materials, boundaries, contact,

@@ -71,25 +71,42 @@ void dispatch(const Settings& s, const particles::ParticleSet& p, F&& f) {
       s.kernel);
 }
 
-/// grad_i W = f (x_i - x_j) for every unordered pair (the kinematics pass's symmetric term).
+/// The pair loops take a row's pairs in batches of this size: the neighbours' data gathered
+/// into arrays first, so that the arithmetic runs as a loop over plain arrays that the compiler
+/// vectorises (square roots and divisions of several pairs at once).
+constexpr int kBatch = 32;
+
+/// grad_i W = f (x_i - x_j) for every unordered pair owned by the rows [b, e) (the kinematics
+/// pass's symmetric term).
 template <class K, bool UniformH>
-void gradient_factors(const particles::ParticleSet& p, const neighbors::NeighborList& nl, std::vector<double>& f) {
-  const Index n = p.n_real;
+void gradient_factor_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, double* tf, Index b,
+                          Index e) {
   const Vec* x = p.x.data();
   const double* h = p.h.data();
   const PairH<K, UniformH> ph(p.h);
-  double* tf = f.data();
-  parallel_for(n, [&](Index i) {
+  for (Index i = b; i < e; ++i) {
     const Vec xi = x[i];
     const double hi = h[i];
+    const Index end = nl.offsets[i + 1];
     Index id = nl.first_pair[i];
-    for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
-      const std::int32_t j = nl.index[k];
-      const double r = std::sqrt(std::max((xi - x[j]).squaredNorm(), kTiny));
-      const double inv_h = ph.inv_h(hi, h[j]);
-      tf[id] = ph.grad(inv_h) * K::dshape(r * inv_h) / r;  // (norm/h) f'(q)/r; zero beyond the support
+    // In batches (kBatch): the neighbours' data gathered first, so that the arithmetic vectorises.
+    for (Index k0 = nl.upper[i]; k0 < end; k0 += kBatch) {
+      const int nb = static_cast<int>(std::min<Index>(kBatch, end - k0));
+      alignas(64) double r2_[kBatch], h_[kBatch];
+      for (int l = 0; l < nb; ++l) {
+        const std::int32_t j = nl.index[k0 + l];
+        r2_[l] = (xi - x[j]).squaredNorm();
+        h_[l] = h[j];
+      }
+      double* out = tf + id;
+      for (int l = 0; l < nb; ++l) {
+        const double r = std::sqrt(std::max(r2_[l], kTiny));
+        const double inv_h = ph.inv_h(hi, h_[l]);
+        out[l] = ph.grad(inv_h) * K::dshape(r * inv_h) / r;  // (norm/h) f'(q)/r; zero beyond the support
+      }
+      id += nb;
     }
-  });
+  }
 }
 
 void kinematics_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
@@ -137,20 +154,24 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
   });
 }
 
-// The force pass in two stages. Stage 1 computes, once per unordered pair, the terms symmetric
-// in i and j: the kernel-gradient factor f (grad_i W = f r_ij), the artificial-stress factor f^n,
-// XSPH's W/rho_bar, and the viscosity's Pi_ij and mu_ij. Stage 2 gathers them per particle with
-// the terms that are not symmetric (stresses, velocities, masses). Both stages write only to
-// their own rows, so the result does not depend on the thread count.
+// The force pass in two stages. Stage 1 computes, once per unordered pair, every term that is
+// symmetric or antisymmetric in i and j: the stress, artificial-stress and viscous pair force F
+// (without the masses), the powers v_ij . (artificial-stress force) and v_ij . g, the viscosity's
+// Pi_ij and mu_ij and XSPH's W/rho_bar. Stage 2 gathers them per particle with the masses, the
+// sign of F and XSPH's velocities. Both stages write only to their own rows, so the result does
+// not depend on the thread count, and it is bit for bit what one gather computing every term
+// per neighbour gives (PairTerm).
 template <class K, bool UniformH>
-void force_pair_terms(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                      const Prepared& pre, std::vector<PairTerm>& t) {
-  const Index n = p.n_real;
+void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
+                     const Prepared& pre, PairTerm* pt, Index b, Index e) {
+  constexpr int S = SymD::size;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
   const double* rho = p.rho.data();
   const double* h = p.h.data();
   const double* c = pre.c.data();
+  const SymD* A = pre.A.data();
+  const SymD* R = pre.R.data();
   const bool art = s.art_stress_epsilon > 0.0;
   // Artificial-stress factor f = W(r)/W(dp) = shape(r/h)/shape(1/h_over_dx), dp the spacing.
   const double inv_wdp = art ? 1.0 / K::shape(1.0 / s.h_over_dx) : 0.0;
@@ -158,74 +179,138 @@ void force_pair_terms(const particles::ParticleSet& p, const neighbors::Neighbor
   const auto& visc = s.viscosity;
   const double eta2 = visc.eta2;
   const PairH<K, UniformH> ph(p.h);
-  PairTerm* pt = t.data();
 
-  parallel_for(n, [&](Index i) {
+  for (Index i = b; i < e; ++i) {
     const Vec xi = x[i], vi = v[i];
     const double hi = h[i], rhoi = rho[i], ci = c[i];
+    const SymD Ai = A[i], Ri = R[i];
+    const Index end = nl.offsets[i + 1];
     Index id = nl.first_pair[i];
-    for (Index k = nl.upper[i]; k < nl.offsets[i + 1]; ++k, ++id) {
-      const std::int32_t j = nl.index[k];
-      const Vec rij = xi - x[j];
-      const double r2 = std::max(rij.squaredNorm(), kTiny);
-      const double r = std::sqrt(r2);
-      const double inv_h = ph.inv_h(hi, h[j]);
-      const double hij = UniformH ? 1.0 / ph.inv_h0 : 0.5 * (hi + h[j]);
-      const double q = r * inv_h;
-      // One division serves 1/r, 1/(r^2 + eta2 h^2) (viscosity) and 1/rho_bar.
-      const double den = r2 + eta2 * hij * hij;
-      const double rho_sum = rhoi + rho[j];
-      const double inv = 1.0 / (r * den * rho_sum);
-      const double inv_rho_bar = 2.0 * r * den * inv;
-      PairTerm& out = pt[id];
-      out.f = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
-      out.fn = art ? pow_n(K::shape(q) * inv_wdp, nexp) : 0.0;
-      out.w = inv_rho_bar * ph.w(inv_h) * K::shape(q);
-      // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
-      const double vr = (vi - v[j]).dot(rij);
-      out.mu = visc.mu(vr, hij, r * rho_sum * inv);
-      out.pi = visc.pi(out.mu, 0.5 * (ci + c[j]), inv_rho_bar);
+    for (Index k0 = nl.upper[i]; k0 < end; k0 += kBatch) {
+      const int nb = static_cast<int>(std::min<Index>(kBatch, end - k0));
+      // The pair's inputs: r_ij, v_ij, rho_j, c_j, h_j, A_i + A_j, R_i + R_j.
+      alignas(64) double r_[dim][kBatch], v_[dim][kBatch], rho_[kBatch], c_[kBatch], h_[kBatch];
+      alignas(64) double As[S][kBatch], Rs[S][kBatch];
+      for (int l = 0; l < nb; ++l) {
+        const std::int32_t j = nl.index[k0 + l];
+        for (int d = 0; d < dim; ++d) {
+          r_[d][l] = xi[d] - x[j][d];
+          v_[d][l] = vi[d] - v[j][d];
+        }
+        rho_[l] = rho[j];
+        c_[l] = c[j];
+        h_[l] = h[j];
+        for (int q = 0; q < S; ++q) As[q][l] = Ai.c[static_cast<std::size_t>(q)] + A[j].c[static_cast<std::size_t>(q)];
+        if (art)
+          for (int q = 0; q < S; ++q)
+            Rs[q][l] = Ri.c[static_cast<std::size_t>(q)] + R[j].c[static_cast<std::size_t>(q)];
+      }
+      // The pair's terms, each written as the per-pair arithmetic in the same order of operations.
+      // A loop without branches (Art a template parameter), so that it vectorises.
+      alignas(64) double F_[dim][kBatch], va_[kBatch], vg_[kBatch], pi_[kBatch], mu_[kBatch], w_[kBatch];
+      const auto terms = [&]<bool Art>() {
+        for (int l = 0; l < nb; ++l) {
+          double r2 = r_[0][l] * r_[0][l], vr = v_[0][l] * r_[0][l];
+          for (int d = 1; d < dim; ++d) {
+            r2 += r_[d][l] * r_[d][l];
+            vr += v_[d][l] * r_[d][l];
+          }
+          r2 = std::max(r2, kTiny);
+          const double r = std::sqrt(r2);
+          const double inv_h = ph.inv_h(hi, h_[l]);
+          const double hij = UniformH ? 1.0 / ph.inv_h0 : 0.5 * (hi + h_[l]);
+          const double q = r * inv_h;
+          // One division serves 1/r, 1/(r^2 + eta2 h^2) (viscosity) and 1/rho_bar.
+          const double den = r2 + eta2 * hij * hij;
+          const double rho_sum = rhoi + rho_[l];
+          const double inv = 1.0 / (r * den * rho_sum);
+          const double inv_rho_bar = 2.0 * r * den * inv;
+          const double f = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
+          double g[dim];  // grad_i W = f r_ij
+          for (int d = 0; d < dim; ++d) g[d] = f * r_[d][l];
+          w_[l] = inv_rho_bar * ph.w(inv_h) * K::shape(q);
+          // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
+          const double mu = visc.mu(vr, hij, r * rho_sum * inv);
+          const double pi = visc.pi(mu, 0.5 * (ci + c_[l]), inv_rho_bar);
+          mu_[l] = mu;
+          pi_[l] = pi;
+          // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
+          double F[dim];
+          for (int a = 0; a < dim; ++a) {
+            F[a] = As[SymD::at(a, 0)][l] * g[0];
+            for (int d = 1; d < dim; ++d) F[a] += As[SymD::at(a, d)][l] * g[d];
+          }
+          double va = 0.0;
+          if constexpr (Art) {
+            // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
+            // f^n as pow_n computes it, with a select in place of its branch (x 1.0 is exact).
+            double fn = 1.0, fb = K::shape(q) * inv_wdp;
+            for (int bit = 0; bit < 4; ++bit) {
+              fn *= ((nexp >> bit) & 1) ? fb : 1.0;
+              fb *= fb;
+            }
+            double fa[dim];
+            for (int a = 0; a < dim; ++a) {
+              double Rg = Rs[SymD::at(a, 0)][l] * g[0];
+              for (int d = 1; d < dim; ++d) Rg += Rs[SymD::at(a, d)][l] * g[d];
+              fa[a] = fn * Rg;
+              F[a] += fa[a];
+            }
+            va = v_[0][l] * fa[0];
+            for (int d = 1; d < dim; ++d) va += v_[d][l] * fa[d];
+          }
+          va_[l] = va;
+          // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
+          double vg = v_[0][l] * g[0];
+          for (int d = 1; d < dim; ++d) vg += v_[d][l] * g[d];
+          vg_[l] = vg;
+          for (int a = 0; a < dim; ++a) F_[a][l] = F[a] - pi * g[a];
+        }
+      };
+      art ? terms.template operator()<true>() : terms.template operator()<false>();
+      for (int l = 0; l < nb; ++l, ++id) {
+        PairTerm& out = pt[id];
+        for (int d = 0; d < dim; ++d) out.F[static_cast<std::size_t>(d)] = F_[d][l];
+        out.va = va_[l];
+        out.vg = vg_[l];
+        out.pi = pi_[l];
+        out.mu = mu_[l];
+        out.w = w_[l];
+      }
     }
-  });
+  }
 }
 
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                  const Prepared& pre, const std::vector<PairTerm>& t, ForceRates& out, std::vector<Vec>& a) {
+                  const std::vector<PairTerm>& t, ForceRates& out, std::vector<Vec>& a) {
   const Index n = p.n_real;
-  const Vec* x = p.x.data();
   const Vec* v = p.v.data();
   const double* m = p.m.data();
-  const SymD* A = pre.A.data();
-  const SymD* R = pre.R.data();
   const bool art = s.art_stress_epsilon > 0.0;
   const bool xsph = s.xsph_epsilon > 0.0;
   const PairTerm* pt = t.data();
 
   parallel_for(n, [&](Index i) {
-    const Vec xi = x[i], vi = v[i];
-    const SymD Ai = A[i], Ri = R[i];
+    const Vec vi = v[i];
     Vec acc = Vec::Zero(), dv = Vec::Zero();
     double heat = 0, mu_min = 0;
-    for (Index k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+    // Entries below upper[i] have j < i: the pair's owner is j, so F is F_ji = -F_ij.
+    const auto add = [&](Index k, bool owned) {
       const std::int32_t j = nl.index[k];
       const PairTerm& tij = pt[nl.pair[k]];
-      const Vec vij = vi - v[j];
-      const Vec g = tij.f * (xi - x[j]);  // grad_i W
-      // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
-      Vec f = (Ai + A[j]).dot(g);
-      if (art) {
-        // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
-        const Vec fa = tij.fn * (Ri + R[j]).dot(g);
-        f += fa;
-        heat -= 0.5 * m[j] * vij.dot(fa);
-      }
-      // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
-      f -= tij.pi * g;
-      heat += 0.5 * m[j] * tij.pi * vij.dot(g);
+      if (art) heat -= 0.5 * m[j] * tij.va;
+      heat += 0.5 * m[j] * tij.pi * tij.vg;
       mu_min = std::min(mu_min, tij.mu);
-      acc += m[j] * f;
-      if (xsph) dv -= (m[j] * tij.w) * vij;  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
-    }
+      const Vec F = Eigen::Map<const Vec>(tij.F.data());
+      if (owned)
+        acc += m[j] * F;
+      else
+        acc -= m[j] * F;
+      if (xsph) dv -= (m[j] * tij.w) * (vi - v[j]);  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
+    };
+    const Index up = nl.upper[i];
+    for (Index k = nl.offsets[i]; k < up; ++k) add(k, false);
+    for (Index k = up; k < nl.offsets[i + 1]; ++k) add(k, true);
     a[i] = acc;
     out.xsph[i] = s.xsph_epsilon * dv;
     out.heat[i] = heat;
@@ -240,7 +325,9 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
   out.resize(p.n_real);
   out.pair_f.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
   if (s.surface_normals) out.normal.resize(static_cast<std::size_t>(p.size()));
-  dispatch(s, p, [&]<class K, bool U>() { gradient_factors<K, U>(p, nl, out.pair_f); });
+  dispatch(s, p, [&]<class K, bool U>() {
+    parallel_blocks(p.n_real, [&](Index b, Index e) { gradient_factor_rows<K, U>(p, nl, out.pair_f.data(), b, e); });
+  });
   kinematics_gather(p, nl, s, out.pair_f, out);
   if (s.surface_normals)
     for (Index k = 0; k < p.n_ghost(); ++k)
@@ -251,8 +338,10 @@ void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& 
                 const Prepared& pre, ForceRates& out, std::vector<Vec>& a) {
   out.resize(p.n_real);
   out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
-  dispatch(s, p, [&]<class K, bool U>() { force_pair_terms<K, U>(p, nl, s, pre, out.pairs); });
-  force_gather(p, nl, s, pre, out.pairs, out, a);
+  dispatch(s, p, [&]<class K, bool U>() {
+    parallel_blocks(p.n_real, [&](Index b, Index e) { force_pair_rows<K, U>(p, nl, s, pre, out.pairs.data(), b, e); });
+  });
+  force_gather(p, nl, s, out.pairs, out, a);
 }
 
 }  // namespace gransph::sph

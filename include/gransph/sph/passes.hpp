@@ -9,6 +9,7 @@
 //  forces: at the end-of-step configuration with the end-of-step stress: acceleration from the
 //    symmetric stress form, artificial viscosity and artificial stress, the heating by both
 //    (their work, so that energy is conserved), and the XSPH correction.
+#include <array>
 #include <vector>
 
 #include "gransph/kernels/kernels.hpp"
@@ -51,14 +52,20 @@ struct KinematicRates {
   void resize(Index n);
 };
 
-/// Terms of the force pass symmetric in i and j, one per unordered pair (NeighborList::pair);
-/// kept together so that the gather reads one cache line per neighbour.
+/// The force pass's terms of one unordered pair {i, j} (NeighborList::pair), computed once by
+/// its owner row i < j and gathered by both rows; kept together so that the gather reads one
+/// record per neighbour. Every term is either symmetric in i and j or antisymmetric, and an
+/// antisymmetric one is exactly negated for row j: g_ji = -g_ij, and IEEE rounding is
+/// sign-symmetric, so both rows sum what each would have computed for itself, bit for bit.
 struct PairTerm {
-  double f;   ///< grad_i W = f (x_i - x_j), 1/m^4
-  double fn;  ///< artificial-stress factor (W/W(dp))^n
-  double w;   ///< W / rho_bar, m/kg
+  /// [(A_i + A_j) + f^n (R_i + R_j)] g - Pi_ij g with g = grad_i W (antisymmetric): row i adds
+  /// m_j F to its acceleration, row j subtracts m_i F; m/(s^2 kg).
+  std::array<double, dim> F;
+  double va;  ///< v_ij . f^n (R_i + R_j) g, the artificial stress's power (symmetric), m^3/(kg s^3)
+  double vg;  ///< v_ij . g (symmetric), 1/(m^3 s)
   double pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
   double mu;  ///< viscosity mu_ij (<= 0), m/s
+  double w;   ///< W / rho_bar, m/kg
 };
 
 /// What the force pass gives besides the acceleration (which it writes into the particles' own
