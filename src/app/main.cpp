@@ -343,7 +343,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   run->add_option("--stop-at-step", stop_at_step, "Checkpoint and stop after this step, as on SIGTERM (tests)");
   run->add_option("--out", out_dir, "Output directory (default: output/<case name>)");
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads,
+                  "OpenMP threads, fixed (default: up to the CPUs the process may use, the count chosen by "
+                  "timing the steps, so that a busy machine does not slow the run)")
+      ->check(CLI::Range(1, 1024));
   run->add_option("--set", sets, "Override a case value: dotted.key=value (repeatable)");
   run->add_flag("--force", force, "Replace a previous run in the output directory");
   run->add_flag("--no-frames", no_frames, "Write no VTK frames (benchmarks)");
@@ -504,6 +507,7 @@ int main(int argc, char** argv) {
     o.write_frames = !no_frames;
     o.overrides = sets;
     o.stop_at_step = stop_at_step;
+    o.adaptive_threads = threads == 0 && !std::getenv("OMP_NUM_THREADS");
     if (restart_dir.empty() == case_path.empty())
       throw InputError("gransph run: give either a case file or --restart RUN_DIR");
     if (!restart_dir.empty() && (!sets.empty() || !out_dir.empty() || force))
@@ -512,10 +516,16 @@ int main(int argc, char** argv) {
           "the checkpoint; --set, --out and --force cannot be given");
     const auto s =
         restart_dir.empty() ? solver::run_case(io::read_case(case_path, sets), o) : solver::restart_run(restart_dir, o);
-    std::printf(
-        "done: %ld particles, %ld steps to t = %.4e s in %.2f s wall (%.3e particle-steps/s, %d threads), "
-        "%d frames\n",
-        s.particles, s.steps, s.simulated_time, s.wall_time, s.particle_steps_per_second, s.threads, s.frames);
+    std::string counts;  // "2 threads" or, when the count was chosen, the steps at each
+    for (std::size_t k = 1; k < s.steps_by_threads.size(); ++k)
+      if (o.adaptive_threads && s.steps_by_threads[k] > 0)
+        counts +=
+            (counts.empty() ? "" : ", ") + std::to_string(s.steps_by_threads[k]) + " steps at " + std::to_string(k);
+    counts = counts.empty() ? std::to_string(s.threads) + (s.threads == 1 ? " thread" : " threads")
+                            : "threads chosen: " + counts;
+    std::printf("done: %ld particles, %ld steps to t = %.4e s in %.2f s wall (%.3e particle-steps/s, %s), %d frames\n",
+                s.particles, s.steps, s.simulated_time, s.wall_time, s.particle_steps_per_second, counts.c_str(),
+                s.frames);
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "gransph: input error: %s\n", e.what());

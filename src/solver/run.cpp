@@ -13,10 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "gransph/core/error.hpp"
+#include "gransph/core/thread_governor.hpp"
 #include "gransph/io/binary.hpp"
 #include "gransph/io/checkpoint_file.hpp"
 #include "gransph/io/csv.hpp"
@@ -212,12 +214,27 @@ class Runner {
     take_snapshot();
     // A run always has a checkpoint to continue from, however early its output fails.
     if (checkpoint_step_ < 0) write_checkpoint(snapshot_, sim_.steps());
-    while (!sim_.finished()) {
+    // The thread count of each step: OpenMP's maximum, or the governor's choice up to it.
+    const int max_threads = omp_get_max_threads();
+    std::optional<ThreadGovernor> governor;
+    if (o_.adaptive_threads && max_threads > 1) governor.emplace(ThreadGovernor::Settings{.max_threads = max_threads});
+    struct RestoreThreads {  // the caller's count again, however the loop ends
+      int n;
+      ~RestoreThreads() { omp_set_num_threads(n); }
+    } restore{max_threads};
+    std::vector<long> by_threads(static_cast<std::size_t>(max_threads) + 1, 0);
+    for (long k = 0; !sim_.finished(); ++k) {
+      const int nt = governor ? governor->threads_for(k) : max_threads;
+      if (governor) omp_set_num_threads(nt);
+      const auto t_step = std::chrono::steady_clock::now();
       try {
         dt = sim_.step();
       } catch (const NumericalError& e) {
         fail(e.what());
       }
+      if (governor)
+        governor->record(k, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_step).count());
+      ++by_threads[static_cast<std::size_t>(nt)];
       last_frame_written = false;
       write_probes();
       const auto& out = c_.outputs;
@@ -267,7 +284,8 @@ class Runner {
     s.step_wall_time = loop_wall;
     s.particle_steps_per_second =
         loop_wall > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.steps - steps0) / loop_wall : 0;
-    s.threads = omp_get_max_threads();
+    s.threads = max_threads;
+    s.steps_by_threads = by_threads;
     s.frames = frames_;
     return s;
   }
@@ -446,6 +464,10 @@ void write_summary(const fs::path& dir, const io::Case& c, const RunOptions& o, 
   j.line(2).key("version").string(GRANSPH_VERSION);
   j.line(2).key("restarted").boolean(o.restart);
   j.line(2).key("threads").integer(s.threads);
+  j.line(2).key("adaptive_threads").boolean(o.adaptive_threads && s.threads > 1);
+  j.line(2).key("steps_by_threads").begin_object();
+  for (std::size_t k = 1; k < s.steps_by_threads.size(); ++k) j.key(std::to_string(k)).integer(s.steps_by_threads[k]);
+  j.end_object();
   j.line(2).key("particles").integer(s.particles);
   j.line(2).key("steps").integer(s.steps);
   j.line(2).key("simulated_time_s").number(s.simulated_time);

@@ -20,6 +20,9 @@ struct RunOptions {
   /// -1: never. For tests of the restart.
   long stop_at_step = -1;
   bool restart = false;  ///< set by restart_run
+  /// Choose the thread count, from 1 to OpenMP's maximum, by timing the steps (ThreadGovernor,
+  /// core/thread_governor.hpp); the command line sets it when the user gave no count.
+  bool adaptive_threads = false;
 };
 
 /// A run stopped by SIGINT/SIGTERM (or stop_at_step) after writing its checkpoint.
@@ -36,7 +39,8 @@ struct RunSummary {
   double wall_time = 0.0;                  ///< whole run, s (set-up, steps, outputs)
   double step_wall_time = 0.0;             ///< the stepping loop, s (steps and the outputs inside it)
   double particle_steps_per_second = 0.0;  ///< particles * steps / step_wall_time
-  int threads = 1;
+  int threads = 1;                     ///< the most the run used (OpenMP's maximum)
+  std::vector<long> steps_by_threads;  ///< [k]: steps run at k threads (this process's)
   int frames = 0;
 };
 
