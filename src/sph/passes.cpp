@@ -232,7 +232,10 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
           // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
           const double mu = visc.mu(vr, hij, r * rho_sum * inv);
           const double pi = visc.pi(mu, 0.5 * (ci + c_[l]), inv_rho_bar);
-          mu_[l] = mu;
+          // mu_max limits the time step (Monaghan 1992) over the neighbours in the kernel's support:
+          // a listed pair beyond it (in the lists' skin) has no force and must not set dt, or the
+          // step would depend on the skin, a cost setting. Pi g and Pi v.g vanish there anyway.
+          mu_[l] = q < K::support ? mu : 0.0;
           pi_[l] = pi;
           // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
           double F[dim];

@@ -64,7 +64,7 @@ struct PairTerm {
   double va;  ///< v_ij . f^n (R_i + R_j) g, the artificial stress's power (symmetric), m^3/(kg s^3)
   double vg;  ///< v_ij . g (symmetric), 1/(m^3 s)
   double pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
-  double mu;  ///< viscosity mu_ij (<= 0), m/s
+  double mu;  ///< viscosity mu_ij (<= 0) within the kernel support, 0 beyond it, m/s
   double w;   ///< W / rho_bar, m/kg
 };
 
