@@ -492,7 +492,12 @@ std::optional<AnandGu::Return> apex_return(const StepParams& p_, const Moduli& m
                                            double eta_n, Scope scope) {
   const double ftol = 1e-9 * stress_scale(p_, trial);
   const double mean_trial = (trial[0] + trial[1] + trial[2]) / 3.0;
-  const Arr3 dev{trial[0] - mean_trial, trial[1] - mean_trial, trial[2] - mean_trial};
+  Arr3 dev{trial[0] - mean_trial, trial[1] - mean_trial, trial[2] - mean_trial};
+  // A hydrostatic trial's deviator is round-off ((3a)/3 need not be a): a uniform remainder that
+  // no plane flow (deviatoric) can remove. Within a few ulps of the trial it is zero.
+  const double ulp = 8.0 * std::numeric_limits<double>::epsilon() *
+                     std::max({std::abs(trial[0]), std::abs(trial[1]), std::abs(trial[2])});
+  if (std::abs(dev[0]) <= ulp && std::abs(dev[1]) <= ulp && std::abs(dev[2]) <= ulp) dev = {0.0, 0.0, 0.0};
   double mu = mu_n, eta = eta_n, apex_mean = 0, slip = 0, plane_volume = 0;
   bool converged = false;
   for (int it = 0; it < 100 && !converged; ++it) {

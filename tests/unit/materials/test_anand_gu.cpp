@@ -97,6 +97,21 @@ AnandGu::Return apex_return_checked(const Params& p, double eta0, const std::arr
 }
 }  // namespace
 
+TEST_CASE("Anand-Gu tension apex: a hydrostatic trial beyond the limit returns to the apex without slip") {
+  // Equal principal stresses a: the trial's mean (3a)/3 is not always a (here 6e-8 Pa off; 16% of
+  // random a in [1e5, 1e9] Pa), and the uniform round-off "deviator" left no plane combination,
+  // so the return threw (found with gransph point: hydrostatic compaction to eta = 0.89, then
+  // hydrostatic expansion into tension). Every such trial must reach the apex, no slip, mu kept.
+  const Params p = rate_independent();
+  for (const double a : {470683293.58508313, 5.5e7, 3.3e7, 2.2e8}) {  // the limit: 12.07 MPa
+    CAPTURE(a);
+    const std::array<double, 3> trial{a, a, a};
+    const AnandGu::Return r = apex_return_checked(p, 0.378, trial, 0.5, 0.89309241880012447);
+    CHECK(r.dgamma1 == 0.0);
+    CHECK(r.mu == 0.5);
+  }
+}
+
 TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu and moves the apex (eqs. 9-10, 26)") {
   // A trial of the SS-9402 plate impact with mu(0) = 0.3 < mu_s (step 5441, particle 65), whose mean
   // lies 97 Pa below the apex at mu_n: with isochoric flow (h_beta = 0) no plane set is a solution
