@@ -8,7 +8,8 @@
 //   discovery_independent EXPERIMENT study [SEEDS=20] [NULL_SEEDS=100] [FIRST_SEED=1]
 //       the statistics of tools/discovery_study on such data: each candidate hidden alone, changes
 //       outside the registry, nothing hidden (tools/discovery_study independent)
-// Seeds run in parallel (OMP_NUM_THREADS).
+// Seeds run in parallel (OMP_NUM_THREADS). The tiers are discovery_tiers.hpp's, shared with
+// discovery_study: the data (measure() below) and the tables' TableStyle differ.
 #include <omp.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "../unit/discovery/hydrostatic_reference.hpp"
+#include "discovery_tiers.hpp"
 #include "gransph/discovery/workflow.hpp"
 
 using namespace gransph::discovery;
@@ -139,89 +141,20 @@ int main(int argc, char** argv) {
     std::printf("reference against the law's code (every candidate off, no noise): chi2 %.3g over %zu points\n\n",
                 p.whitened(off).squaredNorm(), p.points());
   }
-  std::printf(
-      "| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, "
-      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | look-alike "
-      "warnings | other outcomes | mean wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto* c : pool) {
-    const std::string& name = c->name;
-    const Values value = truth_values(name);
-    const Detectability seen = detectability(reference, pool, name, value, 1000);
-    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0, look = 0;
-    double wall = 0;
-    std::string other;
-#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, look, wall)
-    for (int s = first; s <= last; ++s) {
-      Values truth = off;
-      for (const auto& [k, x] : value) truth[k] = x;
-      const Problem p(e, measure(e, truth, static_cast<unsigned long>(s)));
-      const Report r = discover(p);
-      wall += r.wall_time;
-      const bool named = r.added.size() == 1 && r.added[0] == name;
-      right += named;
-      look += r.outcome == kLookAlike;
-      const Recovery ok = recovery(r, truth, &p);
-      param_ok += named && ok.parameters;
-      profiled += named && ok.parameters && ok.by_profile > 0;
-      chi_ok += ok.chi2;
-      excess_ok += ok.excess;
-      if (!named) {
-        std::string got = r.outcome + ":";
-        for (const auto& x : r.added) got += " " + x;
-#pragma omp critical
-        if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
-      }
-    }
-    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %s | %.2f |\n", name.c_str(),
-                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled, chi_ok, excess_ok,
-                look, other.empty() ? "-" : other.c_str(), wall / seeds);
-    std::fflush(stdout);
-  }
+  // A seed's data: the independent reference's measurements.
+  const study::DatasetMaker make = [&](const Values& truth, unsigned long seed) { return measure(e, truth, seed); };
+  const study::TableStyle style{.other_outcomes = true, .parameter_needs_name = true, .parallel_outside = true};
+  study::singles(e, reference, pool, off, make, truth_values, "", first, last, style);
   // Changes the registry has no term for: the answer must not be a plain "consistent".
-  const std::vector<std::pair<std::string, double>> outside = {{"eta_m", 0.35},
-                                                               {"cap_b", 300e6},
-                                                               {"dense_youngs_modulus", 250e9},
-                                                               {"bulk_pressure_coefficient", -1e-9},
-                                                               {"bulk_pressure_coefficient", 1e-8}};
-  std::printf(
-      "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | consistent with a term "
-      "(wrong) | consistent, nothing added (not seen) | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [param, value] : outside) {
-    int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
-    std::string added;
-#pragma omp parallel for schedule(dynamic) reduction(+ : unexplained, nothing, look, ambiguous, plain)
-    for (int s = first; s <= last; ++s) {
-      Values truth = off;
-      truth[param] = value;
-      const Problem p(e, measure(e, truth, static_cast<unsigned long>(2000 + s)));
-      const Report r = discover(p);
-      unexplained += r.outcome == kUnexplained;
-      look += r.outcome == kLookAlike;
-      ambiguous += r.outcome == kAmbiguous;
-      plain += r.outcome == kConsistent && !r.added.empty();
-      nothing += r.outcome == kConsistent && r.added.empty();
-#pragma omp critical
-      {
-        for (const auto& a : r.added)
-          if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
-        for (const auto& a : r.partial)
-          if (added.find("(" + a + ")") == std::string::npos) added += (added.empty() ? "" : ", ") + ("(" + a + ")");
-      }
-    }
-    std::printf("| %s = %g | %d | %d | %d | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, look,
-                ambiguous, plain, nothing, added.empty() ? "-" : added.c_str());
-    std::fflush(stdout);
-  }
-  int nothing = 0;
-  double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, wall)
-  for (int s = 1; s <= null_seeds; ++s) {
-    const Problem p(e, measure(e, off, static_cast<unsigned long>(1000 + s)));
-    const Report r = discover(p);
-    wall += r.wall_time;
-    nothing += r.added.empty() && r.outcome == kConsistent;
-  }
-  std::printf("\nnull (nothing hidden): consistent with nothing added in %d of %d seeds (mean %.2f s)\n", nothing,
-              null_seeds, wall / std::max(null_seeds, 1));
+  study::outside(e, off, make,
+                 {{"eta_m", 0.35},
+                  {"cap_b", 300e6},
+                  {"dense_youngs_modulus", 250e9},
+                  {"bulk_pressure_coefficient", -1e-9},
+                  {"bulk_pressure_coefficient", 1e-8}},
+                 first, last, style);
+  const study::NullTier n = study::null_tier(e, off, make, null_seeds);
+  std::printf("\nnull (nothing hidden): consistent with nothing added in %d of %d seeds (mean %.2f s)\n", n.consistent,
+              null_seeds, n.wall / std::max(null_seeds, 1));
   return 0;
 }

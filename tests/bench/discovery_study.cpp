@@ -9,7 +9,8 @@
 // (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
 // "3 sigma" of a parameter is also its likelihood-ratio set at delta chi2 = 9 where the
 // Jacobian's sigma miss the truth (discovery::recovery); the count in brackets is of those.
-// Seeds run in parallel (one model run per thread).
+// Seeds run in parallel (one model run per thread). The singles, outside and null tiers are
+// discovery_tiers.hpp's, shared with discovery_independent; the data here are gransph synthesize's.
 #include <omp.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "discovery_tiers.hpp"
 #include "gransph/discovery/workflow.hpp"
 
 using namespace gransph::discovery;
@@ -58,44 +60,15 @@ int main(int argc, char** argv) {
   const Tier tier = reference.experiment().tier;
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
-  std::printf(
-      "| hidden effect | value | a-priori chance flagged | seeds | right name alone | parameter within max(3 sigma, "
-      "10%%) (by the likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | look-alike "
-      "warnings | mean wall (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto* candidate : pool) {
-    const std::string& name = candidate->name;
-    const Values value = truth_values(name, tier);
-    if (!only.empty() && only != name) continue;
-    const std::string param = effect(name).parameters.front().fit.name;
-    // What the experiment can see of it before any seed (gransph detectability).
-    const Detectability seen = detectability(reference, pool, name, value, 1000);
-    int right = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0, look = 0;
-    double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, wall, look)
-    for (int s = first; s <= last; ++s) {
-      const Problem p0 = load_problem(exp);
-      Values truth = off;
-      for (const auto& [k, x] : value) truth[k] = x;
-      const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(s)));
-      const Report r = discover(p);
-      wall += r.wall_time;
-      right += r.added.size() == 1 && r.added[0] == name;
-      look += r.outcome == kLookAlike;
-      const Recovery ok = recovery(r, truth, &p);
-      const auto& fitted = r.final.parameters;
-      const bool fitted_ok = ok.parameters && std::any_of(fitted.begin(), fitted.end(),
-                                                          [&](const FitParameter& f) { return f.name == param; });
-      param_ok += fitted_ok;
-      profiled += fitted_ok && ok.by_profile > 0;
-      chi_ok += ok.chi2;
-      excess_ok += ok.excess;
-    }
-    std::printf("| %s | %s | %.2f (chi2 excess %.0f) | %d | %d | %d (%d) | %d | %d | %d | %.2f |\n", name.c_str(),
-                describe(value).c_str(), seen.power, seen.lambda, seeds, right, param_ok, profiled, chi_ok, excess_ok,
-                look, wall / seeds);
-    std::fflush(stdout);
-  }
+  // A seed's data: gransph synthesize on the experiment's own model (a Problem per seed: seeds run
+  // on threads).
+  const study::DatasetMaker make = [&](const Values& truth, unsigned long seed) {
+    return synthesize(load_problem(exp), truth, seed);
+  };
+  const Experiment& e = reference.experiment();
+  study::singles(
+      e, reference, pool, off, make, [&](const std::string& n) { return truth_values(n, tier); }, only, first, last,
+      study::TableStyle{});
   if (only == "pairs" || (only.empty() && tier == Tier::point)) {
     // Two effects hidden together (the criterion "both named, no third"), every pair of the
     // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
@@ -115,11 +88,10 @@ int main(int argc, char** argv) {
         std::string other;
 #pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok, profiled)
         for (int s = first; s <= last; ++s) {
-          const Problem p0 = load_problem(exp);
           Values truth = off;
           for (const auto& n : {n1, n2})
             for (const auto& [k, x] : truth_values(n, tier)) truth[k] = x;
-          const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(3000 + s)));
+          const Problem p(e, make(truth, static_cast<unsigned long>(3000 + s)));
           const Report r = discover(p);
           const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
                              std::count(r.added.begin(), r.added.end(), n2) == 1;
@@ -130,10 +102,8 @@ int main(int argc, char** argv) {
           chi_ok += ok.chi2;
           excess_ok += ok.excess;
           if (!named) {
-            std::string got = r.outcome + ":";
-            for (const auto& x : r.added) got += " " + x;
 #pragma omp critical
-            if (other.find(got) == std::string::npos) other += (other.empty() ? "" : "; ") + got;
+            study::note_outcome(r, other);
           }
         }
         std::printf("| %s + %s | %d | %d | %d (%d) | %d | %d | %s |\n", n1.c_str(), n2.c_str(), seeds, both, param_ok,
@@ -142,52 +112,16 @@ int main(int argc, char** argv) {
       }
   }
   if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == Tier::point)) {
-    // Changes the registry has no term for: the answer must be "unexplained".
-    const std::vector<std::pair<std::string, double>> outside = {
-        {"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}};
-    std::printf(
-        "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | consistent with a term "
-        "(wrong) | consistent, nothing added (not seen) | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
-    for (const auto& [param, value] : outside) {
-      int unexplained = 0, nothing = 0, look = 0, ambiguous = 0, plain = 0;
-      std::string added;
-      for (int s = first; s <= last; ++s) {
-        const Problem p0 = load_problem(exp);
-        Values truth = off;
-        truth[param] = value;
-        const Problem p(p0.experiment(), synthesize(p0, truth, static_cast<unsigned long>(2000 + s)));
-        const Report r = discover(p);
-        unexplained += r.outcome == kUnexplained;
-        look += r.outcome == kLookAlike;
-        ambiguous += r.outcome == kAmbiguous;
-        plain += r.outcome == kConsistent && !r.added.empty();
-        nothing += r.outcome == kConsistent && r.added.empty();
-        for (const auto& a : r.added)
-          if (added.find(a) == std::string::npos) added += (added.empty() ? "" : ", ") + a;
-        for (const auto& a : r.partial)
-          if (added.find("(" + a + ")") == std::string::npos) added += (added.empty() ? "" : ", ") + ("(" + a + ")");
-      }
-      std::printf("| %s = %g | %d | %d | %d | %d | %d | %d | %s |\n", param.c_str(), value, seeds, unexplained, look,
-                  ambiguous, plain, nothing, added.empty() ? "-" : added.c_str());
-      std::fflush(stdout);
-    }
+    // Changes the registry has no term for: the answer must be "unexplained". Seeds in order.
+    study::outside(e, off, make, {{"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}}, first, last,
+                   study::TableStyle{});
   }
   if (only.empty() || only == "null") {
-    int nothing = 0, consistent = 0;
-    double wall = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : nothing, consistent, wall)
-    for (int s = 1; s <= null_seeds; ++s) {
-      const Problem p0 = load_problem(exp);
-      const Problem p(p0.experiment(), synthesize(p0, off, static_cast<unsigned long>(1000 + s)));
-      const Report r = discover(p);
-      wall += r.wall_time;
-      nothing += r.added.empty();
-      consistent += r.added.empty() && r.outcome == kConsistent;
-    }
+    const study::NullTier n = study::null_tier(e, off, make, null_seeds);
     std::printf(
         "\nnull (nothing hidden): nothing added in %d of %d seeds, of them %d consistent (the rest unexplained: "
         "noise the test family flags) (mean %.2f s)\n",
-        nothing, null_seeds, consistent, wall / null_seeds);
+        n.nothing, null_seeds, n.consistent, n.wall / null_seeds);
   }
   return 0;
 }
