@@ -483,6 +483,9 @@ int main(int argc, char** argv) {
       std::printf("%s: outcome %s", dir.c_str(), r.outcome.c_str());
       for (const auto& a : r.added) std::printf(", added %s", a.c_str());
       if (!r.ambiguous.empty()) std::printf(", ambiguous %s / %s", r.ambiguous[0].c_str(), r.ambiguous[1].c_str());
+      if (!r.whiteness.empty())
+        std::printf(" (only the Ljung-Box test fails, p %.2g, above the whiteness floor: report.md says why)",
+                    r.final_detection.ljung_box.p_value);
       std::printf("; chi2/dof %.3f -> %.3f; %ld model evaluations in %.1f s\n",
                   r.iterations.front().detection.chi2_per_dof(), r.final_detection.chi2_per_dof(), r.evaluations,
                   r.wall_time);

@@ -57,7 +57,9 @@ void detection_json(io::JsonWriter& j, const Detection& d) {
   j.begin_object().key("chi2").number(d.chi2).key("dof").number(d.dof).key("chi2_per_dof").number(d.chi2_per_dof());
   j.key("p_value").number(d.p_value).key("runs_z").number(d.runs.statistic).key("runs_p").number(d.runs.p_value);
   j.key("ljung_box_q").number(d.ljung_box.statistic).key("ljung_box_p").number(d.ljung_box.p_value);
-  j.key("consistent").boolean(d.consistent).key("windows").begin_array();
+  j.key("ljung_box_lags").integer(d.ljung_box_lags);
+  j.key("consistent").boolean(d.consistent).key("whiteness_only").boolean(d.whiteness_only);
+  j.key("windows").begin_array();
   for (const auto& w : d.windows) {
     j.begin_object().key("window").string(w.window).key("phase").string(w.phase).key("channel").string(w.channel);
     j.key("points").integer(static_cast<long long>(w.points)).key("chi2").number(w.chi2).key("dof").number(w.dof);
@@ -84,6 +86,7 @@ std::string report_json(const Problem& p, const Report& r, const std::vector<Pro
   j.line(2).key("partial");
   strings_json(j, r.partial);
   j.line(2).key("look_alike").string(r.look_alike);
+  j.line(2).key("whiteness").string(r.whiteness);
   j.line(2).key("one_sided");
   strings_json(j, r.one_sided);
   j.line(2).key("calibration").begin_array();
@@ -183,6 +186,7 @@ void write_report(const Problem& p, const Report& r, const std::string& dir, boo
     for (std::string line; std::getline(lines, line);) m << "- " << line << "\n";
     m << "\n";
   }
+  if (!r.whiteness.empty()) m << "Whiteness: " << r.whiteness << ".\n\n";
   for (const auto& o : r.one_sided) m << "Bounded on one side: " << o << ".\n\n";
   if (!r.ambiguous.empty()) m << "Ambiguous pair: `" << r.ambiguous[0] << "` and `" << r.ambiguous[1] << "`. ";
   if (!r.ambiguous.empty() || !r.look_alike.empty() || !r.partial.empty()) {

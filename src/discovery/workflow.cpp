@@ -40,7 +40,8 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   d.p_value = chi2_sf(d.chi2, d.dof);
   const std::vector<double> w(f.w.data(), f.w.data() + f.w.size());
   d.runs = runs_test(w);
-  d.ljung_box = ljung_box(w, std::clamp(static_cast<int>(n / 10), 1, 20));
+  d.ljung_box_lags = std::clamp(static_cast<int>(n / 10), 1, 20);
+  d.ljung_box = ljung_box(w, d.ljung_box_lags);
   std::vector<double> ps;
   for (const auto& wp : p.windows()) {
     WindowMisfit m;
@@ -74,6 +75,10 @@ Detection detect(const Problem& p, const Fitted& f, double significance) {
   family.push_back(d.ljung_box.p_value);
   const auto fam = holm(family);
   d.consistent = *std::min_element(fam.begin(), fam.end()) >= significance;
+  // The same family without Ljung-Box: does the misfit fail on whiteness alone?
+  family.pop_back();
+  const auto rest = holm(family);
+  d.whiteness_only = !d.consistent && *std::min_element(rest.begin(), rest.end()) >= significance;
   return d;
 }
 
@@ -506,6 +511,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
   Report r;
   r.initial = fit(p, ex.baseline, start, off, ex.starts);
   Fitted cur = r.initial;
+  double added_lrt_p = 0.0;  // the largest likelihood-ratio p of the terms added
   for (int it = 0;; ++it) {
     Iteration step;
     step.before = cur;
@@ -539,9 +545,38 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       say(step.outcome);
       r.added.push_back(a);
       r.added.push_back(b);
+      added_lrt_p = std::max(added_lrt_p, step.tried.back().lrt_p);
       cur = step.tried.back().fit;
       r.iterations.push_back(step);
       return true;
+    };
+    // The whiteness rule (kWhitenessFloor), where the loop would stop unexplained with no candidate
+    // explaining what is left: terms were added, each decisively, and the misfit fails the family on
+    // the Ljung-Box test alone, at a p noise alone reaches, with no try passing the likelihood-ratio
+    // test and BIC on it.
+    auto whiteness_stands = [&] {
+      const Detection& d = step.detection;
+      if (r.added.empty() || !d.whiteness_only || !(d.ljung_box.p_value >= kWhitenessFloor) ||
+          !(added_lrt_p < kWhitenessFloor))
+        return false;
+      return std::none_of(step.tried.begin(), step.tried.end(),
+                          [&](const Decision& t) { return t.lrt_p < ex.significance && t.delta_bic > 0; });
+    };
+    // Unexplained, unless the whiteness rule holds: then consistent, saying which test failed.
+    auto finish_unexplained = [&](const std::string& why) {
+      if (!whiteness_stands()) return finish(kUnexplained, why);
+      const Detection& d = step.detection;
+      r.whiteness = "the Ljung-Box test alone fails (Q = " + num(d.ljung_box.statistic) + " over lags 1-" +
+                    std::to_string(d.ljung_box_lags) + ", p = " + num(d.ljung_box.p_value) + "); the global chi2 (p " +
+                    num(d.p_value) + "), the runs test (p " + num(d.runs.p_value) +
+                    ") and every window pass. The residuals are correlated, but within the noise's false-alarm "
+                    "rate: above the floor " +
+                    num(kWhitenessFloor) +
+                    ", below which white noise falls in fewer than 1e-5 of draws, while every added term's "
+                    "likelihood-ratio p is below it; no candidate explains the correlation";
+      finish(kConsistent, "only the Ljung-Box test fails (p " + num(d.ljung_box.p_value) +
+                              ", at or above the whiteness floor " + num(kWhitenessFloor) +
+                              ") after decisive terms, and no candidate explains it: consistent");
     };
     if (step.detection.consistent) {
       finish(kConsistent, "the misfit is consistent with noise: stop");
@@ -578,7 +613,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       for (std::size_t b = 0; b < ns; ++b)
         step.collinearity[a][b] = std::abs(step.scores[a].direction.dot(step.scores[b].direction));
     if (ns == 0 || !(step.scores[0].p_value < ex.significance)) {
-      finish(kUnexplained, "a misfit no candidate's score test explains: unexplained");
+      finish_unexplained("a misfit no candidate's score test explains: unexplained");
       break;
     }
     // The best and every rival whose score is within a factor 2 of it: refit each.
@@ -624,8 +659,8 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
       if (part.size() >= 2) {
         if (add_pair(*part[0], *part[1], "each removes less than half of the excess alone")) continue;
       }
-      finish(kUnexplained, "the best candidate (" + best.effect +
-                               ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
+      finish_unexplained("the best candidate (" + best.effect +
+                         ") fails the likelihood-ratio test or BIC, or only compensates: unexplained");
       break;
     }
     // Ambiguity: a rival within a chi^2 of 9 (three sigma) of the best that is accepted too, or
@@ -652,6 +687,7 @@ Report discover(const Problem& p, std::vector<std::string> candidates, std::FILE
     step.outcome = "added " + best.effect;
     say(step.outcome);
     r.added.push_back(best.effect);
+    added_lrt_p = std::max(added_lrt_p, best.lrt_p);
     cur = best.fit;
     r.iterations.push_back(step);
   }

@@ -156,5 +156,6 @@ int main(int argc, char** argv) {
   const study::NullTier n = study::null_tier(e, off, make, null_seeds);
   std::printf("\nnull (nothing hidden): consistent with nothing added in %d of %d seeds (mean %.2f s)\n", n.consistent,
               null_seeds, n.wall / std::max(null_seeds, 1));
+  n.whiteness.print("the null tier's final detections");
   return 0;
 }

@@ -5,7 +5,9 @@
 // misfit removed; and for data with nothing hidden, how often nothing is added; for changes
 // outside the registry, how often the answer is "unexplained"; for two effects hidden together,
 // how often both and nothing else are added. Prints one row per effect or pair (tools/discovery_study).
-//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]
+//   discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null|whiteness] [FIRST_SEED]
+// ("whiteness": NULL_SEEDS draws of the null tier's residuals, without model runs, through the
+// tests: the Ljung-Box false alarms of noise alone, for the whiteness floor).
 // (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
 // "3 sigma" of a parameter is also its likelihood-ratio set at delta chi2 = 9 where the
 // Jacobian's sigma miss the truth (discovery::recovery); the count in brackets is of those.
@@ -47,8 +49,9 @@ Values truth_values(const std::string& effect, Tier tier) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null] [FIRST_SEED]\n");
+    std::fprintf(
+        stderr,
+        "usage: discovery_study EXPERIMENT [SEEDS] [NULL_SEEDS] [EFFECT|pairs|outside|null|whiteness] [FIRST_SEED]\n");
     return 2;
   }
   const std::string exp = argv[1];
@@ -122,6 +125,9 @@ int main(int argc, char** argv) {
         "\nnull (nothing hidden): nothing added in %d of %d seeds, of them %d consistent (the rest unexplained: "
         "noise the test family flags) (mean %.2f s)\n",
         n.nothing, null_seeds, n.consistent, n.wall / null_seeds);
+    n.whiteness.print("the null tier's final detections");
   }
+  // The whiteness test's far tail: NULL_SEEDS draws of the null tier's residuals without model runs.
+  if (only == "whiteness") study::whiteness_draws(reference, null_seeds).print("draws of the experiment's noise");
   return 0;
 }

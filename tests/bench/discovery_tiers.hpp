@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <random>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -132,15 +134,38 @@ inline void outside(const Experiment& e, const Values& off, const DatasetMaker& 
   }
 }
 
+/// The whiteness test's false alarms on noise alone: the Ljung-Box p of each final detection, how
+/// many failed the family on it alone (Detection::whiteness_only), and of those how many at or above
+/// kWhitenessFloor.
+struct Whiteness {
+  std::vector<double> p;
+  int alone = 0, alone_above_floor = 0;
+  void add(const Detection& d) {
+    p.push_back(d.ljung_box.p_value);
+    alone += d.whiteness_only;
+    alone_above_floor += d.whiteness_only && d.ljung_box.p_value >= kWhitenessFloor;
+  }
+  /// One line: how many p below each of 1e-3 ... 1e-10, the smallest, the failures on it alone.
+  void print(const char* what) const {
+    std::printf("\nLjung-Box p on %s (%zu): below", what, p.size());
+    for (const double x : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10})
+      std::printf(" %g: %td;", x, std::count_if(p.begin(), p.end(), [&](double q) { return q < x; }));
+    std::printf(" smallest %.3g; the family failing on it alone %d, at or above the floor %g %d\n",
+                p.empty() ? 1.0 : *std::min_element(p.begin(), p.end()), alone, kWhitenessFloor, alone_above_floor);
+  }
+};
+
 /// Nothing hidden, seeds 1001 .. 1000 + null_seeds.
 struct NullTier {
-  int nothing = 0;     ///< nothing added
-  int consistent = 0;  ///< nothing added and consistent
-  double wall = 0.0;   ///< s, summed
+  int nothing = 0;      ///< nothing added
+  int consistent = 0;   ///< nothing added and consistent
+  double wall = 0.0;    ///< s, summed
+  Whiteness whiteness;  ///< of the final detections, in seed order
 };
 inline NullTier null_tier(const Experiment& e, const Values& off, const DatasetMaker& make, int null_seeds) {
   int nothing = 0, consistent = 0;
   double wall = 0;
+  std::vector<Detection> last(static_cast<std::size_t>(std::max(null_seeds, 0)));
 #pragma omp parallel for schedule(dynamic) reduction(+ : nothing, consistent, wall)
   for (int s = 1; s <= null_seeds; ++s) {
     const Problem p(e, make(off, static_cast<unsigned long>(1000 + s)));
@@ -148,8 +173,32 @@ inline NullTier null_tier(const Experiment& e, const Values& off, const DatasetM
     wall += r.wall_time;
     nothing += r.added.empty();
     consistent += r.added.empty() && r.outcome == kConsistent;
+    last[static_cast<std::size_t>(s - 1)] = r.final_detection;
   }
-  return {nothing, consistent, wall};
+  NullTier n{nothing, consistent, wall, {}};
+  for (const auto& d : last) n.whiteness.add(d);
+  return n;
+}
+
+/// The null tier's residuals without its model runs, for the whiteness test's far tail: `draws`
+/// vectors of the experiment's whitened noise (standard normals; with no baseline parameters the
+/// null fit leaves the noise as it is), each through detect().
+inline Whiteness whiteness_draws(const Problem& reference, long draws) {
+  if (!reference.experiment().baseline.empty())
+    throw std::invalid_argument(
+        "whiteness draws: the experiment fits baseline parameters, which change the null "
+        "residuals; run its null tier instead");
+  Whiteness out;
+  Fitted f;
+  f.w.resize(static_cast<Eigen::Index>(reference.points()));
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (long k = 0; k < draws; ++k) {
+    for (Eigen::Index i = 0; i < f.w.size(); ++i) f.w[i] = z(rng);
+    f.chi2 = f.w.squaredNorm();
+    out.add(detect(reference, f, reference.experiment().significance));
+  }
+  return out;
 }
 
 }  // namespace gransph::discovery::study

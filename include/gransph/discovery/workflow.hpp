@@ -26,13 +26,28 @@ struct WindowMisfit {
 struct Detection {
   double chi2 = 0.0, dof = 0.0, p_value = 1.0;
   TestResult runs, ljung_box;  ///< over all whitened residuals, channel by channel concatenated
+  int ljung_box_lags = 0;      ///< Ljung-Box over lags 1 .. this
   std::vector<WindowMisfit> windows;
   bool consistent = true;  ///< no test of the family (windows, chi2, runs, Ljung-Box; Holm) below the significance
+  /// Not consistent, and on Ljung-Box alone: the windows, the global chi2 and the runs test, Holm-corrected
+  /// among themselves, all pass the significance (the whiteness rule, kWhitenessFloor).
+  bool whiteness_only = false;
   double chi2_per_dof() const { return dof > 0 ? chi2 / dof : 0.0; }
 };
 
 /// Detect: the tests on the whitened residuals of a fit with `n_free` fitted parameters.
 Detection detect(const Problem& p, const Fitted& f, double significance);
+
+/// The whiteness rule's floor (cases/README.md "Discrepancy workflow", Outcomes). A loop that would
+/// stop unexplained after adding terms ends consistent instead when its misfit fails the family on
+/// the Ljung-Box test alone (Detection::whiteness_only) with Ljung-Box's p at or above this floor, no
+/// candidate passes the likelihood-ratio test and BIC on it, and every added term's likelihood-ratio
+/// p lies below the floor. The floor is the largest power of ten below which white noise falls in
+/// fewer than 1e-5 of draws (a thousandth of the family's size 0.01) in every shipped point
+/// experiment: measured with `discovery_study EXP 0 1000000 whiteness`, 1 to 5 of 1e6 draws below
+/// 1e-9 (4 to 11 below 1e-8, 11 in the monotonic experiment's 100 points). The chi^2 tail understates
+/// noise's rate there: p < 1e-6 in 40 of 1e6 draws of the point experiment's 300 points, not 1.
+inline constexpr double kWhitenessFloor = 1e-9;
 
 /// The score (Lagrange-multiplier) test of an inactive candidate at the current fit.
 struct Score {
@@ -122,6 +137,9 @@ struct Report {
   std::vector<std::string> partial;
   std::vector<CalibrationDistance> calibration;  ///< every parameter of every term added (or partial)
   std::string look_alike;                        ///< look_alike_text of `calibration`, "" when none
+  /// Consistent by the whiteness rule (kWhitenessFloor): which test failed, its p, and why the
+  /// outcome stands; "" otherwise.
+  std::string whiteness;
   /// Bounded on one side only: a main parameter at an end of its range on a flat profile, with its
   /// one-sided interval at delta chi2 = 1 (e.g. "h_beta >= 1.9 (1); the data cannot bound it above").
   std::vector<std::string> one_sided;

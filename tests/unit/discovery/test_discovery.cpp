@@ -747,9 +747,121 @@ TEST_CASE("no outcome contradicts itself: unexplained adds nothing, consistent p
   CHECK(u.added.empty());
   CHECK(!u.partial.empty());
   CHECK(!u.final_detection.consistent);
-  for (const Report& r : {hidden({{"cohesion_a", 30e6}}, 1), hidden({}, 2)}) {
-    CHECK((r.outcome == kConsistent || r.outcome == kLookAlike) == r.final_detection.consistent);
+  // Consistent (or look-alike) exactly when the final misfit passes every test, or fails on the
+  // Ljung-Box test alone at or above the whiteness floor with a decisive term added (seed 18 below).
+  for (const Report& r : {hidden({{"cohesion_a", 30e6}}, 1), hidden({}, 2), hidden({{"cap_n", 5.0}}, 18)}) {
+    const Detection& d = r.final_detection;
+    const bool whiteness = !d.consistent && d.whiteness_only && d.ljung_box.p_value >= kWhitenessFloor;
+    CHECK((r.outcome == kConsistent || r.outcome == kLookAlike) == (d.consistent || !r.whiteness.empty()));
+    CHECK(r.whiteness.empty() == !whiteness);
+    if (!r.whiteness.empty()) CHECK(!r.added.empty());
     if (r.outcome == kConsistent) CHECK(r.look_alike.empty());
+  }
+}
+
+namespace {
+
+/// Unit-variance residuals white at lag 1 but correlated at lags 10 and 20: (e_i + c e_{i-10} +
+/// c e_{i-20}) / sqrt(1 + 2 c^2) of standard normals e (seed `seed`), so rho_10 = (c + c^2) / (1 + 2 c^2).
+Eigen::VectorXd lag_correlated(std::size_t n, double c, unsigned long seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z;
+  std::vector<double> e(n + 20);
+  for (auto& x : e) x = z(rng);
+  Eigen::VectorXd w(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    w[static_cast<Eigen::Index>(i)] = (e[i + 20] + c * e[i + 10] + c * e[i]) / std::sqrt(1 + 2 * c * c);
+  return w;
+}
+
+/// The point experiment's data: the model at `truth` plus sigma times the whitened residuals `w`
+/// (channel by channel, as Problem::whitened orders them).
+Problem with_residuals(const Problem& p0, const Values& truth, const Eigen::VectorXd& w) {
+  Dataset d = p0.data();
+  const auto model = p0.predict(truth);
+  Eigen::Index k = 0;
+  for (std::size_t c = 0; c < d.channels.size(); ++c)
+    for (std::size_t i = 0; i < d.channels[c].t.size(); ++i, ++k)
+      d.channels[c].y[i] = model[c][i] + d.channels[c].sigma[i] * w[k];
+  return Problem(p0.experiment(), d);
+}
+
+}  // namespace
+
+TEST_CASE("the whiteness rule: Ljung-Box alone failing at or above the floor after a decisive term is consistent") {
+  // The floor kWhitenessFloor = 1e-9: white noise of the point experiment's 300 points falls below it
+  // in 5 of 1e6 draws (discovery_study ... 0 1000000 whiteness); the family's Holm threshold for
+  // Ljung-Box alone is 0.01 / 6 here (3 windows, chi2, runs, Ljung-Box).
+  const Problem p0 = point_problem();
+  const Values off = off_values(candidate_pool(p0));
+  Values truth = off;
+  truth["cap_n"] = 5.0;
+  // Mild: c = 0.25 (rho_10 = 0.28), seed 3: Ljung-Box p 6.8e-5, every other test passes.
+  // Strong: c = 0.6 (rho_10 = 0.56), seed 2: Ljung-Box p 1.4e-19, every other test passes.
+  const Eigen::VectorXd mild = lag_correlated(p0.points(), 0.25, 3), strong = lag_correlated(p0.points(), 0.6, 2);
+  SUBCASE("detect(): the family fails on Ljung-Box alone; the mild one above the floor, the strong one below") {
+    for (const auto* w : {&mild, &strong}) {
+      Fitted f;
+      f.w = *w;
+      f.chi2 = w->squaredNorm();
+      const Detection d = detect(p0, f, 0.01);
+      CAPTURE(d.ljung_box.p_value);
+      CHECK(!d.consistent);
+      CHECK(d.whiteness_only);
+      CHECK(d.p_value > 0.01);
+      CHECK(d.runs.p_value > 0.01);
+      for (const auto& m : d.windows) CHECK(!m.flagged);
+      CHECK(d.ljung_box.p_value < 0.01 / 6);
+      if (w == &mild) {
+        CHECK(d.ljung_box.p_value >= kWhitenessFloor);
+      } else {
+        CHECK(d.ljung_box.p_value < kWhitenessFloor);
+      }
+    }
+  }
+  SUBCASE("discover(): cap hardening hidden under the mild correlation is consistent, and the report says why") {
+    const Report r = discover(with_residuals(p0, truth, mild));
+    CAPTURE(r.outcome);
+    CAPTURE(r.stop);
+    CHECK(r.outcome == kConsistent);
+    REQUIRE(r.added.size() == 1);
+    CHECK(r.added[0] == "cap_hardening");
+    CHECK(r.partial.empty());
+    CHECK(!r.final_detection.consistent);
+    CHECK(r.final_detection.whiteness_only);
+    CHECK(r.whiteness.find("the Ljung-Box test alone fails") == 0);
+    CHECK(r.whiteness.find("within the noise's false-alarm rate") != std::string::npos);
+    CHECK(r.stop.find("only the Ljung-Box test fails") == 0);
+    // Decisive: the term's likelihood-ratio p below the floor.
+    CHECK(r.iterations.front().tried.front().lrt_p < kWhitenessFloor);
+  }
+  SUBCASE("discover(): under the strong correlation the same data stay unexplained, the term partial") {
+    const Report r = discover(with_residuals(p0, truth, strong));
+    CAPTURE(r.stop);
+    CHECK(r.outcome == kUnexplained);
+    CHECK(r.added.empty());
+    REQUIRE(r.partial.size() == 1);
+    CHECK(r.partial[0] == "cap_hardening");
+    CHECK(r.whiteness.empty());
+  }
+  SUBCASE("the mild correlation with nothing hidden: unexplained, nothing added (no decisive term)") {
+    const Report r = discover(with_residuals(p0, off, mild));
+    CHECK(r.outcome == kUnexplained);
+    CHECK(r.added.empty());
+    CHECK(r.partial.empty());
+    CHECK(r.whiteness.empty());
+  }
+  SUBCASE("seed 18, whose noise alone fails Ljung-Box (p 2.3e-6): consistent with cap hardening, nothing without it") {
+    const Report r = hidden({{"cap_n", 5.0}}, 18);
+    CHECK(r.outcome == kConsistent);
+    REQUIRE(r.added.size() == 1);
+    CHECK(r.added[0] == "cap_hardening");
+    CHECK(r.final_detection.ljung_box.p_value < 1e-5);
+    CHECK(r.final_detection.ljung_box.p_value >= kWhitenessFloor);
+    CHECK(!r.whiteness.empty());
+    const Report n = hidden({}, 18);
+    CHECK(n.outcome == kUnexplained);
+    CHECK(n.added.empty());
   }
 }
 
