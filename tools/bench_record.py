@@ -15,8 +15,9 @@ this same run (above 1: gransph is faster):
   cylinder  SiC 15 deg sector at 50 um, 5,955 particles, to 15 us (2 threads)
   column    the powder column (600 particles, 2,000 steps, 2 threads): the laws' share of a
             granular run (tools/bench point gives the laws' updates/s)
-  loaded    the rings, 300 steps, 2 threads beside one CPU-bound process, against 1 thread
-            beside it (the ratio is t1 / t2: at least 1 means no collapse under load)
+  loaded    the rings, 300 steps, 2 threads and the default count (chosen by timing the steps)
+            beside one CPU-bound process, each against 1 thread beside it (the ratio is t1 / t:
+            at least 1 means no collapse under load)
 
 Columns: particle-steps/s, wall time, the ratio and its reference, peak memory (MB) and the
 laws' share of the step (summary.json's material_update_wall_time_s / step_loop_wall_time_s).
@@ -47,8 +48,11 @@ def clean_env(**extra):
 
 
 def gransph_run(binary, case, sets, threads, out, env=None):
-    """Run a case; (wall seconds of the command, summary.json)."""
-    cmd = [binary, "run", os.path.join(ROOT, case), "--no-frames", "--force", "--threads", str(threads), "--out", out]
+    """Run a case; (wall seconds of the command, summary.json). threads 0: the program's default
+    (the count chosen by timing the steps)."""
+    cmd = [binary, "run", os.path.join(ROOT, case), "--no-frames", "--force", "--out", out]
+    if threads:
+        cmd += ["--threads", str(threads)]
     for s in sets:
         cmd += ["--set", s]
     t0 = time.perf_counter()
@@ -133,9 +137,11 @@ def main(argv=None):
         loaded = ("cases/verification/rings.toml", ["simulation.max_steps=300"])
         w1, _, _ = paired("loaded", *loaded, 1)
         w2, s2, _ = paired("loaded", *loaded, 2)
+        wd, sd, _ = paired("loaded", *loaded, 0)
     finally:
         busy.kill()
     rows.append(row("loaded", 2, s2, w2, "1 thread beside the same busy process", w1 / w2))
+    rows.append(row("loaded", "default", sd, wd, "1 thread beside the same busy process", w1 / wd))
 
     today, rev = datetime.date.today().isoformat(), commit()
     print(f"gransph benchmark record, {today}, commit {rev}, {a.reps} runs each (medians)\n")
