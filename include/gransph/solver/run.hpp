@@ -39,8 +39,8 @@ struct RunSummary {
   double wall_time = 0.0;                  ///< whole run, s (set-up, steps, outputs)
   double step_wall_time = 0.0;             ///< the stepping loop, s (steps and the outputs inside it)
   double particle_steps_per_second = 0.0;  ///< particles * steps / step_wall_time
-  int threads = 1;                     ///< the most the run used (OpenMP's maximum)
-  std::vector<long> steps_by_threads;  ///< [k]: steps run at k threads (this process's)
+  int threads = 1;                         ///< the most the run used (OpenMP's maximum)
+  std::vector<long> steps_by_threads;      ///< [k]: steps run at k threads (this process's)
   int frames = 0;
 };
 
