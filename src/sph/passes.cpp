@@ -246,12 +246,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
           double va = 0.0;
           if constexpr (Art) {
             // Gray, Monaghan & Swift (2001): + m_j f^n (R_i + R_j) g, its work counted as heat.
-            // f^n as pow_n computes it, with a select in place of its branch (x 1.0 is exact).
-            double fn = 1.0, fb = K::shape(q) * inv_wdp;
-            for (int bit = 0; bit < 4; ++bit) {
-              fn *= ((nexp >> bit) & 1) ? fb : 1.0;
-              fb *= fb;
-            }
+            const double fn = pow_n(K::shape(q) * inv_wdp, nexp);
             double fa[dim];
             for (int a = 0; a < dim; ++a) {
               double Rg = Rs[SymD::at(a, 0)][l] * g[0];

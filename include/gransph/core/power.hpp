@@ -5,11 +5,12 @@
 
 namespace gransph {
 
-/// f^n for n in 0..15 by a fixed square-and-multiply.
+/// f^n for n in 0..15 by a fixed square-and-multiply. A select, not a branch, picks each factor
+/// (times 1.0 is exact), so that a loop calling it over arrays vectorises (the SPH pair loops).
 inline double pow_n(double f, int n) {
   double out = 1.0;
   for (int bit = 0; bit < 4; ++bit) {
-    if (n & (1 << bit)) out *= f;
+    out *= ((n >> bit) & 1) ? f : 1.0;
     f *= f;
   }
   return out;

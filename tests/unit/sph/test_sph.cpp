@@ -44,6 +44,29 @@ Patch make_patch(const MatD& L, const Vec& v0, bool irregular = true) {
   return t;
 }
 
+/// A patch with a linear velocity field, random stresses (as sigma/rho^2 and the artificial stress),
+/// artificial stress and XSPH on, and lists with the given skin.
+Patch stressed_patch(double skin_over_dx) {
+  MatD L;
+  L << -300.0, 40.0, 10.0, 200.0;
+  Patch t = make_patch(L, Vec(1.0, 2.0));
+  t.nl = neighbors::build_kdtree(t.p, {2.0, skin_over_dx * 1e-3});
+  t.s.art_stress_epsilon = 0.3;
+  t.s.xsph_epsilon = 0.5;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> nrm(0.0, 1e8);
+  for (Index i = 0; i < t.p.size(); ++i) {
+    Mat3 s;
+    s << nrm(rng), nrm(rng), 0, 0, nrm(rng), 0, 0, 0, nrm(rng);
+    s(1, 0) = s(0, 1);
+    t.p.stress[i] = s;
+    const sph::SymD s2 = sph::SymD::from(s);
+    t.pre.A[i] = s2 * (1.0 / (t.p.rho[i] * t.p.rho[i]));
+    t.pre.R[i] = sph::artificial_stress(s2, t.p.rho[i], 0.3);
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("corrected velocity gradient reproduces a linear field exactly, surface included") {
@@ -83,22 +106,7 @@ TEST_CASE("continuity: drho/dt = -rho div v for a uniform dilatation, away from 
 }
 
 TEST_CASE("momentum sum with stress, viscosity and artificial stress conserves linear momentum") {
-  MatD L;
-  L << -300.0, 40.0, 10.0, 200.0;
-  Patch t = make_patch(L, Vec(1.0, 2.0));
-  t.s.art_stress_epsilon = 0.3;
-  t.s.xsph_epsilon = 0.5;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> nrm(0.0, 1e8);
-  for (Index i = 0; i < t.p.size(); ++i) {
-    Mat3 s;
-    s << nrm(rng), nrm(rng), 0, 0, nrm(rng), 0, 0, 0, nrm(rng);
-    s(1, 0) = s(0, 1);
-    t.p.stress[i] = s;
-    const sph::SymD s2 = sph::SymD::from(s);
-    t.pre.A[i] = s2 * (1.0 / (t.p.rho[i] * t.p.rho[i]));
-    t.pre.R[i] = sph::artificial_stress(s2, t.p.rho[i], 0.3);
-  }
+  Patch t = stressed_patch(0.1);
   sph::ForceRates f;
   std::vector<Vec> a(static_cast<std::size_t>(t.p.n_real));
   sph::force_pass(t.p, t.nl, t.s, t.pre, f, a);
@@ -132,31 +140,6 @@ TEST_CASE("artificial stress: -epsilon sigma/rho^2 on tensile principal stresses
   CHECK(R(0, 1) == doctest::Approx(c * sn * r1));
   CHECK(R(1, 1) == doctest::Approx(sn * sn * r1));
 }
-
-namespace {
-
-/// The patch of the momentum test with random stresses, artificial stress and XSPH on.
-Patch stressed_patch(double skin_over_dx) {
-  MatD L;
-  L << -300.0, 40.0, 10.0, 200.0;
-  Patch t = make_patch(L, Vec(1.0, 2.0));
-  t.nl = neighbors::build_kdtree(t.p, {2.0, skin_over_dx * 1e-3});
-  t.s.art_stress_epsilon = 0.3;
-  t.s.xsph_epsilon = 0.5;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> nrm(0.0, 1e8);
-  for (Index i = 0; i < t.p.size(); ++i) {
-    Mat3 s;
-    s << nrm(rng), nrm(rng), 0, 0, nrm(rng), 0, 0, 0, nrm(rng);
-    s(1, 0) = s(0, 1);
-    const sph::SymD s2 = sph::SymD::from(s);
-    t.pre.A[i] = s2 * (1.0 / (t.p.rho[i] * t.p.rho[i]));
-    t.pre.R[i] = sph::artificial_stress(s2, t.p.rho[i], 0.3);
-  }
-  return t;
-}
-
-}  // namespace
 
 TEST_CASE("force pass: the lists' skin changes nothing, bit for bit (time-step limit included)") {
   // A listed pair beyond the support adds exact zeros; its viscosity mu must not enter mu_max,
