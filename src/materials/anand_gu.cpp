@@ -465,18 +465,31 @@ std::optional<double> apex_slip(double M_a, double M_b, const Arr3& dev, double 
   return best;
 }
 
-/// mu of eqs. 9-10 after a slip `slip` at eta, implicit: mu = mu_n + slip h(mu, eta). The
-/// left side minus the right rises with mu (h falls with it), and the root lies between mu_n
-/// and mu_s(eta): bisection (the apex is a rare return; no derivative needed).
+/// mu of eqs. 9-10 after a slip `slip` at eta, implicit: the root of
+/// g(mu) = mu - mu_n - slip h(mu, eta), which lies between mu_n and mu_s(eta). g rises with mu
+/// (h falls with it: g' = 1 + slip h_mu p |x|^(p-1) / mu_s, x = 1 - mu/mu_s) and, for p >= 1,
+/// is concave below mu_s and convex above it, so Newton from mu_n approaches the root from
+/// mu_n's side without passing it; the bracket catches round-off and p < 1. A few iterations
+/// (one pow each) instead of the ~55 of a bisection to 1e-16: the apex return calls this in
+/// its fixed-point loop, and the bisection was a fifth of the SiC cylinder's step once its
+/// powder unloads to the tension cut-off (tools/bench cylinder).
 double hardened_friction(const StepParams& p, double mu_n, double slip, double eta) {
   if (!(slip > 0) || p.h_mu == 0) return mu_n;
   const double ms = saturation_friction(p, eta);
-  double lo = std::min(mu_n, ms), hi = std::max(mu_n, ms);
-  for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (mid - mu_n - slip * friction_hardening(p, mid, eta) > 0 ? hi : lo) = mid;
+  double lo = std::min(mu_n, ms), hi = std::max(mu_n, ms), mu = mu_n;
+  for (int it = 0; it < 100; ++it) {
+    const double x = 1.0 - mu / ms, ax = std::abs(x);
+    const double t = std::pow(ax, p.p_exp - 1.0);  // |x|^(p-1); h = h_mu t |x| sgn(x), eq. 10
+    const double g = mu - mu_n - slip * p.h_mu * (ax > 0 ? t * x : 0.0);
+    if (g == 0.0) return mu;
+    (g > 0 ? hi : lo) = mu;
+    const double slope = 1.0 + slip * p.h_mu * p.p_exp * t / ms;
+    double next = mu - g / slope;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - mu) <= 1e-16 * std::abs(mu) || hi - lo <= 1e-16 * hi) return next;
+    mu = next;
   }
-  return 0.5 * (lo + hi);
+  return mu;
 }
 
 /// The apex of the distortion cone, the tension limit of eq. 26: s1 = s2 = s3 = A = -p0(mu,
