@@ -133,6 +133,16 @@ TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu 
   // eqs. 9-10, implicit: mu = mu_n + dgamma1 h(mu, eta), and it hardened.
   CHECK(r.mu > mu_n);
   CHECK(r.mu == doctest::Approx(mu_n + r.dgamma1 * friction_hardening(p, r.mu, r.eta)).epsilon(1e-13));
+  // The same trial from a friction above mu_s(eta) = 0.513: the slip softens mu towards mu_s
+  // (eq. 10's h < 0), and the implicit relation holds from that side too (the apex's root finder
+  // approaches the root from mu_n's side, hardening or softening).
+  const double mu_hi = 0.6;
+  const AnandGu::Return soft = apex_return_checked(p, 0.378, trial, mu_hi, eta_n);
+  CHECK(soft.dgamma1 > 0.0);
+  CHECK(soft.mu < mu_hi);
+  CHECK(soft.mu > saturation_friction(p, soft.eta));
+  CHECK(soft.mu ==
+        doctest::Approx(mu_hi + soft.dgamma1 * friction_hardening(p, soft.mu, soft.eta)).epsilon(1e-13));
 }
 
 TEST_CASE(
