@@ -141,8 +141,7 @@ TEST_CASE("Anand-Gu tension apex: the slip that removes the deviator hardens mu 
   CHECK(soft.dgamma1 > 0.0);
   CHECK(soft.mu < mu_hi);
   CHECK(soft.mu > saturation_friction(p, soft.eta));
-  CHECK(soft.mu ==
-        doctest::Approx(mu_hi + soft.dgamma1 * friction_hardening(p, soft.mu, soft.eta)).epsilon(1e-13));
+  CHECK(soft.mu == doctest::Approx(mu_hi + soft.dgamma1 * friction_hardening(p, soft.mu, soft.eta)).epsilon(1e-13));
 }
 
 TEST_CASE(
