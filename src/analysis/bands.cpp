@@ -256,8 +256,7 @@ Setup read_setup(const std::string& run_dir) {
   const auto ax = t.numbers("axis");
   if (ax.size() < 2) t.fail("axis", "expected the axis's x and y");
   s.axis = Vec2(ax[0], ax[1]);
-  const long dimension = t.integer("dimension", 2, 3, 2);
-  if (dimension != dim) throw OtherDimension(path, static_cast<int>(dimension));
+  io::require_dimension(t, path);
   t.string("case");
   s.case_file = t.string("case_file");
   for (auto& b : t.array_of_tables("bodies")) {

@@ -59,15 +59,7 @@ Vec from_axis(const Sector& s, const Vec& y) {
 
 double Sector::angle() const { return 2.0 * std::numbers::pi / copies; }
 
-MatD Sector::rotation(int k) const {
-  const double a = k * angle();
-  MatD R = MatD::Identity();
-  R(0, 0) = std::cos(a);
-  R(0, 1) = -std::sin(a);
-  R(1, 0) = std::sin(a);
-  R(1, 1) = std::cos(a);
-  return R;
-}
+MatD Sector::rotation(int k) const { return rotation_about_z(k * angle()); }
 
 int Sector::turns(const Vec& y) const {
   const Vec d = from_axis(*this, y);

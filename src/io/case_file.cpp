@@ -556,9 +556,7 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   toml::value root = parse_file(path);
   for (const auto& o : overrides) apply_override(root, o);
   TableReader top(root, "");
-  // 2 (plane strain) or 3: the program of the other dimension runs the case (src/app/main.cpp).
-  const long dimension = top.integer("dimension", 2, 3, 2);
-  if (dimension != dim) throw OtherDimension(path, static_cast<int>(dimension));
+  require_dimension(top, path);
   Case c;
   c.path = path;
   c.name = std::filesystem::path(path).stem().string();

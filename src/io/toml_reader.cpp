@@ -403,4 +403,9 @@ void apply_override(toml::value& root, const std::string& assignment) {
   cur->as_table()[parts.back()] = parse_override_value(key, text);
 }
 
+void require_dimension(TableReader& t, const std::string& path) {
+  const long dimension = t.integer("dimension", 2, 3, 2);
+  if (dimension != dim) throw OtherDimension(path, static_cast<int>(dimension));
+}
+
 }  // namespace gransph::io

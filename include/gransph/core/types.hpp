@@ -51,6 +51,17 @@ inline Mat3 embed_rotation(const MatD& q) {
   return m;
 }
 
+/// The rotation by the angle a (rad) about z, counter-clockwise seen from +z (in 3D the z axis
+/// is kept): a sector's copies (boundary/periodic.cpp) and a 2D spin held for a time.
+inline MatD rotation_about_z(double a) {
+  MatD R = MatD::Identity();
+  R(0, 0) = std::cos(a);
+  R(0, 1) = -std::sin(a);
+  R(1, 0) = std::sin(a);
+  R(1, 1) = std::cos(a);
+  return R;
+}
+
 /// An angular velocity or angular momentum: in 2D its component about z (the only one plane
 /// motion has), in 3D the vector.
 #if GRANSPH_DIM == 3
@@ -76,12 +87,7 @@ using Spin = double;
 inline Spin spin_zero() { return 0.0; }
 inline Vec spin_velocity(const Spin& w, const Vec& d) { return w * Vec(-d[1], d[0]); }
 inline Spin moment_of(const Vec& d, const Vec& v) { return d[0] * v[1] - d[1] * v[0]; }
-inline MatD spin_rotation(const Spin& w, double t) {
-  const double th = w * t;
-  MatD R;
-  R << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
-  return R;
-}
+inline MatD spin_rotation(const Spin& w, double t) { return rotation_about_z(w * t); }
 #endif
 
 /// The side of a particle's cell of the given area (2D, m^2) or volume (3D, m^3): its spacing, m.

@@ -69,6 +69,11 @@ class TableReader {
   mutable std::set<std::string> asked_;  ///< every key looked for, present or not (for hints)
 };
 
+/// The key `dimension` of the table `t` (2, plane strain, or 3; default 2) of the file `path`:
+/// OtherDimension when it is not this program's (the other program runs it: src/app/main.cpp).
+/// Case files and the band analysis's setup.toml carry it.
+void require_dimension(TableReader& t, const std::string& path);
+
 /// Arrays and inline tables may nest this deep: toml11 parses them recursively, and 10,000
 /// levels (a 20 KB file, or a --set value) overflowed the stack.
 inline constexpr int kMaxNesting = 64;
