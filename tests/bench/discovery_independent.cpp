@@ -10,6 +10,9 @@
 //       outside the registry, nothing hidden (tools/discovery_study hydrostatic|sheared ...); a
 //       row whose data the reference cannot make (its path leaves what the reference implements,
 //       e.g. the cap and the cone together) says so instead
+//   discovery_independent EXPERIMENT pairs [SEEDS=20] [FIRST_SEED=1]
+//       every two of the candidates the experiment can see hidden together (tools/discovery_study
+//       hydrostatic|... pairs)
 // Seeds run in parallel (OMP_NUM_THREADS). The tiers are discovery_tiers.hpp's, shared with
 // discovery_study: the data (reference::measure) and the tables' TableStyle differ.
 #include <omp.h>
@@ -21,6 +24,7 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,7 +69,8 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: discovery_independent EXPERIMENT write NAME=VALUE ... [seed=N]\n"
-                 "       discovery_independent EXPERIMENT study [SEEDS] [NULL_SEEDS] [FIRST_SEED]\n");
+                 "       discovery_independent EXPERIMENT study [SEEDS] [NULL_SEEDS] [FIRST_SEED]\n"
+                 "       discovery_independent EXPERIMENT pairs [SEEDS] [FIRST_SEED]\n");
     return 2;
   }
   const std::string exp = argv[1], what = argv[2];
@@ -83,8 +88,12 @@ int main(int argc, char** argv) {
     std::printf("wrote %s (%s, seed %lu)\n", e.data_path.c_str(), describe(truth).c_str(), seed);
     return 0;
   }
-  const int seeds = argc > 3 ? std::stoi(argv[3]) : 20, null_seeds = argc > 4 ? std::stoi(argv[4]) : 100;
-  const int first = argc > 5 ? std::stoi(argv[5]) : 1, last = first + seeds - 1;
+  if (what != "study" && what != "pairs") throw std::invalid_argument("expected write, study or pairs, got " + what);
+  const bool pairs = what == "pairs";
+  const int seeds = argc > 3 ? std::stoi(argv[3]) : 20;
+  const int null_seeds = !pairs && argc > 4 ? std::stoi(argv[4]) : 100;
+  const int first_arg = pairs ? 4 : 5;
+  const int first = argc > first_arg ? std::stoi(argv[first_arg]) : 1, last = first + seeds - 1;
   const Problem reference = load_problem(exp);
   const auto pool = candidate_pool(reference);
   const Values off = off_values(pool);
@@ -96,7 +105,12 @@ int main(int argc, char** argv) {
   }
   // A seed's data: the independent reference's measurements.
   const study::DatasetMaker make = [&](const Values& truth, unsigned long seed) { return measure(e, truth, seed); };
-  const study::TableStyle style{.other_outcomes = true, .parameter_needs_name = true, .parallel_outside = true};
+  const study::TableStyle style{
+      .other_outcomes = true, .parameter_needs_name = true, .parallel_outside = true, .data_may_fail = true};
+  if (pairs) {
+    study::pairs(e, reference, pool, off, make, truth_values, first, last, style);
+    return 0;
+  }
   study::singles(e, reference, pool, off, make, truth_values, "", first, last, style);
   // Changes the registry has no term for: the answer must not be a plain "consistent".
   study::outside(e, off, make,

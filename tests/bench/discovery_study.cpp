@@ -11,7 +11,7 @@
 // (seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1, default 1: a later run adds seeds to an earlier one's).
 // "3 sigma" of a parameter is also its likelihood-ratio set at delta chi2 = 9 where the
 // Jacobian's sigma miss the truth (discovery::recovery); the count in brackets is of those.
-// Seeds run in parallel (one model run per thread). The singles, outside and null tiers are
+// Seeds run in parallel (one model run per thread). The singles, pairs, outside and null tiers are
 // discovery_tiers.hpp's, shared with discovery_independent; the data here are gransph synthesize's.
 #include <omp.h>
 
@@ -72,48 +72,10 @@ int main(int argc, char** argv) {
   study::singles(
       e, reference, pool, off, make, [&](const std::string& n) { return truth_values(n, tier); }, only, first, last,
       study::TableStyle{});
-  if (only == "pairs" || (only.empty() && tier == Tier::point)) {
-    // Two effects hidden together (the criterion "both named, no third"), every pair of the
-    // candidates the experiment can see (a-priori chance flagged >= 0.95 at its hidden value).
-    std::vector<std::string> seen_names;
-    for (const auto* c : pool)
-      if (detectability(reference, pool, c->name, truth_values(c->name, tier), 1000).power >= 0.95)
-        seen_names.push_back(c->name);
-    std::printf(
-        "\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by the "
-        "likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
-    for (std::size_t a = 0; a < seen_names.size(); ++a)
-      for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
-        const std::string& n1 = seen_names[a];
-        const std::string& n2 = seen_names[b];
-        int both = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0;
-        std::string other;
-#pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok, profiled)
-        for (int s = first; s <= last; ++s) {
-          Values truth = off;
-          for (const auto& n : {n1, n2})
-            for (const auto& [k, x] : truth_values(n, tier)) truth[k] = x;
-          const Problem p(e, make(truth, static_cast<unsigned long>(3000 + s)));
-          const Report r = discover(p);
-          const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
-                             std::count(r.added.begin(), r.added.end(), n2) == 1;
-          both += named;
-          const Recovery ok = recovery(r, truth, &p);
-          param_ok += named && ok.parameters;
-          profiled += named && ok.parameters && ok.by_profile > 0;
-          chi_ok += ok.chi2;
-          excess_ok += ok.excess;
-          if (!named) {
-#pragma omp critical
-            study::note_outcome(r, other);
-          }
-        }
-        std::printf("| %s + %s | %d | %d | %d (%d) | %d | %d | %s |\n", n1.c_str(), n2.c_str(), seeds, both, param_ok,
-                    profiled, chi_ok, excess_ok, other.empty() ? "-" : other.c_str());
-        std::fflush(stdout);
-      }
-  }
+  if (only == "pairs" || (only.empty() && tier == Tier::point))
+    study::pairs(
+        e, reference, pool, off, make, [&](const std::string& n) { return truth_values(n, tier); }, first, last,
+        study::TableStyle{});
   if (only == "outside" || (only.empty() && reference.law() == "anand_gu" && tier == Tier::point)) {
     // Changes the registry has no term for: the answer must be "unexplained". Seeds in order.
     study::outside(e, off, make, {{"s_star", 300e6}, {"cap_shape", 0.9}, {"mu0", 0.7}, {"eta_m", 0.35}}, first, last,

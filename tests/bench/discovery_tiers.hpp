@@ -1,7 +1,7 @@
 #pragma once
 // The tiers the two discovery statistics programs share (discovery_study on data of `gransph
 // synthesize`, discovery_independent on data of the independent reference, point_reference.hpp): each
-// candidate hidden alone, changes outside the registry, nothing hidden. They differ in how a
+// candidate hidden alone, every two of them together, changes outside the registry, nothing hidden. They differ in how a
 // seed's data are made (a DatasetMaker) and in a few columns and counts of their tables, kept
 // as they were by the flags of TableStyle.
 #include <omp.h>
@@ -33,6 +33,10 @@ struct TableStyle {
   bool parameter_needs_name = false;
   /// The outside table's seeds run in parallel (discovery_independent) or in order.
   bool parallel_outside = false;
+  /// The maker may fail where a path leaves what it implements (discovery_independent's reference):
+  /// each row first tries to make its data and says "no data: why" if it cannot. (gransph
+  /// synthesize always makes them, and in the SPH tier a try costs a whole run.)
+  bool data_may_fail = false;
 };
 
 /// "outcome: added ..." of a report, once in `into` ("; " between).
@@ -43,8 +47,10 @@ inline void note_outcome(const Report& r, std::string& into) {
 }
 
 /// Why no data can be made at off with `value` set (the maker's exception: an independent
-/// implementation that does not cover where the path goes there), or "".
-inline std::string unmade(const DatasetMaker& make, const Values& off, const Values& value) {
+/// implementation that does not cover where the path goes there), or "" (also where the style says
+/// the maker cannot fail).
+inline std::string unmade(const DatasetMaker& make, const Values& off, const Values& value, const TableStyle& style) {
+  if (!style.data_may_fail) return "";
   Values truth = off;
   for (const auto& [k, x] : value) truth[k] = x;
   try {
@@ -72,7 +78,7 @@ inline void singles(const Experiment& e, const Problem& reference, const std::ve
     const Values value = truth_of(name);
     if (!only.empty() && only != name) continue;
     const std::string param = effect(name).parameters.front().fit.name;
-    if (const std::string why = unmade(make, off, value); !why.empty()) {
+    if (const std::string why = unmade(make, off, value, style); !why.empty()) {
       std::printf("| %s | %s | no data: %s |\n", name.c_str(), describe(value).c_str(), why.c_str());
       continue;
     }
@@ -114,6 +120,67 @@ inline void singles(const Experiment& e, const Problem& reference, const std::ve
   }
 }
 
+/// Two effects hidden together (the criterion "both named, no third"), every pair of the candidates
+/// of `pool` the experiment can see (a-priori chance flagged >= 0.95 at its hidden value) and whose
+/// data alone the maker can make, seeds
+/// 3000 + first .. 3000 + last: one row each (both named and no third, both parameters within
+/// max(3 sigma, 10%), chi2/dof, excess, the other outcomes).
+inline void pairs(const Experiment& e, const Problem& reference, const std::vector<const Effect*>& pool,
+                  const Values& off, const DatasetMaker& make, const TruthOf& truth_of, int first, int last,
+                  const TableStyle& style) {
+  std::vector<std::string> seen_names, unmade_alone;
+  for (const auto* c : pool) {
+    if (!unmade(make, off, truth_of(c->name), style).empty())
+      unmade_alone.push_back(c->name);  // no data alone, so none in a pair
+    else if (detectability(reference, pool, c->name, truth_of(c->name), 1000).power >= 0.95)
+      seen_names.push_back(c->name);
+  }
+  if (!unmade_alone.empty()) {
+    std::printf("\nno data for these alone, so in no pair:");
+    for (const auto& n : unmade_alone) std::printf(" %s", n.c_str());
+    std::printf("\n");
+  }
+  std::printf(
+      "\n| hidden pair | seeds | both named, no third | parameters within max(3 sigma, 10%%) (by the "
+      "likelihood-ratio set) | chi2/dof in 1 +- 3 sqrt(2/nu) | excess removed >= 80%% | other outcomes |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (std::size_t a = 0; a < seen_names.size(); ++a)
+    for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
+      const std::string& n1 = seen_names[a];
+      const std::string& n2 = seen_names[b];
+      Values value = truth_of(n1);
+      for (const auto& [k, x] : truth_of(n2)) value[k] = x;
+      if (const std::string why = unmade(make, off, value, style); !why.empty()) {
+        std::printf("| %s + %s | no data: %s |\n", n1.c_str(), n2.c_str(), why.c_str());
+        continue;
+      }
+      int both = 0, param_ok = 0, chi_ok = 0, excess_ok = 0, profiled = 0;
+      std::string other;
+#pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok, profiled)
+      for (int s = first; s <= last; ++s) {
+        Values truth = off;
+        for (const auto& [k, x] : value) truth[k] = x;
+        const Problem p(e, make(truth, static_cast<unsigned long>(3000 + s)));
+        const Report r = discover(p);
+        const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
+                           std::count(r.added.begin(), r.added.end(), n2) == 1;
+        both += named;
+        const Recovery ok = recovery(r, truth, &p);
+        param_ok += named && ok.parameters;
+        profiled += named && ok.parameters && ok.by_profile > 0;
+        chi_ok += ok.chi2;
+        excess_ok += ok.excess;
+        if (!named) {
+#pragma omp critical
+          note_outcome(r, other);
+        }
+      }
+      std::printf("| %s + %s | %d | %d | %d (%d) | %d | %d | %s |\n", n1.c_str(), n2.c_str(), last - first + 1, both,
+                  param_ok, profiled, chi_ok, excess_ok, other.empty() ? "-" : other.c_str());
+      std::fflush(stdout);
+    }
+}
+
 /// Changes the registry has no term for (a parameter and its hidden value each), seeds
 /// 2000 + first .. 2000 + last: how often the answer is unexplained, a look-alike, ambiguous, a
 /// (wrong) consistent with a term, or consistent with nothing added (the change not seen).
@@ -124,7 +191,7 @@ inline void outside(const Experiment& e, const Values& off, const DatasetMaker& 
       "\n| hidden change outside the library | seeds | unexplained | look-alike | ambiguous | consistent with a term "
       "(wrong) | consistent, nothing added (not seen) | added (or partial) |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& [param, value] : changes) {
-    if (const std::string why = unmade(make, off, {{param, value}}); !why.empty()) {
+    if (const std::string why = unmade(make, off, {{param, value}}, style); !why.empty()) {
       std::printf("| %s = %g | no data: %s |\n", param.c_str(), value, why.c_str());
       continue;
     }
