@@ -88,7 +88,10 @@ int main(int argc, char** argv) {
     std::printf("wrote %s (%s, seed %lu)\n", e.data_path.c_str(), describe(truth).c_str(), seed);
     return 0;
   }
-  if (what != "study" && what != "pairs") throw std::invalid_argument("expected write, study or pairs, got " + what);
+  if (what != "study" && what != "pairs") {
+    std::fprintf(stderr, "discovery_independent: expected write, study or pairs, got '%s'\n", what.c_str());
+    return 2;
+  }
   const bool pairs = what == "pairs";
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 20;
   const int null_seeds = !pairs && argc > 4 ? std::stoi(argv[4]) : 100;
