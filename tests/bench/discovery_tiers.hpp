@@ -39,6 +39,12 @@ struct TableStyle {
   bool data_may_fail = false;
 };
 
+/// `base` with the parameters of `value` set to theirs: a row's truth (off and the hidden values).
+inline Values overlay(Values base, const Values& value) {
+  for (const auto& [k, x] : value) base[k] = x;
+  return base;
+}
+
 /// "outcome: added ..." of a report, once in `into` ("; " between).
 inline void note_outcome(const Report& r, std::string& into) {
   std::string got = r.outcome + ":";
@@ -51,10 +57,8 @@ inline void note_outcome(const Report& r, std::string& into) {
 /// the maker cannot fail).
 inline std::string unmade(const DatasetMaker& make, const Values& off, const Values& value, const TableStyle& style) {
   if (!style.data_may_fail) return "";
-  Values truth = off;
-  for (const auto& [k, x] : value) truth[k] = x;
   try {
-    make(truth, 0);
+    make(overlay(off, value), 0);
   } catch (const std::exception& x) {
     return x.what();
   }
@@ -89,8 +93,7 @@ inline void singles(const Experiment& e, const Problem& reference, const std::ve
     std::string other;
 #pragma omp parallel for schedule(dynamic) reduction(+ : right, param_ok, chi_ok, excess_ok, profiled, wall, look)
     for (int s = first; s <= last; ++s) {
-      Values truth = off;
-      for (const auto& [k, x] : value) truth[k] = x;
+      const Values truth = overlay(off, value);
       const Problem p(e, make(truth, static_cast<unsigned long>(s)));
       const Report r = discover(p);
       wall += r.wall_time;
@@ -148,8 +151,7 @@ inline void pairs(const Experiment& e, const Problem& reference, const std::vect
     for (std::size_t b = a + 1; b < seen_names.size(); ++b) {
       const std::string& n1 = seen_names[a];
       const std::string& n2 = seen_names[b];
-      Values value = truth_of(n1);
-      for (const auto& [k, x] : truth_of(n2)) value[k] = x;
+      const Values value = overlay(truth_of(n1), truth_of(n2));
       if (const std::string why = unmade(make, off, value, style); !why.empty()) {
         std::printf("| %s + %s | no data: %s |\n", n1.c_str(), n2.c_str(), why.c_str());
         continue;
@@ -158,8 +160,7 @@ inline void pairs(const Experiment& e, const Problem& reference, const std::vect
       std::string other;
 #pragma omp parallel for schedule(dynamic) reduction(+ : both, param_ok, chi_ok, excess_ok, profiled)
       for (int s = first; s <= last; ++s) {
-        Values truth = off;
-        for (const auto& [k, x] : value) truth[k] = x;
+        const Values truth = overlay(off, value);
         const Problem p(e, make(truth, static_cast<unsigned long>(3000 + s)));
         const Report r = discover(p);
         const bool named = r.added.size() == 2 && std::count(r.added.begin(), r.added.end(), n1) == 1 &&
