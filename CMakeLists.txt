@@ -44,7 +44,35 @@ endif()
 set_source_files_properties(src/particles/geometry.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The SPH passes assume no floating-point traps (nothing in gransph enables them), so that the
 # pair loops' selects if-convert and the loops vectorise; IEEE results are unchanged.
-set_source_files_properties(src/sph/passes.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set(_passes_options -fno-trapping-math)
+# The pair loops vectorise over pairs (kBatch in passes.cpp): AVX2 holds four doubles a register
+# where x86-64's baseline SSE2 holds two. -mavx2 enables no FMA, so every operation rounds as
+# with SSE2 and the results are bit for bit the same (tools/compare_builds; it needs Eigen's
+# alignment fixed, GRANSPH_EIGEN_ABI below); the rings run 1.08x faster at one thread
+# (tools/README.md, Performance). AUTO: on where the compiler accepts -mavx2 and the
+# build machine runs it (the binary then needs an AVX2 CPU, as every x86-64 CPU since 2013 has).
+set(GRANSPH_AVX2 AUTO CACHE STRING "Compile the SPH passes for AVX2: AUTO (if the build machine has it), ON, OFF")
+set_property(CACHE GRANSPH_AVX2 PROPERTY STRINGS AUTO ON OFF)
+if(GRANSPH_AVX2 STREQUAL AUTO AND NOT GRANSPH_NATIVE)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -mavx2)
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }"
+                        GRANSPH_BUILD_MACHINE_HAS_AVX2)
+  unset(CMAKE_REQUIRED_FLAGS)
+  set(_avx2 OFF)
+  if(GRANSPH_BUILD_MACHINE_HAS_AVX2)
+    set(_avx2 ON)
+  endif()
+elseif(GRANSPH_AVX2 STREQUAL ON)
+  set(_avx2 ON)
+else()
+  set(_avx2 OFF)
+endif()
+if(_avx2)
+  list(APPEND _passes_options -mavx2)
+endif()
+message(STATUS "gransph: SPH passes compiled for AVX2: ${_avx2}")
+set_source_files_properties(src/sph/passes.cpp PROPERTIES COMPILE_OPTIONS "${_passes_options}")
 
 # Three static libraries, so that a program using the solver links only what it uses:
 #   gransph::core       particles, neighbours, kernels, SPH passes, materials, boundaries, contact,
@@ -90,6 +118,14 @@ target_include_directories(gransph_core PUBLIC ${GRANSPH_INCLUDE})
 # Public headers include Eigen (core/types.hpp) and omp.h (core/parallel.hpp); nanoflann only
 # neighbor_list.cpp.
 target_link_libraries(gransph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nanoflann::nanoflann)
+# Eigen aligns a fixed-size matrix to the widest vector register it is compiled for: a 2x2
+# (32 bytes) to 16 bytes with SSE2 and to 32 with AVX. passes.cpp alone may be compiled for AVX2
+# (GRANSPH_AVX2 above), so every translation unit, and every program built on the library,
+# fixes the alignment at SSE2's 16: one layout of every Eigen member in all of them. (Without
+# it the AVX2 object disagreed with the rest about where a MatD may lie, and the SiC cylinder's
+# histories changed from step 199.) SSE2 objects are unchanged: 16 is already their value.
+set(GRANSPH_EIGEN_ABI EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+target_compile_definitions(gransph_core PUBLIC ${GRANSPH_EIGEN_ABI})
 
 # The shipped files `gransph init` prints templates from (src/io/templates.cpp), carried in the
 # library as text; the source is regenerated when one of them changes.
@@ -155,6 +191,7 @@ if(GRANSPH_3D)
     target_include_directories(${t} PUBLIC ${GRANSPH_INCLUDE})
   endforeach()
   target_link_libraries(gransph_core3 PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE nanoflann::nanoflann)
+  target_compile_definitions(gransph_core3 PUBLIC ${GRANSPH_EIGEN_ABI})
   target_include_directories(gransph_io3 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
   target_compile_definitions(gransph_io3 PRIVATE GRANSPH_VERSION="${PROJECT_VERSION}")
   target_link_libraries(gransph_io3 PUBLIC gransph_core3 toml11::toml11
