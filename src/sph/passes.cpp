@@ -207,7 +207,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
       }
       // The pair's terms, each written as the per-pair arithmetic in the same order of operations.
       // A loop without branches (Art a template parameter), so that it vectorises.
-      alignas(64) double F_[dim][kBatch], va_[kBatch], vg_[kBatch], pi_[kBatch], mu_[kBatch], w_[kBatch];
+      alignas(64) double F_[dim][kBatch], heat_[kBatch], mu_[kBatch], w_[kBatch];
       const auto terms = [&]<bool Art>() {
         for (int l = 0; l < nb; ++l) {
           double r2 = r_[0][l] * r_[0][l], vr = v_[0][l] * r_[0][l];
@@ -236,7 +236,6 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
           // a listed pair beyond it (in the lists' skin) has no force and must not set dt, or the
           // step would depend on the skin, a cost setting. Pi g and Pi v.g vanish there anyway.
           mu_[l] = q < K::support ? mu : 0.0;
-          pi_[l] = pi;
           // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
           double F[dim];
           for (int a = 0; a < dim; ++a) {
@@ -257,11 +256,10 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
             va = v_[0][l] * fa[0];
             for (int d = 1; d < dim; ++d) va += v_[d][l] * fa[d];
           }
-          va_[l] = va;
-          // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat.
+          // Viscosity: -m_j Pi g in momentum, (1/2) m_j Pi v.g as heat (and -(1/2) m_j va).
           double vg = v_[0][l] * g[0];
           for (int d = 1; d < dim; ++d) vg += v_[d][l] * g[d];
-          vg_[l] = vg;
+          heat_[l] = pi * vg - va;
           for (int a = 0; a < dim; ++a) F_[a][l] = F[a] - pi * g[a];
         }
       };
@@ -269,9 +267,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
       for (int l = 0; l < nb; ++l, ++id) {
         PairTerm& out = pt[id];
         for (int d = 0; d < dim; ++d) out.F[static_cast<std::size_t>(d)] = F_[d][l];
-        out.va = va_[l];
-        out.vg = vg_[l];
-        out.pi = pi_[l];
+        out.heat = heat_[l];
         out.mu = mu_[l];
         out.w = w_[l];
       }
@@ -284,7 +280,6 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
   const Index n = p.n_real;
   const Vec* v = p.v.data();
   const double* m = p.m.data();
-  const bool art = s.art_stress_epsilon > 0.0;
   const bool xsph = s.xsph_epsilon > 0.0;
   const PairTerm* pt = t.data();
 
@@ -296,8 +291,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
     const auto add = [&](Index k, bool owned) {
       const std::int32_t j = nl.index[k];
       const PairTerm& tij = pt[nl.pair[k]];
-      if (art) heat -= 0.5 * m[j] * tij.va;
-      heat += 0.5 * m[j] * tij.pi * tij.vg;
+      heat += 0.5 * m[j] * tij.heat;
       mu_min = std::min(mu_min, tij.mu);
       const Vec F = Eigen::Map<const Vec>(tij.F.data());
       if (owned)

@@ -61,9 +61,9 @@ struct PairTerm {
   /// [(A_i + A_j) + f^n (R_i + R_j)] g - Pi_ij g with g = grad_i W (antisymmetric): row i adds
   /// m_j F to its acceleration, row j subtracts m_i F; m/(s^2 kg).
   std::array<double, dim> F;
-  double va;  ///< v_ij . f^n (R_i + R_j) g, the artificial stress's power (symmetric), m^3/(kg s^3)
-  double vg;  ///< v_ij . g (symmetric), 1/(m^3 s)
-  double pi;  ///< viscosity Pi_ij, m^5/(kg s^2)
+  /// Pi_ij v_ij . g - v_ij . f^n (R_i + R_j) g (symmetric), m^2/s^3 per kg/m^3: the heating by
+  /// viscosity and artificial stress, which row i (and j) multiplies by m_j / 2 (m_i / 2).
+  double heat;
   double mu;  ///< viscosity mu_ij (<= 0) within the kernel support, 0 beyond it, m/s
   double w;   ///< W / rho_bar, m/kg
 };
