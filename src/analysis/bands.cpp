@@ -329,6 +329,43 @@ std::vector<std::pair<double, std::string>> frames_until(std::vector<std::pair<d
   return series;
 }
 
+CircleStatistics circle_statistics(const std::vector<Circle>& circles, int copies) {
+  CircleStatistics out;
+  std::vector<double> counts, spacings, gaps, fwhm, w95;
+  double arc = 0, bands = 0;
+  for (const auto& c : circles) {
+    if (c.bands.empty()) continue;
+    const double nfull = static_cast<double>(c.bands.size()) * copies;
+    counts.push_back(nfull);
+    spacings.push_back(kTwoPi * c.radius / nfull);
+    arc += kTwoPi * c.radius;
+    bands += nfull;
+    std::vector<double> th;
+    for (const auto& b : c.bands) {
+      fwhm.push_back(b.fwhm);
+      w95.push_back(b.width95);
+      th.push_back(b.theta);
+      out.peak_gamma1 = std::max(out.peak_gamma1, b.peak);
+    }
+    std::sort(th.begin(), th.end());
+    const double period = kTwoPi / copies;
+    for (std::size_t k = 0; k < th.size(); ++k)
+      gaps.push_back(c.radius * (th.size() == 1 ? period : wrap(th[(k + 1) % th.size()] - th[k], period)));
+  }
+  out.count_full_circle = mean(counts);
+  out.spacing_m = mean(spacings);
+  out.spacing_pooled_m = bands > 0 ? arc / bands : 0.0;
+  if (gaps.size() > 1) {
+    const double mg = mean(gaps);
+    double v = 0;
+    for (double g : gaps) v += (g - mg) * (g - mg);
+    out.spacing_std_m = std::sqrt(v / static_cast<double>(gaps.size() - 1));
+  }
+  out.fwhm_m = mean(fwhm);
+  out.width95_m = mean(w95);
+  return out;
+}
+
 BandReport analyse_run(const std::string& run_dir, const std::string& body, const BandSettings& settings) {
   const Setup setup = read_setup(run_dir);
   const SetupBody* layer = nullptr;
@@ -384,34 +421,14 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
 
   // Final-frame statistics.
   const auto& last = rep.frames.back();
-  std::vector<double> counts, spacings, gaps, fwhm, w95;
-  for (const auto& c : last) {
-    if (c.bands.empty()) continue;
-    const double nfull = static_cast<double>(c.bands.size()) * s.copies;
-    counts.push_back(nfull);
-    spacings.push_back(kTwoPi * c.radius / nfull);
-    std::vector<double> th;
-    for (const auto& b : c.bands) {
-      fwhm.push_back(b.fwhm);
-      w95.push_back(b.width95);
-      th.push_back(b.theta);
-      rep.peak_gamma1 = std::max(rep.peak_gamma1, b.peak);
-    }
-    std::sort(th.begin(), th.end());
-    const double period = kTwoPi / s.copies;
-    for (std::size_t k = 0; k < th.size(); ++k)
-      gaps.push_back(c.radius * (th.size() == 1 ? period : wrap(th[(k + 1) % th.size()] - th[k], period)));
-  }
-  rep.band_count_full_circle = mean(counts);
-  rep.band_spacing_m = mean(spacings);
-  if (gaps.size() > 1) {
-    const double mg = mean(gaps);
-    double v = 0;
-    for (double g : gaps) v += (g - mg) * (g - mg);
-    rep.band_spacing_std_m = std::sqrt(v / static_cast<double>(gaps.size() - 1));
-  }
-  rep.band_fwhm_m = mean(fwhm);
-  rep.band_width95_m = mean(w95);
+  const CircleStatistics fin = circle_statistics(last, s.copies);
+  rep.band_count_full_circle = fin.count_full_circle;
+  rep.band_spacing_m = fin.spacing_m;
+  rep.band_spacing_pooled_m = fin.spacing_pooled_m;
+  rep.band_spacing_std_m = fin.spacing_std_m;
+  rep.band_fwhm_m = fin.fwhm_m;
+  rep.band_width95_m = fin.width95_m;
+  rep.peak_gamma1 = fin.peak_gamma1;
 
   // Initiation: the first frame with a band; its site is the circle of the highest peak.
   for (std::size_t fi = 0; fi < rep.frames.size() && !rep.initiation_time_s; ++fi) {
@@ -516,6 +533,7 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   j.line(2).key("final_time_s").number(r.times.back());
   j.line(2).key("band_count_full_circle").number(r.band_count_full_circle);
   j.line(2).key("band_spacing_m").number(r.band_spacing_m);
+  j.line(2).key("band_spacing_pooled_m").number(r.band_spacing_pooled_m);
   j.line(2).key("band_spacing_std_m").number(r.band_spacing_std_m);
   j.line(2).key("band_thickness_fwhm_m").number(r.band_fwhm_m);
   j.line(2).key("band_thickness_95pct_m").number(r.band_width95_m);

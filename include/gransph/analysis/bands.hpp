@@ -84,6 +84,22 @@ std::vector<BandCrossing> find_bands(const std::vector<double>& g, double ds, do
 std::vector<std::pair<double, double>> band_orientation(const std::vector<Vec2>& x, const std::vector<double>& g,
                                                         const Vec2& axis, double l);
 
+/// One frame's band statistics over its circles with bands, scaled to the full circle.
+struct CircleStatistics {
+  double count_full_circle = 0;  ///< mean over circles of bands x copies
+  /// Mean over circles of 2 pi r / (bands x copies). A circle with one or two bands (the outer
+  /// circles, where few bands reach) weighs as much as one with sixty, and dominates the mean.
+  double spacing_m = 0;
+  /// Pooled: sum over circles of 2 pi r over the sum of bands x copies: the arc per band of all
+  /// circles together, each circle weighted by its count. It follows the count where the mean
+  /// follows the few-band circles (cases/README.md "Band analysis").
+  double spacing_pooled_m = 0;
+  double spacing_std_m = 0;  ///< standard deviation of the gaps between adjacent band centres
+  double fwhm_m = 0, width95_m = 0;  ///< means over all bands
+  double peak_gamma1 = 0;
+};
+CircleStatistics circle_statistics(const std::vector<Circle>& circles, int copies);
+
 /// The whole-run statistics written to bands.json.
 struct BandReport {
   std::string body;       ///< the layer body's name
@@ -97,7 +113,8 @@ struct BandReport {
   std::vector<double> bore;                 ///< per frame: the bore's radius (closest particle to the axis), m
   // Final frame, over all circles:
   double band_count_full_circle = 0;  ///< mean over circles of bands x copies
-  double band_spacing_m = 0;          ///< mean arc spacing between adjacent band centres
+  double band_spacing_m = 0;          ///< mean over circles of the arc per band (CircleStatistics)
+  double band_spacing_pooled_m = 0;   ///< all circles' arc over all their bands (CircleStatistics)
   double band_spacing_std_m = 0;
   double band_fwhm_m = 0, band_width95_m = 0;
   double peak_gamma1 = 0;

@@ -87,3 +87,34 @@ TEST_CASE("frames_until: the series up to the frame nearest the time") {
   CHECK(analysis::frames_until(series, 0.0).size() == 1);
   CHECK(analysis::frames_until({}, 1e-6).empty());
 }
+
+TEST_CASE("circle statistics: the mean and the pooled spacing against their closed forms") {
+  // Two circles of a 30 deg sector (12 copies): r = 10 mm with 5 bands (60 on the full circle)
+  // and r = 20 mm with 1 band (12), and a third circle without bands, which neither counts.
+  constexpr double pi = std::numbers::pi;
+  auto circle = [](double r, int n) {
+    analysis::Circle c{};
+    c.radius = r;
+    for (int k = 0; k < n; ++k)
+      c.bands.push_back(analysis::BandCrossing{(k + 0.5) * (pi / 6) / n, 0.3 + 0.01 * k, 0.1, 50e-6, 20e-6, 1e-6});
+    return c;
+  };
+  const std::vector<analysis::Circle> circles = {circle(10e-3, 5), circle(20e-3, 1), circle(30e-3, 0)};
+  const auto st = analysis::circle_statistics(circles, 12);
+  CHECK(st.count_full_circle == doctest::Approx((60.0 + 12.0) / 2));
+  // Mean of 2 pi r / N: (2 pi 10 mm / 60 + 2 pi 20 mm / 12) / 2 = 6.109 mm, dominated by the
+  // one-band circle; pooled: 2 pi (10 + 20) mm / 72 = 2.618 mm.
+  CHECK(st.spacing_m == doctest::Approx((2 * pi * 10e-3 / 60 + 2 * pi * 20e-3 / 12) / 2).epsilon(1e-12));
+  CHECK(st.spacing_pooled_m == doctest::Approx(2 * pi * 30e-3 / 72).epsilon(1e-12));
+  // Evenly spaced bands: every gap on the inner circle is its arc per band, and the single band
+  // of the outer circle has the sector's arc as its gap.
+  const double g1 = 10e-3 * (pi / 6) / 5, g2 = 20e-3 * pi / 6;
+  const double mg = (5 * g1 + g2) / 6;
+  CHECK(st.spacing_std_m == doctest::Approx(std::sqrt((5 * (g1 - mg) * (g1 - mg) + (g2 - mg) * (g2 - mg)) / 5)));
+  CHECK(st.peak_gamma1 == doctest::Approx(0.34));
+  CHECK(st.fwhm_m == doctest::Approx(50e-6));
+  // No circle with a band: zeros, not NaN.
+  const auto none = analysis::circle_statistics({circle(10e-3, 0)}, 12);
+  CHECK(none.spacing_pooled_m == 0.0);
+  CHECK(none.count_full_circle == 0.0);
+}
