@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace gransph::sph {
 
@@ -161,9 +162,10 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 // sign of F and XSPH's velocities. Both stages write only to their own rows, so the result does
 // not depend on the thread count, and it is bit for bit what one gather computing every term
 // per neighbour gives (PairTerm).
-template <class K, bool UniformH>
+template <class K, bool UniformH, class Term>
 void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                     const Prepared& pre, PairTerm* pt, Index b, Index e) {
+                     const Prepared& pre, Term* pt, Index b, Index e) {
+  constexpr bool xsph = std::is_same_v<Term, PairTermXsph>;
   constexpr int S = SymD::size;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -228,7 +230,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
           const double f = ph.grad(inv_h) * K::dshape(q) * den * rho_sum * inv;
           double g[dim];  // grad_i W = f r_ij
           for (int d = 0; d < dim; ++d) g[d] = f * r_[d][l];
-          w_[l] = inv_rho_bar * ph.w(inv_h) * K::shape(q);
+          if constexpr (xsph) w_[l] = inv_rho_bar * ph.w(inv_h) * K::shape(q);
           // Monaghan (1992) viscosity, 1/(r^2 + eta2 h^2) = r rho_sum inv.
           const double mu = visc.mu(vr, hij, r * rho_sum * inv);
           const double pi = visc.pi(mu, 0.5 * (ci + c_[l]), inv_rho_bar);
@@ -265,23 +267,24 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
       };
       art ? terms.template operator()<true>() : terms.template operator()<false>();
       for (int l = 0; l < nb; ++l, ++id) {
-        PairTerm& out = pt[id];
+        Term& out = pt[id];
         for (int d = 0; d < dim; ++d) out.F[static_cast<std::size_t>(d)] = F_[d][l];
         out.heat = heat_[l];
         out.mu = mu_[l];
-        out.w = w_[l];
+        if constexpr (xsph) out.w = w_[l];
       }
     }
   }
 }
 
+template <class Term>
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
-                  const std::vector<PairTerm>& t, ForceRates& out, std::vector<Vec>& a) {
+                  const std::vector<Term>& t, ForceRates& out, std::vector<Vec>& a) {
+  constexpr bool xsph = std::is_same_v<Term, PairTermXsph>;
   const Index n = p.n_real;
   const Vec* v = p.v.data();
   const double* m = p.m.data();
-  const bool xsph = s.xsph_epsilon > 0.0;
-  const PairTerm* pt = t.data();
+  const Term* pt = t.data();
 
   parallel_for(n, [&](Index i) {
     const Vec vi = v[i];
@@ -290,7 +293,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
     // Entries below upper[i] have j < i: the pair's owner is j, so F is F_ji = -F_ij.
     const auto add = [&](Index k, bool owned) {
       const std::int32_t j = nl.index[k];
-      const PairTerm& tij = pt[nl.pair[k]];
+      const Term& tij = pt[nl.pair[k]];
       heat += 0.5 * m[j] * tij.heat;
       mu_min = std::min(mu_min, tij.mu);
       const Vec F = Eigen::Map<const Vec>(tij.F.data());
@@ -298,7 +301,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
         acc += m[j] * F;
       else
         acc -= m[j] * F;
-      if (xsph) dv -= (m[j] * tij.w) * (vi - v[j]);  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
+      if constexpr (xsph) dv -= (m[j] * tij.w) * (vi - v[j]);  // XSPH (Monaghan 1989): -sum m_j / rho_bar W v_ij
     };
     const Index up = nl.upper[i];
     for (Index k = nl.offsets[i]; k < up; ++k) add(k, false);
@@ -329,11 +332,17 @@ void kinematics_pass(const particles::ParticleSet& p, const neighbors::NeighborL
 void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                 const Prepared& pre, ForceRates& out, std::vector<Vec>& a) {
   out.resize(p.n_real);
-  out.pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
-  dispatch(s, p, [&]<class K, bool U>() {
-    parallel_blocks(p.n_real, [&](Index b, Index e) { force_pair_rows<K, U>(p, nl, s, pre, out.pairs.data(), b, e); });
-  });
-  force_gather(p, nl, s, out.pairs, out, a);
+  const auto run = [&]<class Term>(std::vector<Term>& pairs) {
+    pairs.resize(static_cast<std::size_t>(nl.n_unique_pairs()));
+    dispatch(s, p, [&]<class K, bool U>() {
+      parallel_blocks(p.n_real, [&](Index b, Index e) { force_pair_rows<K, U>(p, nl, s, pre, pairs.data(), b, e); });
+    });
+    force_gather(p, nl, s, pairs, out, a);
+  };
+  if (s.xsph_epsilon > 0.0)
+    run(out.pairs_xsph);
+  else
+    run(out.pairs);
 }
 
 }  // namespace gransph::sph

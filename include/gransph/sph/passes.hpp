@@ -65,7 +65,12 @@ struct PairTerm {
   /// viscosity and artificial stress, which row i (and j) multiplies by m_j / 2 (m_i / 2).
   double heat;
   double mu;  ///< viscosity mu_ij (<= 0) within the kernel support, 0 beyond it, m/s
-  double w;   ///< W / rho_bar, m/kg
+};
+
+/// The pair term of a pass with XSPH: also W / rho_bar, m/kg. (Without XSPH the pass neither
+/// computes nor stores it: 32 bytes a pair in 2D instead of 40.)
+struct PairTermXsph : PairTerm {
+  double w;
 };
 
 /// What the force pass gives besides the acceleration (which it writes into the particles' own
@@ -74,7 +79,8 @@ struct ForceRates {
   std::vector<Vec> xsph;        ///< XSPH velocity correction, m/s
   std::vector<double> heat;     ///< specific heating by viscosity and artificial stress, W/kg
   std::vector<double> mu_max;   ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
-  std::vector<PairTerm> pairs;  ///< scratch of the pass
+  std::vector<PairTerm> pairs;           ///< scratch of a pass without XSPH
+  std::vector<PairTermXsph> pairs_xsph;  ///< scratch of a pass with XSPH
   void resize(Index n);
 };
 
