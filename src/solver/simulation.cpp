@@ -25,6 +25,7 @@ using namespace detail;
 
 Simulation::Simulation(io::Case c) : case_(std::move(c)), sph_(case_.sph) {
   sph_.surface_normals = case_.contact.enabled || !case_.pressure_loads.empty();
+  sph_.time_step_limit = case_.simulation.dt <= 0;  // a fixed step reads no mu_max
   build_particles();
   skin_ = case_.skin_over_h * *std::max_element(p_.h.begin(), p_.h.end());
   rebuild_neighbors();

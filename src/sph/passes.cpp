@@ -165,7 +165,8 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 template <class K, bool UniformH, class Term>
 void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                      const Prepared& pre, Term* pt, Index b, Index e) {
-  constexpr bool xsph = std::is_same_v<Term, PairTermXsph>;
+  constexpr bool xsph = std::is_same_v<decltype(Term::w), double>;
+  constexpr bool limit = std::is_same_v<decltype(Term::mu), double>;
   constexpr int S = SymD::size;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -237,7 +238,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
           // mu_max limits the time step (Monaghan 1992) over the neighbours in the kernel's support:
           // a listed pair beyond it (in the lists' skin) has no force and must not set dt, or the
           // step would depend on the skin, a cost setting. Pi g and Pi v.g vanish there anyway.
-          mu_[l] = q < K::support ? mu : 0.0;
+          if constexpr (limit) mu_[l] = q < K::support ? mu : 0.0;
           // Momentum, symmetric stress form: dv_i/dt = sum m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) g.
           double F[dim];
           for (int a = 0; a < dim; ++a) {
@@ -270,7 +271,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
         Term& out = pt[id];
         for (int d = 0; d < dim; ++d) out.F[static_cast<std::size_t>(d)] = F_[d][l];
         out.heat = heat_[l];
-        out.mu = mu_[l];
+        if constexpr (limit) out.mu = mu_[l];
         if constexpr (xsph) out.w = w_[l];
       }
     }
@@ -280,7 +281,8 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
 template <class Term>
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                   const std::vector<Term>& t, ForceRates& out, std::vector<Vec>& a) {
-  constexpr bool xsph = std::is_same_v<Term, PairTermXsph>;
+  constexpr bool xsph = std::is_same_v<decltype(Term::w), double>;
+  constexpr bool limit = std::is_same_v<decltype(Term::mu), double>;
   const Index n = p.n_real;
   const Vec* v = p.v.data();
   const double* m = p.m.data();
@@ -295,7 +297,7 @@ void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList
       const std::int32_t j = nl.index[k];
       const Term& tij = pt[nl.pair[k]];
       heat += 0.5 * m[j] * tij.heat;
-      mu_min = std::min(mu_min, tij.mu);
+      if constexpr (limit) mu_min = std::min(mu_min, tij.mu);
       const Vec F = Eigen::Map<const Vec>(tij.F.data());
       if (owned)
         acc += m[j] * F;
@@ -339,10 +341,11 @@ void force_pass(const particles::ParticleSet& p, const neighbors::NeighborList& 
     });
     force_gather(p, nl, s, pairs, out, a);
   };
-  if (s.xsph_epsilon > 0.0)
-    run(out.pairs_xsph);
+  const bool w = s.xsph_epsilon > 0.0;
+  if (s.time_step_limit)
+    w ? run(out.pairs_mu_w) : run(out.pairs_mu);
   else
-    run(out.pairs);
+    w ? run(out.pairs_w) : run(out.pairs_plain);
 }
 
 }  // namespace gransph::sph

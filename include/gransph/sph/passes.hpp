@@ -10,6 +10,7 @@
 //    symmetric stress form, artificial viscosity and artificial stress, the heating by both
 //    (their work, so that energy is conserved), and the XSPH correction.
 #include <array>
+#include <type_traits>
 #include <vector>
 
 #include "gransph/kernels/kernels.hpp"
@@ -30,6 +31,9 @@ struct Settings {
   /// Also compute the colour-gradient surface normals (set by the solver when contact or a
   /// pressure load needs them; not a case-file key).
   bool surface_normals = false;
+  /// Also compute the viscosity's largest |mu_ij| per particle, ForceRates::mu_max (the
+  /// adaptive step's limit; the solver clears it for a fixed step; not a case-file key).
+  bool time_step_limit = true;
 };
 
 /// Per-particle factors prepared before a pass (sized to all particles, ghosts included).
@@ -57,6 +61,12 @@ struct KinematicRates {
 /// record per neighbour. Every term is either symmetric in i and j or antisymmetric, and an
 /// antisymmetric one is exactly negated for row j: g_ji = -g_ij, and IEEE rounding is
 /// sign-symmetric, so both rows sum what each would have computed for itself, bit for bit.
+/// The empty member of a PairTerm without that term (it takes no space; one type per member,
+/// as two empty members of one type may not share an address).
+template <int>
+struct NoTerm {};
+
+template <bool Mu, bool W>
 struct PairTerm {
   /// [(A_i + A_j) + f^n (R_i + R_j)] g - Pi_ij g with g = grad_i W (antisymmetric): row i adds
   /// m_j F to its acceleration, row j subtracts m_i F; m/(s^2 kg).
@@ -64,14 +74,15 @@ struct PairTerm {
   /// Pi_ij v_ij . g - v_ij . f^n (R_i + R_j) g (symmetric), m^2/s^3 per kg/m^3: the heating by
   /// viscosity and artificial stress, which row i (and j) multiplies by m_j / 2 (m_i / 2).
   double heat;
-  double mu;  ///< viscosity mu_ij (<= 0) within the kernel support, 0 beyond it, m/s
+  /// Viscosity mu_ij (<= 0) within the kernel support, 0 beyond it, m/s: only where the step
+  /// is adaptive (Settings::time_step_limit).
+  [[no_unique_address]] std::conditional_t<Mu, double, NoTerm<0>> mu;
+  /// W / rho_bar, m/kg: only with XSPH.
+  [[no_unique_address]] std::conditional_t<W, double, NoTerm<1>> w;
 };
-
-/// The pair term of a pass with XSPH: also W / rho_bar, m/kg. (Without XSPH the pass neither
-/// computes nor stores it: 32 bytes a pair in 2D instead of 40.)
-struct PairTermXsph : PairTerm {
-  double w;
-};
+// What a pass neither needs nor computes, it does not store: 24 to 40 bytes a pair in 2D.
+static_assert(sizeof(PairTerm<false, false>) == (dim + 1) * sizeof(double));
+static_assert(sizeof(PairTerm<true, true>) == (dim + 3) * sizeof(double));
 
 /// What the force pass gives besides the acceleration (which it writes into the particles' own
 /// array).
@@ -79,8 +90,11 @@ struct ForceRates {
   std::vector<Vec> xsph;        ///< XSPH velocity correction, m/s
   std::vector<double> heat;     ///< specific heating by viscosity and artificial stress, W/kg
   std::vector<double> mu_max;   ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
-  std::vector<PairTerm> pairs;           ///< scratch of a pass without XSPH
-  std::vector<PairTermXsph> pairs_xsph;  ///< scratch of a pass with XSPH
+  // Scratch of the pass: the one of its kind (an adaptive step: mu; XSPH: w) in use.
+  std::vector<PairTerm<true, false>> pairs_mu;
+  std::vector<PairTerm<true, true>> pairs_mu_w;
+  std::vector<PairTerm<false, false>> pairs_plain;
+  std::vector<PairTerm<false, true>> pairs_w;
   void resize(Index n);
 };
 
