@@ -6,8 +6,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "gransph/core/types.hpp"
 
@@ -39,15 +41,38 @@ void parallel_blocks(Index n, F&& f) {
   }
 }
 
-/// f(begin, end) over chunks of [0, n) handed out to the threads as they finish (dynamic
-/// schedule): for work whose cost per item varies a lot, like the material laws (a plastic
-/// granular return costs ten elastic steps). Each item is still processed exactly once, alone,
-/// so the results do not depend on the schedule.
+/// f(begin, end) over chunks of [0, n), balanced as the threads finish: for work whose cost
+/// per item varies a lot, like the material laws (a plastic granular return costs ten elastic
+/// steps). Each thread first takes the chunks of its own block (thread_block's, so that the
+/// particles' data is in its cache from the passes), in order; then it helps the others, taking
+/// their next chunks. (OpenMP's dynamic schedule handed the chunks out round-robin, so that at
+/// 2 threads half of each thread's chunks had been touched by the other core in the passes: the
+/// elastic rings' material update took 10% of the step at 2 threads against 4% at 1.) Each item
+/// is processed exactly once, alone, so the results do not depend on the schedule.
 template <class F>
 void parallel_chunks(Index n, Index chunk, F&& f) {
   const Index nc = (n + chunk - 1) / chunk;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (Index c = 0; c < nc; ++c) f(c * chunk, std::min(n, (c + 1) * chunk));
+  struct alignas(64) Range {  // one cache line each: the counters are written by every thread
+    std::atomic<Index> next{0};
+    Index end = 0;
+  };
+  std::vector<Range> ranges(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+#pragma omp parallel
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+    for (int u = 0; u < nt; ++u) {
+      ranges[static_cast<std::size_t>(u)].next.store(nc * u / nt, std::memory_order_relaxed);
+      ranges[static_cast<std::size_t>(u)].end = nc * (u + 1) / nt;
+    }
+    // (the single's barrier publishes the ranges)
+    for (int k = 0; k < nt; ++k) {
+      Range& r = ranges[static_cast<std::size_t>((t + k) % nt)];
+      for (Index c = r.next.fetch_add(1, std::memory_order_relaxed); c < r.end;
+           c = r.next.fetch_add(1, std::memory_order_relaxed))
+        f(c * chunk, std::min(n, (c + 1) * chunk));
+    }
+  }
 }
 
 /// The largest value of g(i) over [0, n) (-inf when n = 0), in parallel.
