@@ -104,8 +104,9 @@ class SignalGuard {
   }, old_term_{};
 };
 
-/// Steps between the in-memory copies of the state a failed step falls back to.
-constexpr long kSnapshotEvery = 10;  // about 0.5% of a step's cost
+/// Steps between the in-memory copies of the state a failed step falls back to. The copy is
+/// serial: every 10 steps it cost the rings 4% of the step at 2 threads (tools/README.md).
+constexpr long kSnapshotEvery = 50;
 
 /// One run in one directory: its output streams, its output schedule and its checkpoints.
 class Runner {
