@@ -155,8 +155,9 @@ TEST_CASE("restart_sigterm") {
 TEST_CASE("guard_non_finite") {
   // tests/data/unstable_ring.toml takes a fixed step of 1.35 h/c_l (unstable): the velocities
   // blow up at step 98. The run stops (exit 3) naming step, time, particle, body and field;
-  // failure.txt says the same; the last good state (step 90, the last of the ten-step
-  // snapshots) is the checkpoint and the series' last frame; there is no summary.json.
+  // failure.txt says the same; the last good state (step 50, the last of the 50-step
+  // snapshots: kSnapshotEvery in src/solver/run.cpp) is the checkpoint and the series' last
+  // frame (t = 50 x 3.5e-8 s); there is no summary.json.
   const fs::path out = fs::temp_directory_path() / "gransph_guard";
   fs::remove_all(out);
   // The plausibility guards off: they stop this run at step 10 (test_guards.cpp).
@@ -165,13 +166,13 @@ TEST_CASE("guard_non_finite") {
   CAPTURE(r.out);
   CHECK(r.code == 3);
   for (const char* part :
-       {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity", "last good state (step 90"})
+       {"step 98,", "t = 3.43e-06 s", "particle 18 of body 'ring'", "non-finite velocity", "last good state (step 50"})
     CHECK(r.out.find(part) != std::string::npos);
   CHECK(fs::exists(out / "failure.txt"));
   CHECK(slurp(out / "failure.txt").find("particle 18 of body 'ring'") != std::string::npos);
   CHECK(!fs::exists(out / "summary.json"));
   CHECK(fs::exists(out / "frames" / "frame_000001.vtp"));
-  CHECK(slurp(out / "unstable_ring.pvd").find("timestep=\"3.15") != std::string::npos);
+  CHECK(slurp(out / "unstable_ring.pvd").find("timestep=\"1.75") != std::string::npos);
   fs::remove_all(out);
 }
 
@@ -193,7 +194,7 @@ TEST_CASE("guard_law_failure") {
   CAPTURE(r.out);
   CHECK(r.code == 3);
   for (const char* part : {"step 4681,", "particle 58 of body 'powder'", "the material update failed",
-                           "no admissible active set", "last good state (step 4680"})
+                           "no admissible active set", "last good state (step 4650"})
     CHECK(r.out.find(part) != std::string::npos);
   CHECK(fs::exists(out / "failure.txt"));
   CHECK(slurp(out / "failure.txt").find("the material update failed") != std::string::npos);
