@@ -94,7 +94,7 @@ struct CircleStatistics {
   /// circles together, each circle weighted by its count. It follows the count where the mean
   /// follows the few-band circles (cases/README.md "Band analysis").
   double spacing_pooled_m = 0;
-  double spacing_std_m = 0;  ///< standard deviation of the gaps between adjacent band centres
+  double spacing_std_m = 0;          ///< standard deviation of the gaps between adjacent band centres
   double fwhm_m = 0, width95_m = 0;  ///< means over all bands
   double peak_gamma1 = 0;
 };

@@ -87,9 +87,9 @@ static_assert(sizeof(PairTerm<true, true>) == (dim + 3) * sizeof(double));
 /// What the force pass gives besides the acceleration (which it writes into the particles' own
 /// array).
 struct ForceRates {
-  std::vector<Vec> xsph;        ///< XSPH velocity correction, m/s
-  std::vector<double> heat;     ///< specific heating by viscosity and artificial stress, W/kg
-  std::vector<double> mu_max;   ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
+  std::vector<Vec> xsph;       ///< XSPH velocity correction, m/s
+  std::vector<double> heat;    ///< specific heating by viscosity and artificial stress, W/kg
+  std::vector<double> mu_max;  ///< largest |mu_ij| of the viscosity, m/s (time-step limit)
   // Scratch of the pass: the one of its kind (an adaptive step: mu; XSPH: w) in use.
   std::vector<PairTerm<true, false>> pairs_mu;
   std::vector<PairTerm<true, true>> pairs_mu_w;
