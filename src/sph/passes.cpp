@@ -157,11 +157,11 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 
 // The force pass in two stages. Stage 1 computes, once per unordered pair, every term that is
 // symmetric or antisymmetric in i and j: the stress, artificial-stress and viscous pair force F
-// (without the masses), the powers v_ij . (artificial-stress force) and v_ij . g, the viscosity's
-// Pi_ij and mu_ij and XSPH's W/rho_bar. Stage 2 gathers them per particle with the masses, the
-// sign of F and XSPH's velocities. Both stages write only to their own rows, so the result does
-// not depend on the thread count, and it is bit for bit what one gather computing every term
-// per neighbour gives (PairTerm).
+// (without the masses), the heating Pi_ij v_ij . g - v_ij . (artificial-stress force), and where
+// the pass needs them the viscosity's mu_ij (an adaptive step) and XSPH's W/rho_bar. Stage 2
+// gathers them per particle with the masses, the sign of F and XSPH's velocities. Both stages
+// write only to their own rows, so the result does not depend on the thread count, and it is bit
+// for bit what one gather computing every term per neighbour gives (PairTerm).
 template <class K, bool UniformH, class Term>
 void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                      const Prepared& pre, Term* pt, Index b, Index e) {
