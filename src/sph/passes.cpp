@@ -5,7 +5,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 namespace gransph::sph {
 
@@ -165,8 +164,7 @@ void kinematics_gather(const particles::ParticleSet& p, const neighbors::Neighbo
 template <class K, bool UniformH, class Term>
 void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                      const Prepared& pre, Term* pt, Index b, Index e) {
-  constexpr bool xsph = std::is_same_v<decltype(Term::w), double>;
-  constexpr bool limit = std::is_same_v<decltype(Term::mu), double>;
+  constexpr bool xsph = Term::has_w, limit = Term::has_mu;
   constexpr int S = SymD::size;
   const Vec* x = p.x.data();
   const Vec* v = p.v.data();
@@ -281,8 +279,7 @@ void force_pair_rows(const particles::ParticleSet& p, const neighbors::NeighborL
 template <class Term>
 void force_gather(const particles::ParticleSet& p, const neighbors::NeighborList& nl, const Settings& s,
                   const std::vector<Term>& t, ForceRates& out, std::vector<Vec>& a) {
-  constexpr bool xsph = std::is_same_v<decltype(Term::w), double>;
-  constexpr bool limit = std::is_same_v<decltype(Term::mu), double>;
+  constexpr bool xsph = Term::has_w, limit = Term::has_mu;
   const Index n = p.n_real;
   const Vec* v = p.v.data();
   const double* m = p.m.data();

@@ -56,18 +56,20 @@ struct KinematicRates {
   void resize(Index n);
 };
 
-/// The force pass's terms of one unordered pair {i, j} (NeighborList::pair), computed once by
-/// its owner row i < j and gathered by both rows; kept together so that the gather reads one
-/// record per neighbour. Every term is either symmetric in i and j or antisymmetric, and an
-/// antisymmetric one is exactly negated for row j: g_ji = -g_ij, and IEEE rounding is
-/// sign-symmetric, so both rows sum what each would have computed for itself, bit for bit.
 /// The empty member of a PairTerm without that term (it takes no space; one type per member,
 /// as two empty members of one type may not share an address).
 template <int>
 struct NoTerm {};
 
+/// The force pass's terms of one unordered pair {i, j} (NeighborList::pair), computed once by
+/// its owner row i < j and gathered by both rows; kept together so that the gather reads one
+/// record per neighbour. Every term is either symmetric in i and j or antisymmetric, and an
+/// antisymmetric one is exactly negated for row j: g_ji = -g_ij, and IEEE rounding is
+/// sign-symmetric, so both rows sum what each would have computed for itself, bit for bit.
 template <bool Mu, bool W>
 struct PairTerm {
+  static constexpr bool has_mu = Mu;  ///< the pass limits the step (Settings::time_step_limit)
+  static constexpr bool has_w = W;    ///< the pass has XSPH
   /// [(A_i + A_j) + f^n (R_i + R_j)] g - Pi_ij g with g = grad_i W (antisymmetric): row i adds
   /// m_j F to its acceleration, row j subtracts m_i F; m/(s^2 kg).
   std::array<double, dim> F;
