@@ -421,14 +421,7 @@ BandReport analyse_run(const std::string& run_dir, const std::string& body, cons
 
   // Final-frame statistics.
   const auto& last = rep.frames.back();
-  const CircleStatistics fin = circle_statistics(last, s.copies);
-  rep.band_count_full_circle = fin.count_full_circle;
-  rep.band_spacing_m = fin.spacing_m;
-  rep.band_spacing_pooled_m = fin.spacing_pooled_m;
-  rep.band_spacing_std_m = fin.spacing_std_m;
-  rep.band_fwhm_m = fin.fwhm_m;
-  rep.band_width95_m = fin.width95_m;
-  rep.peak_gamma1 = fin.peak_gamma1;
+  rep.last = circle_statistics(last, s.copies);
 
   // Initiation: the first frame with a band; its site is the circle of the highest peak.
   for (std::size_t fi = 0; fi < rep.frames.size() && !rep.initiation_time_s; ++fi) {
@@ -531,13 +524,13 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   j.line(2).key("sector_copies").integer(r.copies);
   j.line(2).key("particle_spacing_m").number(r.spacing);
   j.line(2).key("final_time_s").number(r.times.back());
-  j.line(2).key("band_count_full_circle").number(r.band_count_full_circle);
-  j.line(2).key("band_spacing_m").number(r.band_spacing_m);
-  j.line(2).key("band_spacing_pooled_m").number(r.band_spacing_pooled_m);
-  j.line(2).key("band_spacing_std_m").number(r.band_spacing_std_m);
-  j.line(2).key("band_thickness_fwhm_m").number(r.band_fwhm_m);
-  j.line(2).key("band_thickness_95pct_m").number(r.band_width95_m);
-  j.line(2).key("peak_gamma1").number(r.peak_gamma1);
+  j.line(2).key("band_count_full_circle").number(r.last.count_full_circle);
+  j.line(2).key("band_spacing_m").number(r.last.spacing_m);
+  j.line(2).key("band_spacing_pooled_m").number(r.last.spacing_pooled_m);
+  j.line(2).key("band_spacing_std_m").number(r.last.spacing_std_m);
+  j.line(2).key("band_thickness_fwhm_m").number(r.last.fwhm_m);
+  j.line(2).key("band_thickness_95pct_m").number(r.last.width95_m);
+  j.line(2).key("peak_gamma1").number(r.last.peak_gamma1);
   j.line(2).key("initiation_time_s");
   optional(r.initiation_time_s);
   j.line(2).key("initiation_radial_fraction");
@@ -629,9 +622,9 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
         << (r.copies > 1 ? std::to_string(std::lround(360.0 / r.copies)) + "deg" : std::string("ring"));
   std::vector<std::string> mine = {material,
                                    label.str(),
-                                   num(r.band_fwhm_m * 1e6),
-                                   num(r.band_spacing_m * 1e3),
-                                   num(r.band_count_full_circle),
+                                   num(r.last.fwhm_m * 1e6),
+                                   num(r.last.spacing_m * 1e3),
+                                   num(r.last.count_full_circle),
                                    num(r.total_band_displacement_m * 1e6),
                                    num(r.global_tangential_strain),
                                    num(r.localized_strain),
@@ -657,7 +650,7 @@ void write_band_report(const BandReport& r, const std::string& out_dir, const st
   md << "\nband_thickness_um of gransph_sph is the FWHM: the width of gamma1 at half the band's height above its "
         "background (the higher of the two flanking minima). The paper's 95% width, between the points where gamma1 "
         "falls to 0.95 of its peak, is "
-     << num(r.band_width95_m * 1e6)
+     << num(r.last.width95_m * 1e6)
      << " um: it measures only the band's top, so it is the smaller of the two on a sharp band over a low background, "
         "and the larger only on a low band over a high background (background above 0.9 of the peak). Spacing and "
         "count are scaled to the full circumference; strains are at the layer's inner boundary.\n";

@@ -175,8 +175,8 @@ int bands(const BandArgs& a) {
   std::printf(
       "  bands (full circle) %.1f, spacing %.3f mm (pooled %.3f mm), FWHM %.0f um, 95%% width %.0f um, peak gamma1 "
       "%.3f\n",
-      rep.band_count_full_circle, rep.band_spacing_m * 1e3, rep.band_spacing_pooled_m * 1e3, rep.band_fwhm_m * 1e6,
-      rep.band_width95_m * 1e6, rep.peak_gamma1);
+      rep.last.count_full_circle, rep.last.spacing_m * 1e3, rep.last.spacing_pooled_m * 1e3, rep.last.fwhm_m * 1e6,
+      rep.last.width95_m * 1e6, rep.last.peak_gamma1);
   std::printf("  global tangential strain %.4f (localized %.4f, homogeneous %.4f)\n", rep.global_tangential_strain,
               rep.localized_strain, rep.homogeneous_strain);
   std::printf(

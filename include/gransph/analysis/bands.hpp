@@ -111,13 +111,7 @@ struct BandReport {
   std::vector<std::vector<Circle>> frames;  ///< per frame, per circle
   std::vector<double> r_in, r_out;          ///< per frame: mean radius of the initial inner/outer rows, m
   std::vector<double> bore;                 ///< per frame: the bore's radius (closest particle to the axis), m
-  // Final frame, over all circles:
-  double band_count_full_circle = 0;  ///< mean over circles of bands x copies
-  double band_spacing_m = 0;          ///< mean over circles of the arc per band (CircleStatistics)
-  double band_spacing_pooled_m = 0;   ///< all circles' arc over all their bands (CircleStatistics)
-  double band_spacing_std_m = 0;
-  double band_fwhm_m = 0, band_width95_m = 0;
-  double peak_gamma1 = 0;
+  CircleStatistics last;                    ///< the final frame's, over all circles
   std::optional<double> initiation_time_s, initiation_fraction;  ///< first frame with a band
   std::optional<double> band_speed_m_per_s;                      ///< slope of the outermost band radius - r_in
   double global_tangential_strain = 0;                           ///< r_in(t)/r_in(0) - 1, final
