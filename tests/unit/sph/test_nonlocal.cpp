@@ -105,3 +105,36 @@ TEST_CASE(
   CHECK(nl.of(edge).size() < nl.of(l.centre).size() / 3);
   CHECK(sph::bell_average(l.p, edge, nl.of(edge), 8 * dx, value) == doctest::Approx(0.37).epsilon(1e-14));
 }
+
+TEST_CASE("bell_average of a plane wave cos(k.x) is its transform 48 J3(kR)/(kR)^3, in any direction") {
+  // The continuum: int_0^1 (1 - s^2)^2 J0(a s) s ds = 8 J3(a)/a^3 (Gradshteyn & Ryzhik 6.567.1),
+  // over int_0^1 (1 - s^2)^2 s ds = 1/6, so the bell average of cos(k.x) at x = 0 is
+  // W(kR) = 48 J3(kR)/(kR)^3, a closed form independent of the code. W = 1 - (kR)^2/16 + ...
+  // is the R^2/16 laplacian above; W(kR) < 1 for every kR > 0 is what makes g (gamma1 -
+  // gamma1_bar) stiffen every wavelength, by g (1 - W) (cases/materials/README.md, Internal length).
+  auto W = [](double a) { return 48.0 * std::cyl_bessel_j(3.0, a) / (a * a * a); };
+  const double dx = 1e-5;
+  const Lattice l = lattice(20, dx);
+  for (const double ratio : {8.0, 16.0}) {
+    const double R = ratio * dx;
+    std::vector<double> value(static_cast<std::size_t>(l.p.size())), radius(value.size(), R);
+    neighbors::NeighborList nl;
+    neighbors::build_within(l.p, radius, 0.0, nl);
+    double worst = 0;
+    for (const double kR : {0.5, 1.0, 2.0, 4.0, 6.0}) {
+      for (const double angle : {0.0, 0.5236, 0.7854}) {  // 0, 30 and 45 deg to the lattice
+        const Vec k = (kR / R) * Vec(std::cos(angle), std::sin(angle));
+        for (Index j = 0; j < l.p.size(); ++j) value[j] = std::cos(k.dot(l.p.x[j]));
+        const double got = sph::bell_average(l.p, l.centre, nl.of(l.centre), R, value);
+        worst = std::max(worst, std::abs(got - W(kR)));
+      }
+    }
+    // Measured: 1.45e-4 at R = 8 dx and 1.44e-5 at 16 dx (the lattice sum against the
+    // integral, as for y^2 above); the bounds are 4x those.
+    CHECK(worst < (ratio == 8.0 ? 6e-4 : 6e-5));
+  }
+  // The closed form's own limits: W = 1 - a^2/16 + a^4/640 - ... for small a (J3's series), and
+  // |W| < 1 beyond.
+  CHECK(W(1e-2) == doctest::Approx(1.0 - 1e-4 / 16.0 + 1e-8 / 640.0).epsilon(1e-13));
+  for (double a = 0.1; a < 40.0; a += 0.1) CHECK(std::abs(W(a)) < 1.0);
+}
