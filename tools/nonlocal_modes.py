@@ -24,10 +24,14 @@ def bell_transform(a):
     return 48.0 * j3 / a**3
 
 
+GRID = np.linspace(1e-3, 12.0, 120001)  # a, through the maximum of 1 - W (a = 7.59)
+ONE_MINUS_W = 1.0 - bell_transform(GRID)
+MAX_ONE_MINUS_W = float(ONE_MINUS_W.max())
+
+
 def critical_a(ratio):
     """The root a_c of 1 - W(a) = ratio on the rising branch (None where ratio >= max(1 - W))."""
-    a = np.linspace(1e-3, 12.0, 120001)
-    one_minus = 1.0 - bell_transform(a)
+    a, one_minus = GRID, ONE_MINUS_W
     top = int(np.argmax(one_minus))
     if ratio >= one_minus[top]:
         return None
@@ -70,7 +74,6 @@ def main():
         cases += slopes_from_point(args.point)
     if not cases:
         ap.error("give --H or --point")
-    top = float(np.max(1.0 - bell_transform(np.linspace(1e-3, 12.0, 120001))))
     for label, h in cases:
         if not (h < 0):
             print(f"{label}: H = {h / 1e6:.3g} MPa, no softening: no mode grows from the material alone")
@@ -78,7 +81,7 @@ def main():
         ratio = -h / args.g
         a = critical_a(ratio)
         if a is None:
-            print(f"{label}: H = {h / 1e6:.3g} MPa, |H|/g = {ratio:.3g} >= {top:.4f}: every short wave grows "
+            print(f"{label}: H = {h / 1e6:.3g} MPa, |H|/g = {ratio:.3g} >= {MAX_ONE_MINUS_W:.4f}: every short wave grows "
                   "(the band's width is the discretisation's)")
             continue
         lam = 2.0 * math.pi * args.R / a
