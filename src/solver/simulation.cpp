@@ -109,7 +109,7 @@ void Simulation::wrap_into_cell() {
 
 void Simulation::build_neighbors() {
   const double h_max = *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real);
-  const double support = std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; }, sph_.kernel);
+  const double support = kernel_support();
   // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
   const double contact_radius = case_.contact.enabled ? 1.5 * h_max / sph_.h_over_dx : 0.0;
   // The ghosts reach as far as the SPH sums, the contact candidates and the nonlocal averages.

@@ -51,9 +51,10 @@ struct AnandGu {
     double gamma2 = 0.0;          ///< accumulated multiplier of the consolidation mechanism
     double plastic_volume = 0.0;  ///< accumulated plastic volumetric strain, ln(eta0/eta)
     Active active = elastic;      ///< the active set of the last step
-    /// gamma1 - gamma1_bar at the start of the last step, gamma1_bar its nonlocal average (the
-    /// internal length, cases/materials/README.md): written by the SPH solver before each update,
-    /// 0 where nothing writes it (a material point is homogeneous: gamma1_bar = gamma1).
+    /// The internal length's excess e at the start of the last step (cases/materials/README.md):
+    /// gamma1 - gamma1_bar, gamma1_bar its nonlocal average, or -l^2 laplacian(gamma1) in the
+    /// gradient form; written by the SPH solver before each update, 0 where nothing writes it (a
+    /// material point is homogeneous: gamma1_bar = gamma1, laplacian(gamma1) = 0).
     double gamma1_excess = 0.0;
     /// Output only (no update reads them): the yield functions at the stress, Pa (phi2 = -inf:
     /// cap inactive), filled by derive() where outputs are written, not by update().
@@ -73,7 +74,8 @@ struct AnandGu {
       StateField<State, double>{"phi1", &State::phi1, "Pa", "distortion yield function (eqs. 4-7), output only"},
       StateField<State, double>{"phi2", &State::phi2, "Pa", "cap yield function (eq. 22), output only"},
       StateField<State, double>{"gamma1_excess", &State::gamma1_excess, "1",
-                                "gamma1 minus its nonlocal average at the last step's start (internal length)"}};
+                                "the internal length's excess at the last step's start: gamma1 minus its nonlocal "
+                                "average, or -l^2 laplacian(gamma1)"}};
   static constexpr auto state_names = state_layout.names();
   static constexpr auto state_units = state_layout.units();
   static constexpr auto state_descriptions = state_layout.descriptions();
@@ -132,12 +134,13 @@ struct AnandGu {
   };
   ElasticTerms elastic_terms(const State& s, double rho) const;
 
-  /// The internal length: the radius R of the nonlocal average of gamma1 (m; 0: the local law),
-  /// and the state fields the solver averages and writes.
+  /// The internal length: the radius R of the nonlocal average of gamma1 (m; 0: none), the length
+  /// l of the gradient form (m; 0: none; both 0: the local law), and the state fields the solver
+  /// reads (gamma1) and writes (the excess e: gamma1 - gamma1_bar, or -l^2 laplacian(gamma1)).
   double nonlocal_radius() const { return p_.nonlocal_length; }
+  double gradient_length() const { return p_.gradient_length; }
   static constexpr std::string_view nonlocal_variable = "gamma1", nonlocal_excess = "gamma1_excess";
-  /// The parameters of a step from state s: p_ with cohesion_shift = g (gamma1 - gamma1_bar)
-  /// (s.gamma1_excess), bounded so that the effective cohesion stays in [0, 0.9 s*] (eq. 26's
+  /// The parameters of a step from state s: p_ with cohesion_shift = g e (e = s.gamma1_excess), bounded so that the effective cohesion stays in [0, 0.9 s*] (eq. 26's
   /// atanh(c/s*) needs |c| < s*; a strength lowered by more than its cohesion would move the
   /// cone's apex into compression).
   anand_gu::StepParams step_params(const State& s) const;

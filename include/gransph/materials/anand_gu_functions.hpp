@@ -38,10 +38,12 @@ struct Params {
   double relaxation_time = 1e-13;           ///< T_R, s, eqs. 27-29
   double initial_relative_density = 0.378;  ///< eta0, eq. 25 (the bodies start at rho_s eta0)
   // The internal length (not in the paper; cases/materials/README.md "Internal length"): the
-  // distortion's strength carries g (gamma1 - gamma1_bar), gamma1_bar the average of gamma1 over
-  // a disc of radius R (the integral form of gradient plasticity). Both 0: the paper's local law.
+  // distortion's strength carries g e, with e = gamma1 - gamma1_bar, gamma1_bar the average of
+  // gamma1 over a disc of radius R (the integral form of gradient plasticity), or e = -l^2
+  // laplacian(gamma1) (its gradient form). All 0: the paper's local law.
   double nonlocal_length = 0.0;   ///< R, m: the radius of the weight (1 - r^2/R^2)^2 of gamma1_bar
-  double gradient_modulus = 0.0;  ///< g, Pa: the strength per unit of gamma1 - gamma1_bar
+  double gradient_length = 0.0;   ///< l, m: the gradient form's length
+  double gradient_modulus = 0.0;  ///< g, Pa: the strength per unit of the excess e
 };
 
 /// The parameters of one particle's step: the law's and the internal length's strength term
@@ -53,7 +55,7 @@ struct StepParams : Params {
 
 /// The case-file keys of an anand_gu material (all required), in the order they are read and
 /// checked.
-inline constexpr std::array<materials::Parameter<Params>, 24> kParameters{{
+inline constexpr std::array<materials::Parameter<Params>, 25> kParameters{{
     {"solid_density", &Params::solid_density, "kg/m^3", above(0), "rho_s, the density of the solid grains (Table 3)"},
     {"dense_youngs_modulus", &Params::dense_youngs_modulus, "Pa", above(0),
      "E(1), Young's modulus at full density (eq. 3)"},
@@ -134,23 +136,28 @@ inline constexpr std::array<materials::Parameter<Params>, 24> kParameters{{
      "eta0, the relative density the bodies start at (eq. 25)"},
     {"nonlocal_length", &Params::nonlocal_length, "m", at_least(0),
      "R, the radius of the nonlocal average gamma1_bar of gamma1 (internal length; 0: local)", Need::optional},
+    {"gradient_length", &Params::gradient_length, "m", at_least(0),
+     "l, the length of the gradient form -l^2 laplacian(gamma1) (internal length; 0: local)", Need::optional},
     {"gradient_modulus", &Params::gradient_modulus, "Pa", at_least(0),
-     "g, the distortion strength per unit of gamma1 - gamma1_bar (internal length; 0: local)", Need::optional},
+     "g, the distortion strength per unit of the excess (internal length; 0: local)", Need::optional},
 }};
 
 /// The constraints between the keys, checked after their ranges.
-inline constexpr std::array<materials::Relation<Params>, 3> kRelations{{
+inline constexpr std::array<materials::Relation<Params>, 4> kRelations{{
     // c(eta) <= c(1) = A must stay below s*: the tension limit atanh(c/s*) needs c < s*.
     {"cohesion_a", &Params::cohesion_a, [](const Params& p) { return p.cohesion_a < p.s_star; },
      "< s_star (the tension limit needs c < s*)"},
     // nu must stay in (-1, 0.5) for every eta in [0, 1].
     {"nu2", &Params::nu2, [](const Params& p) { return p.dense_poisson_ratio * std::exp(p.nu2) < 0.5; },
      "small enough that nu(0) = nu_dense exp(nu2) < 0.5"},
-    // The internal length needs both: a radius without a modulus, or a modulus without a radius,
-    // would silently be the local law.
+    // The internal length needs a modulus and one length: a length without a modulus, or a modulus
+    // without a length, would silently be the local law.
     {"gradient_modulus", &Params::gradient_modulus,
-     [](const Params& p) { return (p.gradient_modulus > 0) == (p.nonlocal_length > 0); },
-     "> 0 exactly when nonlocal_length > 0 (give both, or neither)"},
+     [](const Params& p) { return (p.gradient_modulus > 0) == (p.nonlocal_length > 0 || p.gradient_length > 0); },
+     "> 0 exactly when nonlocal_length or gradient_length > 0 (give a modulus with a length, or neither)"},
+    {"gradient_length", &Params::gradient_length,
+     [](const Params& p) { return !(p.gradient_length > 0 && p.nonlocal_length > 0); },
+     "> 0 only when nonlocal_length = 0 (the integral form or the gradient form, not both)"},
 }};
 
 /// Throws std::invalid_argument naming the first parameter out of its range.

@@ -142,8 +142,11 @@ class Simulation {
   /// The radius of the nonlocal average of every particle's law (0: local), ghosts included,
   /// and the lists of nonlocal_averages (after the ghosts are made).
   void build_nonlocal();
-  /// The largest radius of the laws' nonlocal averages, m (0: none).
+  /// The largest radius of the laws' nonlocal sums, m (0: none): R, or the kernel's support for
+  /// the gradient form.
   double nonlocal_reach() const;
+  /// The SPH kernel's support in smoothing lengths (2 for the cubic spline and Wendland C2).
+  double kernel_support() const;
   void set_rigid(double t, bool positions);
   /// Non-finite values and the per-particle guards (speed, negative energy); throws NumericalError.
   void check_finite();
@@ -173,7 +176,8 @@ class Simulation {
   particles::ParticleSet p_;
   neighbors::NeighborList nl_;
   neighbors::NeighborList nonlocal_nl_;  ///< the internal length's lists (empty: no nonlocal law)
-  std::vector<double> nonlocal_radius_;  ///< all particles: their law's radius R, m (0: local)
+  std::vector<double> nonlocal_radius_;  ///< all particles: the radius of their sum, m (0: local)
+  std::vector<double> nonlocal_gradient_;  ///< all particles: their law's gradient length l, m (0: not that form)
   std::vector<double> nonlocal_value_;   ///< scratch: the averaged variable of all particles
   sph::Prepared pre_;
   sph::KinematicRates kin_;

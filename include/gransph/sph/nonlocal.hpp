@@ -32,3 +32,34 @@ inline double bell_average(const particles::ParticleSet& p, Index i, std::span<c
 }
 
 }  // namespace gransph::sph
+
+namespace gransph::sph {
+
+/// The laplacian of `value` at i from the same bell weight over a disc of radius R, normalised by
+/// the weights' own second moment:
+///   lap_i = 2 dim sum_j w_ij V_j (value_j - value_i) / sum_j w_ij V_j r_ij^2.
+/// Exact for a quadratic field wherever the neighbourhood's weighted second moments are isotropic
+/// and its odd moments vanish (a lattice's interior); in the continuum its transfer of a plane wave
+/// cos(k.x) is -16 (1 - W(kR)) / R^2 (the plane), which tends to -k^2 as kR -> 0. At a free surface
+/// the odd moments no longer cancel and it carries a first-order error, as every one-sided
+/// estimate does. The gradient form of the internal length evaluates it at the SPH kernel's
+/// support (cases/materials/README.md "Internal length").
+inline double bell_laplacian(const particles::ParticleSet& p, Index i, std::span<const std::int32_t> row, double R,
+                             const std::vector<double>& value) {
+  constexpr int dim = Vec::RowsAtCompileTime;
+  const double inv_r2 = 1.0 / (R * R);
+  const Vec xi = p.x[i];
+  const double vi = value[i];
+  double sm = 0.0, sv = 0.0;
+  for (const std::int32_t j : row) {
+    const double r2 = (p.x[j] - xi).squaredNorm();
+    const double q = 1.0 - r2 * inv_r2;
+    if (!(q > 0)) continue;
+    const double w = q * q * p.m[j] / p.rho[j];
+    sm += w * r2;
+    sv += w * (value[j] - vi);
+  }
+  return sm > 0 ? 2.0 * dim * sv / sm : 0.0;
+}
+
+}  // namespace gransph::sph

@@ -101,3 +101,16 @@ TEST_CASE("internal length: nonlocal_length and gradient_modulus come together o
   CHECK_THROWS_AS(AnandGu(with_length(0, 1e8)), std::invalid_argument);
   CHECK_THROWS_AS(AnandGu(with_length(-1e-4, 1e8)), std::invalid_argument);
 }
+
+TEST_CASE("internal length: gradient_length takes a modulus and excludes nonlocal_length") {
+  auto gradient = [](double R, double l, double g) {
+    auto p = with_length(R, g);
+    p.gradient_length = l;
+    return p;
+  };
+  CHECK_NOTHROW(AnandGu(gradient(0, 1e-4, 2e7)));
+  CHECK(AnandGu(gradient(0, 1e-4, 2e7)).gradient_length() == 1e-4);
+  CHECK_THROWS_AS(AnandGu(gradient(0, 1e-4, 0)), std::invalid_argument);      // a length, no modulus
+  CHECK_THROWS_AS(AnandGu(gradient(1e-4, 1e-4, 2e7)), std::invalid_argument);  // both forms
+  CHECK_THROWS_AS(AnandGu(gradient(0, -1e-4, 2e7)), std::invalid_argument);
+}
