@@ -84,7 +84,7 @@ def main(argv):
     a = ap.parse_args(argv)
     out = a.out or os.path.dirname(os.path.abspath(a.runs[0]))
     rows = []
-    print("| run | spacing (um) | nonlocal R (um) | g (GPa) | band FWHM (um) | peak gamma1 | band centre (mm) | peak shear stress once sliding (MPa) | shear stress at the end (MPa) | slip at the end (um) |")
+    print("| run | spacing (um) | length | g (GPa) | band FWHM (um) | peak gamma1 | band centre (mm) | peak shear stress once sliding (MPa) | shear stress at the end (MPa) | slip at the end (um) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for d in a.runs:
         run = gransph_run.Run(d)
@@ -94,9 +94,11 @@ def main(argv):
         sliding = slip > 20e-6
         peak_tau = tau[sliding].max() if sliding.any() else float("nan")
         R, gm = override(run, "materials.sic.nonlocal_length"), override(run, "materials.sic.gradient_modulus")
-        rows.append(dict(run=d, dx=spacing_of(run), R=R, g=gm, y=y, prof=g, fwhm=w, peak=peak, slip=slip, tau=tau,
+        lg = override(run, "materials.sic.gradient_length")
+        length = f"l = {lg * 1e6:g} um" if lg > 0 else f"R = {R * 1e6:g} um" if R > 0 else "local"
+        rows.append(dict(run=d, dx=spacing_of(run), length=length, g=gm, y=y, prof=g, fwhm=w, peak=peak, slip=slip, tau=tau,
                          peak_tau=peak_tau))
-        print(f"| {os.path.basename(os.path.normpath(d))} | {spacing_of(run) * 1e6:.1f} | {R * 1e6:.0f} | {gm / 1e9:.2f} | "
+        print(f"| {os.path.basename(os.path.normpath(d))} | {spacing_of(run) * 1e6:.1f} | {length} | {gm / 1e9:.2f} | "
               f"{w * 1e6:.0f} | {peak:.3f} | {yc * 1e3:.3f} | {peak_tau / 1e6:.1f} | {tau[-1] / 1e6:.1f} | {slip[-1] * 1e6:.0f} |")
     try:
         import matplotlib
@@ -106,7 +108,7 @@ def main(argv):
         return 0
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for r in rows:
-        ax.plot(r["prof"], r["y"] * 1e3, label=f"dx = {r['dx'] * 1e6:g} um, R = {r['R'] * 1e6:g} um")
+        ax.plot(r["prof"], r["y"] * 1e3, label=f"dx = {r['dx'] * 1e6:g} um, {r['length']}")
     ax.set_xlabel("gamma1 (last frame, row mean)")
     ax.set_ylabel("y (mm)")
     ax.axhspan(0, SECTION[0] * 1e3, color="0.9")
@@ -116,7 +118,7 @@ def main(argv):
     fig.savefig(os.path.join(out, "strip_profiles.png"), dpi=120)
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for r in rows:
-        ax.plot(r["slip"] * 1e6, r["tau"] / 1e6, label=f"dx = {r['dx'] * 1e6:g} um, R = {r['R'] * 1e6:g} um")
+        ax.plot(r["slip"] * 1e6, r["tau"] / 1e6, label=f"dx = {r['dx'] * 1e6:g} um, {r['length']}")
     ax.set_xlabel("slip between the faces (um)")
     ax.set_ylabel("shear stress at the front face (MPa)")
     top = np.nanmax([r["peak_tau"] for r in rows])
