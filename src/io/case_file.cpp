@@ -329,6 +329,19 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
   }
   if (auto s = t.optional_table("initial_stress")) b.initial_stress = read_stress(*s);
   b.motion = t.choice("motion", {"free", "rigid"}, "free") == "rigid" ? Motion::rigid : Motion::free;
+  if (auto d = t.optional_table("density_perturbation")) {
+    if (!std::holds_alternative<materials::AnandGu>(mat.law))
+      t.fail("density_perturbation", "needs an anand_gu material (it perturbs the relative density eta0); \"" +
+                                         mat.name + "\" is not one");
+    auto& q = b.density_perturbation;
+    q.amplitude = d->positive("amplitude");
+    if (q.amplitude > 0.1) d->fail("amplitude", "must be at most 0.1 (a standard deviation of eta / eta0)");
+    q.correlation_length = d->positive("correlation_length");
+    q.seed = d->integer("seed", 0, std::numeric_limits<long>::max(), 1);
+    q.modes = static_cast<int>(d->integer("modes", 1, 65536, 256));
+    q.radius = d->positive("radius", 0.0);  // 0: not given (a sector requires it: read_case)
+    d->finish();
+  }
   t.finish();
   return b;
 }
@@ -586,6 +599,12 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
         top.fail("periodic_sector",
                  "body \"" + b.name + "\": lattice_symmetry = " + std::to_string(b.lattice_symmetry) +
                      " is not a multiple of the sector's " + std::to_string(c.sector.copies) + " copies");
+    // The perturbation's modes are periodic over the sector; their arc wavelength needs a radius.
+    for (const auto& b : c.bodies)
+      if (b.density_perturbation.amplitude > 0 && !(b.density_perturbation.radius > 0))
+        top.fail("periodic_sector", "body \"" + b.name +
+                                        "\": its density_perturbation needs a radius (m) in a periodic sector "
+                                        "(the radius at which the correlation length holds along the arc)");
   }
   c.pressure_loads = read_named(top, "pressure_loads", "pressure load",
                                 [&](TableReader t) { return read_pressure_load(std::move(t), c.bodies); });

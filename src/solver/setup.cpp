@@ -10,6 +10,7 @@
 #include "by_law.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/particles/geometry.hpp"
+#include "gransph/particles/random_field.hpp"
 #include "gransph/solver/simulation.hpp"
 
 namespace gransph::solver {
@@ -146,6 +147,38 @@ void check_overlap(const particles::ParticleSet& p, const io::Case& c) {
 
 }  // namespace
 
+void Simulation::perturb_density() {
+  for (std::size_t k = 0; k < case_.bodies.size(); ++k) {
+    const auto& q = case_.bodies[k].density_perturbation;
+    if (!(q.amplitude > 0)) continue;
+    const auto& b = p_.bodies[k];
+    const auto& law = std::get<materials::AnandGu>(case_.materials[static_cast<std::size_t>(b.material)].law);
+    const double eta0 = law.params().initial_relative_density;
+    const auto seed = static_cast<std::uint64_t>(q.seed);
+    const particles::RandomField F =
+        case_.sector.copies > 1
+            ? particles::RandomField(q.correlation_length, seed, q.modes,
+                                     {case_.sector.center, case_.sector.start, case_.sector.angle(), q.radius})
+            : particles::RandomField(q.correlation_length, seed, q.modes);
+    double* eta = p_.state[k].field("eta");
+    for (Index i = b.begin; i < b.end; ++i) {
+      // eta0 (1 + a F): the particle's relative density, and its density and mass with it (eq. 25:
+      // rho = rho_s eta); the rest of the state starts as the law's.
+      const double f = 1.0 + q.amplitude * F(p_.x[i]);
+      if (!(eta0 * f < 1.0 && f > 0.0)) {
+        std::ostringstream m;
+        m << case_.path << ": body '" << case_.bodies[k].name << "': density_perturbation gives particle " << i
+          << " at " << Point{p_.x[i]} << " m the relative density " << eta0 * f
+          << ", outside (0, 1): lower the amplitude";
+        throw InputError(m.str());
+      }
+      eta[i - b.begin] = eta0 * f;
+      p_.rho[i] *= f;
+      p_.m[i] *= f;
+    }
+  }
+}
+
 void Simulation::build_particles() {
   const auto& S = sph_;
   check_memory(case_);
@@ -188,6 +221,7 @@ void Simulation::build_particles() {
   for (const auto& b : p_.bodies)
     std::visit([&](const auto& law) { p_.state.push_back(materials::initial_block(law, b.size())); },
                case_.materials[static_cast<std::size_t>(b.material)].law);
+  perturb_density();
   x0_ = p_.x;
   // A prestress holds stored energy: it is part of the specific internal energy from the start.
   for_body_law(p_, case_.materials, [&](const particles::Body& b, const auto& law) {

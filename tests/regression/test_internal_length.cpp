@@ -92,3 +92,37 @@ TEST_CASE("internal_length_strip") {
   // The load after the peak agrees within 2% (measured 58.34 and 58.43 MPa).
   CHECK(n25.shear == doctest::Approx(n50.shear).epsilon(0.02));
 }
+
+TEST_CASE("density_perturbation: each ceramic particle starts at eta0 (1 + a F(x)) with rho = rho_s eta, its volume unchanged") {
+  // The cylinder's 15 deg sector at 100 um, with and without a perturbation of 2% and L = 100 um.
+  const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/cylinder_collapse/sic.toml";
+  const std::vector<std::string> base{"spacing=100e-6"};
+  auto with = base;
+  with.push_back("bodies.ceramic.density_perturbation={amplitude = 0.02, correlation_length = 1e-4, radius = 9.5e-3, seed = 3}");
+  const io::Case c0 = io::read_case(path, base), c1 = io::read_case(path, with);
+  const solver::Simulation s0(c0), s1(c1);
+  const auto &p0 = s0.particles(), &p1 = s1.particles();
+  REQUIRE(p0.n_real == p1.n_real);
+  const auto& law = std::get<materials::AnandGu>(c1.materials[static_cast<std::size_t>(p1.bodies[1].material)].law);
+  const double eta0 = law.params().initial_relative_density, rho_s = law.params().solid_density;
+  const auto& b = p1.bodies[1];
+  const double* eta = p1.state[1].field("eta");
+  double sum = 0, sum2 = 0, worst = 0;
+  for (Index i = b.begin; i < b.end; ++i) {
+    const double f = eta[i - b.begin] / eta0 - 1;
+    sum += f;
+    sum2 += f * f;
+    worst = std::max({worst, std::abs(p1.rho[i] / (rho_s * eta[i - b.begin]) - 1),
+                      std::abs((p1.m[i] / p1.rho[i]) / (p0.m[i] / p0.rho[i]) - 1)});
+  }
+  const double n = static_cast<double>(b.end - b.begin);
+  const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  MESSAGE("eta / eta0 - 1 over " << n << " particles: mean " << sum / n << ", standard deviation " << sd);
+  CHECK(worst < 1e-14);
+  // About 30 x 25 correlation lengths in the layer: the sample's deviation within 25% of the
+  // amplitude, its mean within 0.2 amplitudes of 0.
+  CHECK(sd == doctest::Approx(0.02).epsilon(0.25));
+  CHECK(std::abs(sum / n) < 0.2 * 0.02);
+  // The copper bodies are untouched.
+  for (Index i = 0; i < p1.bodies[0].end; ++i) CHECK(p1.m[i] == p0.m[i]);
+}

@@ -43,6 +43,16 @@ struct BodySpec {
   bool has_rotation_center = false;    ///< else the centroid of the body's particles
   Mat3 initial_stress = Mat3::Zero();  ///< Pa, tension positive
   Motion motion = Motion::free;        ///< rigid: the initial rigid motion is imposed for all time
+  /// [bodies.density_perturbation]: the initial relative density eta0 (1 + amplitude F(x)), F a
+  /// random field of unit variance and the given correlation length (particles::RandomField), the
+  /// same at every spacing; anand_gu bodies only. amplitude = 0: none.
+  struct DensityPerturbation {
+    double amplitude = 0.0;           ///< 1, the standard deviation of eta / eta0 - 1
+    double correlation_length = 0.0;  ///< m
+    long seed = 1;
+    int modes = 256;
+    double radius = 0.0;  ///< m, r_ref of a periodic sector's polar modes (required there)
+  } density_perturbation;
 };
 
 struct OutputSettings {

@@ -142,6 +142,8 @@ class Simulation {
   /// The radius of the nonlocal average of every particle's law (0: local), ghosts included,
   /// and the lists of nonlocal_averages (after the ghosts are made).
   void build_nonlocal();
+  /// The bodies' density_perturbation (io::BodySpec): eta, rho and m of their particles.
+  void perturb_density();
   /// The largest radius of the laws' nonlocal sums, m (0: none): R, or the kernel's support for
   /// the gradient form.
   double nonlocal_reach() const;
