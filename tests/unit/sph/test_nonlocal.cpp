@@ -149,28 +149,35 @@ double laplacian_at(const Lattice& l, Index i, double R, double (*field)(const V
 }
 }  // namespace
 
-TEST_CASE("bell_laplacian: exact for a quadratic field in a lattice's interior, 0 for a linear one, at R = 3 dx") {
-  // R = 3 dx is the gradient form's disc, the cubic spline's support 2h at h = 1.5 dx. The square
-  // lattice's weighted moments are isotropic (sum w x^2 = sum w y^2) and its odd ones vanish, so
-  // the moment-normalised estimate of a quadratic is exact to round-off: laplacian(3 x^2 - y^2 +
-  // 5 x y + 2 x - 7 y + 1) = 6 - 2 = 4 (in 1/m^2 after the scaling by 1e8 below).
+TEST_CASE("bell_laplacian: exact for a quadratic field and 0 for a linear one, truncated discs included, at R = 3 dx") {
+  // R = 3 dx is the gradient form's disc, the cubic spline's support 2h at h = 1.5 dx. The fit is
+  // of a quadratic, so a quadratic is exact to round-off: laplacian(3 x^2 - y^2 + 5 x y + 2 x -
+  // 7 y + 1) = 6 - 2 = 4 (in 1/m^2 after the scaling by 1e8 below).
   const double dx = 1e-5, R = 3 * dx;
   const Lattice l = lattice(10, dx);
   const double lap = laplacian_at(l, l.centre, R, [](const Vec& x) {
     return 1e8 * (3 * x[0] * x[0] - x[1] * x[1] + 5 * x[0] * x[1]) + 2e3 * x[0] - 7e3 * x[1] + 1.0;
   });
   CHECK(lap == doctest::Approx(4e8).epsilon(1e-12));
-  CHECK(std::abs(laplacian_at(l, l.centre, R, [](const Vec& x) { return 1.0 + 4e3 * x[0] - 3e3 * x[1]; })) < 1e-3);
-  // A constant is 0 anywhere, the corner's truncated disc included.
+  // A linear field is 0 everywhere, a truncated disc included: the corner (-10, -10) and the
+  // middle of the lower edge (0, -10), whose one-sided discs a moment estimate (the differences'
+  // weighted mean over <r^2>) would read as a laplacian of order |grad| / R = 1.7e8 /m^2.
+  const Index edge = 10;
+  for (const Index i : {l.centre, Index{0}, edge})
+    CHECK(std::abs(laplacian_at(l, i, R, [](const Vec& x) { return 1.0 + 4e3 * x[0] - 3e3 * x[1]; })) < 1e-3);
+  // A constant is 0 anywhere.
   CHECK(laplacian_at(l, 0, R, [](const Vec&) { return 0.37; }) == 0.0);
+  // A quadratic on the edge's half disc and the corner's quarter disc: exact there too.
+  for (const Index i : {Index{0}, edge})
+    CHECK(laplacian_at(l, i, R, [](const Vec& x) { return 1e8 * (3 * x[0] * x[0] - x[1] * x[1] + 5 * x[0] * x[1]); }) ==
+          doctest::Approx(4e8).epsilon(1e-9));
 }
 
 TEST_CASE("bell_laplacian of a plane wave tends to -k^2 cos(k.x) as dx -> 0 at R = 3 dx, in any direction") {
   // A fixed wave, k = 2 pi / 400 um, sampled at dx = 50, 25, 12.5 um (R = 3 dx = 150, 75, 37.5 um,
-  // the spacings of the cylinder runs): the continuum transfer of the estimate is
-  // -16 (1 - W(kR)) / R^2 = -k^2 (1 - (kR)^2/40 + ...) (W's series above), so the error falls as
-  // (kR)^2, a factor 4 per halving of dx; the lattice's own sum error is of the same order at this
-  // R, and is a fixed fraction of it at a fixed R / dx, so the whole error is second order too.
+  // the spacings of the cylinder runs): the fit is exact to second order, so the error is the
+  // fourth-order remainder relative to k^2, of order (kR)^2: a factor 4 per halving of dx at a
+  // fixed R / dx.
   const double k = 2 * M_PI / 400e-6;
   double err_prev = 0;
   for (const double dx : {50e-6, 25e-6, 12.5e-6}) {
@@ -187,10 +194,10 @@ TEST_CASE("bell_laplacian of a plane wave tends to -k^2 cos(k.x) as dx -> 0 at R
       worst = std::max(worst, std::abs(got / (-k * k * std::cos(0.3)) - 1.0));
     }
     MESSAGE("dx = " << dx << ": relative error " << worst);
-    // numpy's sum of the same weights: 0.127, 0.0337, 0.0085 (a factor 0.26 per halving).
-    if (dx == 50e-6) CHECK(worst < 0.15);  // kR = 2.36 at dx = 50 um: a coarse estimate
+    // numpy's fit with the same weights: 0.155, 0.0414, 0.0105 (a factor 0.26 per halving).
+    if (dx == 50e-6) CHECK(worst < 0.18);  // kR = 2.36 at dx = 50 um: a coarse estimate
     if (err_prev > 0) CHECK(worst < 0.35 * err_prev);
     err_prev = worst;
   }
-  CHECK(err_prev < 0.012);
+  CHECK(err_prev < 0.013);
 }
