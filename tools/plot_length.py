@@ -74,7 +74,7 @@ def main(argv):
             size = (72.0 * 2.5 * dx / extent) ** 2 if extent > 0 else 1.0
             sc = ax.scatter(x[:, 0] * 1e3, x[:, 1] * 1e3, c=v, s=size, vmin=lo, vmax=hi, cmap="viridis",
                             linewidths=0)
-            ax.set_title(f"{label}, dx = {dx * 1e6:g} um, t = {t * 1e6:.0f} us", fontsize=8)
+            ax.set_title(f"{label}\ndx = {dx * 1e6:g} um, t = {t * 1e6:.0f} us", fontsize=8)
             ax.tick_params(labelsize=7)
             ax.set_xlabel("x (mm)", fontsize=7)
             ax.set_ylabel("y (mm)", fontsize=7)

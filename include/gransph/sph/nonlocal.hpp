@@ -7,7 +7,7 @@
 // without biasing the average (Bazant & Jirasek 2002, J. Eng. Mech. 128:1119). For a smooth field
 // in the plane, value_bar - value = (R^2/16) laplacian(value) + O(R^4) in the continuum limit
 // (the bell weight's second moment <r^2> = R^2/4; <r^2>/(2 dim)).
-#include <Eigen/LU>
+#include <Eigen/Cholesky>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -70,14 +70,17 @@ inline double bell_laplacian(const particles::ParticleSet& p, Index i, std::span
     for (int a = 0; a < dim; ++a) phi[k++] = 0.5 * s[a] * s[a];
     for (int a = 0; a < dim; ++a)
       for (int b = a + 1; b < dim; ++b) phi[k++] = s[a] * s[b];
-    A.noalias() += w * phi * phi.transpose();
+    A.template selfadjointView<Eigen::Lower>().rankUpdate(phi, w);
     rhs += (w * (value[j] - vi)) * phi;
     ++used;
   }
   if (used < nb) return 0.0;
-  const Eigen::FullPivLU<Eigen::Matrix<double, nb, nb>> lu(A);
-  if (!lu.isInvertible()) return 0.0;
-  const Basis c = lu.solve(rhs);
+  // A is symmetric positive semi-definite; a pivot of D far below the largest is a fit the
+  // neighbours do not determine (all of them on a line, say).
+  const Eigen::LDLT<Eigen::Matrix<double, nb, nb>, Eigen::Lower> ldlt(A);
+  const Basis d = ldlt.vectorD();
+  if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-10 * d.maxCoeff())) return 0.0;
+  const Basis c = ldlt.solve(rhs);
   double trace = 0.0;  // the s_a^2 / 2 coefficients are R^2 H_aa
   for (int a = 0; a < dim; ++a) trace += c[dim + a];
   return trace * inv_r * inv_r;

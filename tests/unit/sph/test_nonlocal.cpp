@@ -201,3 +201,18 @@ TEST_CASE("bell_laplacian of a plane wave tends to -k^2 cos(k.x) as dx -> 0 at R
   }
   CHECK(err_prev < 0.013);
 }
+
+TEST_CASE("bell_laplacian: 0 where the neighbours do not determine the fit (all on a line)") {
+  // A single row of particles: ten neighbours within R = 6 dx, more than the fit's five
+  // unknowns, but the y terms of the quadratic are not seen, so no laplacian is claimed (the
+  // law then adds nothing).
+  particles::ParticleSet p;
+  const double dx = 1e-5, R = 6 * dx;
+  for (int i = -10; i <= 10; ++i) p.add(Vec(i * dx, 0.0), dx * dx, 1.0, 1.5 * dx, 0, 0, 0);
+  std::vector<double> value(static_cast<std::size_t>(p.size())), radius(value.size(), R);
+  for (Index k = 0; k < p.size(); ++k) value[k] = 1e8 * p.x[k][0] * p.x[k][0];
+  neighbors::NeighborList nl;
+  neighbors::build_within(p, radius, 0.0, nl);
+  REQUIRE(nl.of(10).size() == 10);
+  CHECK(sph::bell_laplacian(p, 10, nl.of(10), R, value) == 0.0);
+}
