@@ -23,11 +23,16 @@ struct Band {
   double fwhm, peak, shear;  ///< m, 1, Pa
 };
 
-Band strip(const std::string& spacing, bool nonlocal) {
+enum class Form { local, integral, gradient };
+
+Band strip(const std::string& spacing, Form form) {
   std::vector<std::string> set{"spacing=" + spacing};
-  if (nonlocal)
+  // The integral form at R = 200 um and the gradient form at l = R/4 = 50 um: the same
+  // long-wave coefficient g R^2/16 = g l^2 (cases/materials/README.md).
+  if (form != Form::local)
     for (const char* m : {"sic", "sic_weak", "sic_grip"}) {
-      set.push_back(std::string("materials.") + m + ".nonlocal_length=200e-6");
+      set.push_back(std::string("materials.") + m +
+                    (form == Form::integral ? ".nonlocal_length=200e-6" : ".gradient_length=50e-6"));
       set.push_back(std::string("materials.") + m + ".gradient_modulus=1e8");
     }
   io::Case c = io::read_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/internal_length/shear_strip.toml", set);
@@ -72,8 +77,8 @@ Band strip(const std::string& spacing, bool nonlocal) {
 }  // namespace
 
 TEST_CASE("internal_length_strip") {
-  const Band l50 = strip("50e-6", false), l25 = strip("25e-6", false);
-  const Band n50 = strip("50e-6", true), n25 = strip("25e-6", true);
+  const Band l50 = strip("50e-6", Form::local), l25 = strip("25e-6", Form::local);
+  const Band n50 = strip("50e-6", Form::integral), n25 = strip("25e-6", Form::integral);
   MESSAGE("local: FWHM ", l50.fwhm * 1e6, " -> ", l25.fwhm * 1e6, " um, peak gamma1 ", l50.peak, " -> ", l25.peak,
           ", shear ", l50.shear / 1e6, " -> ", l25.shear / 1e6, " MPa");
   MESSAGE("R = 200 um: FWHM ", n50.fwhm * 1e6, " -> ", n25.fwhm * 1e6, " um, peak gamma1 ", n50.peak, " -> ", n25.peak,
@@ -91,6 +96,22 @@ TEST_CASE("internal_length_strip") {
   CHECK(n25.fwhm > 3 * l25.fwhm);
   // The load after the peak agrees within 2% (measured 58.34 and 58.43 MPa).
   CHECK(n25.shear == doctest::Approx(n50.shear).epsilon(0.02));
+}
+
+TEST_CASE("internal_length_strip_gradient") {
+  // The gradient form at l = 50 um, g = 0.1 GPa (the integral form's long-wave coefficient), to
+  // 40 us: width and peak within 15% from 50 to 25 um (measured 628 -> 566 um, 0.969 -> 1.003;
+  // tools/strip_study with L=5e-5), the band several times the local one's at 25 um (104 um), and
+  // the load after the peak within 2% (measured 60.7 and 60.3 MPa, tools/plot_strip.py's end value;
+  // here the section's mean).
+  const Band l25 = strip("25e-6", Form::local);
+  const Band g50 = strip("50e-6", Form::gradient), g25 = strip("25e-6", Form::gradient);
+  MESSAGE("l = 50 um: FWHM ", g50.fwhm * 1e6, " -> ", g25.fwhm * 1e6, " um, peak gamma1 ", g50.peak, " -> ", g25.peak,
+          ", shear ", g50.shear / 1e6, " -> ", g25.shear / 1e6, " MPa");
+  CHECK(g25.fwhm == doctest::Approx(g50.fwhm).epsilon(0.15));
+  CHECK(g25.peak == doctest::Approx(g50.peak).epsilon(0.15));
+  CHECK(g25.fwhm > 3 * l25.fwhm);
+  CHECK(g25.shear == doctest::Approx(g50.shear).epsilon(0.02));
 }
 
 TEST_CASE("density_perturbation: each ceramic particle starts at eta0 (1 + a F(x)) with rho = rho_s eta, its volume unchanged") {
