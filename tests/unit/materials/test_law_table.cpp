@@ -165,7 +165,7 @@ TEST_CASE("find_parameter: the bounds by name") {
   CHECK(!find_parameter("elastic", "eos.sound_speed"));
   CHECK_THROWS_WITH_AS(parameter_info("von_mises", "yeld_stress"), doctest::Contains("'yield_stress'?"), InputError);
   CHECK_THROWS_AS(law_parameters("plasticine"), InputError);
-  CHECK(law_parameters("anand_gu").size() == 22 + 2);  // Table 3 and eta0, and the internal length's two
+  CHECK(law_parameters("anand_gu").size() == 22 + 3);  // Table 3 and eta0, and the internal length's three
   CHECK(law_parameters("zerilli_armstrong").size() == 12 + 6);
 }
 
