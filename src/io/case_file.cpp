@@ -331,8 +331,8 @@ BodySpec read_body(TableReader t, const std::vector<materials::Material>& mats, 
   b.motion = t.choice("motion", {"free", "rigid"}, "free") == "rigid" ? Motion::rigid : Motion::free;
   if (auto d = t.optional_table("density_perturbation")) {
     if (!std::holds_alternative<materials::AnandGu>(mat.law))
-      t.fail("density_perturbation", "needs an anand_gu material (it perturbs the relative density eta0); \"" +
-                                         mat.name + "\" is not one");
+      t.fail("density_perturbation",
+             "needs an anand_gu material (it perturbs the relative density eta0); \"" + mat.name + "\" is not one");
     auto& q = b.density_perturbation;
     q.amplitude = d->positive("amplitude");
     if (q.amplitude > 0.1) d->fail("amplitude", "must be at most 0.1 (a standard deviation of eta / eta0)");

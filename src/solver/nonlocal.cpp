@@ -37,10 +37,8 @@ double Simulation::kernel_support() const {
   return std::visit([](const auto& k) { return std::decay_t<decltype(k)>::support; }, sph_.kernel);
 }
 
-double Simulation::nonlocal_reach() const {
+double Simulation::nonlocal_reach(double h_max) const {
   double r = 0.0;
-  const double h_max =
-      p_.n_real > 0 ? *std::max_element(p_.h.begin(), p_.h.begin() + p_.n_real) : 0.0;
   for (const auto& m : case_.materials) {
     const Length l = std::visit([](const auto& law) { return length_of(law); }, m.law);
     r = std::max({r, l.radius, l.gradient > 0 ? kernel_support() * h_max : 0.0});
@@ -49,10 +47,10 @@ double Simulation::nonlocal_reach() const {
 }
 
 void Simulation::build_nonlocal() {
-  if (!(nonlocal_reach() > 0)) return;
   std::vector<Length> by_material(case_.materials.size());
   for (std::size_t k = 0; k < by_material.size(); ++k)
     by_material[k] = std::visit([](const auto& l) { return length_of(l); }, case_.materials[k].law);
+  if (std::none_of(by_material.begin(), by_material.end(), [](const Length& l) { return l.any(); })) return;
   // The disc of each particle: R, or the kernel's support at its own h (ghosts: their source's).
   const double support = kernel_support();
   nonlocal_radius_.resize(static_cast<std::size_t>(p_.size()));

@@ -113,7 +113,7 @@ void Simulation::build_neighbors() {
   // Contact candidates: within the largest spacing (h / h_over_dx), with margin for compaction.
   const double contact_radius = case_.contact.enabled ? 1.5 * h_max / sph_.h_over_dx : 0.0;
   // The ghosts reach as far as the SPH sums, the contact candidates and the nonlocal averages.
-  const double band = std::max({support * h_max, contact_radius, nonlocal_reach()}) + skin_;
+  const double band = std::max({support * h_max, contact_radius, nonlocal_reach(h_max)}) + skin_;
   const bool sector = case_.sector.copies > 1;
   if (sector) boundary::make_sector_ghosts(p_, case_.sector, band);
   if (!sector || !case_.periodic.empty()) boundary::make_ghosts(p_, case_.periodic, band, sector);

@@ -114,12 +114,15 @@ TEST_CASE("internal_length_strip_gradient") {
   CHECK(g25.shear == doctest::Approx(g50.shear).epsilon(0.02));
 }
 
-TEST_CASE("density_perturbation: each ceramic particle starts at eta0 (1 + a F(x)) with rho = rho_s eta, its volume unchanged") {
+TEST_CASE(
+    "density_perturbation: each ceramic particle starts at eta0 (1 + a F(x)) with rho = rho_s eta, its volume "
+    "unchanged") {
   // The cylinder's 15 deg sector at 100 um, with and without a perturbation of 2% and L = 100 um.
   const std::string path = std::string(GRANSPH_SOURCE_DIR) + "/cases/cylinder_collapse/sic.toml";
   const std::vector<std::string> base{"spacing=100e-6"};
   auto with = base;
-  with.push_back("bodies.ceramic.density_perturbation={amplitude = 0.02, correlation_length = 1e-4, radius = 9.5e-3, seed = 3}");
+  with.push_back(
+      "bodies.ceramic.density_perturbation={amplitude = 0.02, correlation_length = 1e-4, radius = 9.5e-3, seed = 3}");
   const io::Case c0 = io::read_case(path, base), c1 = io::read_case(path, with);
   const solver::Simulation s0(c0), s1(c1);
   const auto &p0 = s0.particles(), &p1 = s1.particles();

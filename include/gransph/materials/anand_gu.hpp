@@ -140,8 +140,8 @@ struct AnandGu {
   double nonlocal_radius() const { return p_.nonlocal_length; }
   double gradient_length() const { return p_.gradient_length; }
   static constexpr std::string_view nonlocal_variable = "gamma1", nonlocal_excess = "gamma1_excess";
-  /// The parameters of a step from state s: p_ with cohesion_shift = g e (e = s.gamma1_excess), bounded so that the effective cohesion stays in [0, 0.9 s*] (eq. 26's
-  /// atanh(c/s*) needs |c| < s*; a strength lowered by more than its cohesion would move the
+  /// The parameters of a step from state s: p_ with cohesion_shift = g e (e = s.gamma1_excess),
+  /// bounded so that the effective cohesion stays in [0, 0.9 s*] (eq. 26's atanh(c/s*) needs |c| < s*; a strength lowered by more than its cohesion would move the
   /// cone's apex into compression).
   anand_gu::StepParams step_params(const State& s) const;
 

@@ -68,7 +68,7 @@ class RandomField {
   void draw(double L, std::uint64_t seed, int modes) {
     std::mt19937_64 rng(seed);
     auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
-    auto normal = [&] {  // Box-Muller
+    auto normal = [&] {                                                                   // Box-Muller
       const double u = uniform(), v = uniform();
       return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
     };

@@ -144,9 +144,9 @@ class Simulation {
   void build_nonlocal();
   /// The bodies' density_perturbation (io::BodySpec): eta, rho and m of their particles.
   void perturb_density();
-  /// The largest radius of the laws' nonlocal sums, m (0: none): R, or the kernel's support for
-  /// the gradient form.
-  double nonlocal_reach() const;
+  /// The largest radius of the laws' nonlocal sums, m (0: none): R, or the kernel's support at
+  /// the largest smoothing length h_max for the gradient form.
+  double nonlocal_reach(double h_max) const;
   /// The SPH kernel's support in smoothing lengths (2 for the cubic spline and Wendland C2).
   double kernel_support() const;
   void set_rigid(double t, bool positions);
@@ -177,10 +177,10 @@ class Simulation {
   sph::Settings sph_;  ///< the case's, with the surface normals the contact and loads need
   particles::ParticleSet p_;
   neighbors::NeighborList nl_;
-  neighbors::NeighborList nonlocal_nl_;  ///< the internal length's lists (empty: no nonlocal law)
-  std::vector<double> nonlocal_radius_;  ///< all particles: the radius of their sum, m (0: local)
+  neighbors::NeighborList nonlocal_nl_;    ///< the internal length's lists (empty: no nonlocal law)
+  std::vector<double> nonlocal_radius_;    ///< all particles: the radius of their sum, m (0: local)
   std::vector<double> nonlocal_gradient_;  ///< all particles: their law's gradient length l, m (0: not that form)
-  std::vector<double> nonlocal_value_;   ///< scratch: the averaged variable of all particles
+  std::vector<double> nonlocal_value_;     ///< scratch: the averaged variable of all particles
   sph::Prepared pre_;
   sph::KinematicRates kin_;
   sph::ForceRates force_;

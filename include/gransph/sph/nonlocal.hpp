@@ -32,10 +32,6 @@ inline double bell_average(const particles::ParticleSet& p, Index i, std::span<c
   return sv / sw;
 }
 
-}  // namespace gransph::sph
-
-namespace gransph::sph {
-
 /// The laplacian of `value` at i: a weighted least-squares fit of a quadratic to the differences
 /// value_j - value_i over the disc of radius R, with the same bell weight w_ij V_j,
 ///   value_j - value_i ~ g . r_ji + (1/2) r_ji^T H r_ji,     laplacian_i = tr H,

@@ -218,16 +218,18 @@ TEST_CASE("bad case files are rejected with file, line and key") {
   }
 }
 
-TEST_CASE("density_perturbation: refused on a law without a relative density, out of range, and in a sector without a radius") {
+TEST_CASE(
+    "density_perturbation: refused on a law without a relative density, out of range, and in a sector without a "
+    "radius") {
   const std::string elastic =
       replace(kValid, "geometry = { shape = \"rectangle\", lower = [0.0, 0.0], upper = [0.01, 0.005] }",
               "geometry = { shape = \"rectangle\", lower = [0.0, 0.0], upper = [0.01, 0.005] }\n"
               "density_perturbation = { amplitude = 0.01, correlation_length = 1e-4 }");
-  CHECK(error_of(write_case("perturb_elastic.toml", elastic)).find("key 'bodies[0].density_perturbation': needs an anand_gu material") !=
-        std::string::npos);
+  CHECK(error_of(write_case("perturb_elastic.toml", elastic))
+            .find("key 'bodies[0].density_perturbation': needs an anand_gu material") != std::string::npos);
   const std::string cylinder = std::string(GRANSPH_SOURCE_DIR) + "/cases/cylinder_collapse/sic.toml";
-  const std::string big =
-      error_of(cylinder, {"bodies.ceramic.density_perturbation={amplitude = 0.5, correlation_length = 1e-4, radius = 9.5e-3}"});
+  const std::string big = error_of(
+      cylinder, {"bodies.ceramic.density_perturbation={amplitude = 0.5, correlation_length = 1e-4, radius = 9.5e-3}"});
   CAPTURE(big);
   CHECK(big.find("key 'bodies[1].density_perturbation.amplitude': must be at most 0.1") != std::string::npos);
   const std::string no_radius =

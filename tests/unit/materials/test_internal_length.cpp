@@ -110,7 +110,7 @@ TEST_CASE("internal length: gradient_length takes a modulus and excludes nonloca
   };
   CHECK_NOTHROW(AnandGu(gradient(0, 1e-4, 2e7)));
   CHECK(AnandGu(gradient(0, 1e-4, 2e7)).gradient_length() == 1e-4);
-  CHECK_THROWS_AS(AnandGu(gradient(0, 1e-4, 0)), std::invalid_argument);      // a length, no modulus
+  CHECK_THROWS_AS(AnandGu(gradient(0, 1e-4, 0)), std::invalid_argument);       // a length, no modulus
   CHECK_THROWS_AS(AnandGu(gradient(1e-4, 1e-4, 2e7)), std::invalid_argument);  // both forms
   CHECK_THROWS_AS(AnandGu(gradient(0, -1e-4, 2e7)), std::invalid_argument);
 }
